@@ -1,0 +1,58 @@
+# vishist: visibility histograms for direct volume rendering, computed with OpenCL.
+cmake_minimum_required(VERSION 3.25)
+project(vishist VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CL_HPP_TARGET_OPENCL_VERSION 120)
+
+option(VISHIST_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VISHIST_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(OpenCL REQUIRED)
+find_package(glm REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Kernels are embedded at build time so the installed tool runs from anywhere;
+# VISHIST_KERNEL_DIR overrides them at run time for kernel development.
+file(GLOB VISHIST_KERNEL_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/kernels/*.cl ${CMAKE_SOURCE_DIR}/kernels/*.h)
+set(VISHIST_EMBEDDED ${CMAKE_BINARY_DIR}/generated/embedded_kernels.cpp)
+add_custom_command(
+  OUTPUT ${VISHIST_EMBEDDED}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${VISHIST_EMBEDDED} "-DFILES=${VISHIST_KERNEL_FILES}"
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  DEPENDS ${VISHIST_KERNEL_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_kernels.cmake
+  COMMENT "Embedding OpenCL kernels")
+
+file(GLOB_RECURSE VISHIST_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+list(FILTER VISHIST_CORE_SOURCES EXCLUDE REGEX "/src/cli/")
+add_library(vishist_core STATIC ${VISHIST_CORE_SOURCES} ${VISHIST_EMBEDDED})
+target_include_directories(vishist_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/kernels)
+target_compile_definitions(vishist_core PUBLIC
+  CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
+  VISHIST_SOURCE_KERNEL_DIR="${CMAKE_SOURCE_DIR}/kernels")
+target_link_libraries(vishist_core PUBLIC OpenCL::OpenCL glm::glm ZLIB::ZLIB OpenImageIO::OpenImageIO
+  nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_options(vishist_core PRIVATE -Wall -Wextra)
+
+file(GLOB VISHIST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
+add_executable(vishist ${VISHIST_CLI_SOURCES})
+target_link_libraries(vishist PRIVATE vishist_core CLI11::CLI11)
+target_compile_options(vishist PRIVATE -Wall -Wextra)
+install(TARGETS vishist)
+
+if(VISHIST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VISHIST_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
