@@ -1,0 +1,12 @@
+// Registration of the CLI subcommands; each lives in its own cmd_*.cpp.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace vh::cli {
+
+// Each adds one subcommand to `app`; its callback runs the command and throws vh::Error on failure.
+void add_devices_command(CLI::App& app);
+void add_histogram_command(CLI::App& app);
+void add_distance_command(CLI::App& app);
+
+}  // namespace vh::cli

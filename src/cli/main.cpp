@@ -1,0 +1,25 @@
+// vishist's command-line entry point: subcommands, one clear error line and a non-zero exit on failure.
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "common/error.hpp"
+
+int main(int argc, char** argv) {
+    CLI::App app{"vishist: visibility histograms for direct volume rendering, computed with OpenCL"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "vishist 0.1.0");
+    vh::cli::add_devices_command(app);
+    vh::cli::add_histogram_command(app);
+    vh::cli::add_distance_command(app);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "vishist: error: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
