@@ -31,9 +31,9 @@ struct TfTable {
     int entries = 0;
     int rows = 1;
     TfRows row_kind = TfRows::Single;
-    std::vector<float> alpha;
+    std::vector<double> alpha;  // double so that 1 - alpha stays exact near alpha = 1
 
-    float at(int row, int entry) const { return alpha[static_cast<std::size_t>(row) * entries + entry]; }
+    double at(int row, int entry) const { return alpha[static_cast<std::size_t>(row) * entries + entry]; }
 };
 
 // The default TF: a ramp alpha = x.

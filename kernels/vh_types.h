@@ -1,0 +1,70 @@
+/* Host/device structs of the visibility kernels: compiled as C++ (src/cl) and as OpenCL C (the kernels). */
+#ifndef VH_TYPES_H
+#define VH_TYPES_H
+
+#ifdef __OPENCL_VERSION__
+typedef int vh_int;
+typedef uint vh_uint;
+typedef float vh_float;
+#else
+#include <cstdint>
+typedef std::int32_t vh_int;
+typedef std::uint32_t vh_uint;
+typedef float vh_float;
+#endif
+
+/* One view's rays in continuous voxel coordinates (voxel centres at integers, the box is [-0.5, n-0.5]).
+   Ray (a, b) starts at origin + a*axis_u + b*axis_v; its sample k lies at start + (k + 0.5)*step.
+   Each vector is a float pair hi + lo (lo = the rounding error of hi), so double kernels get ~48-bit positions
+   while the struct needs no fp64 support. */
+typedef struct VhView {
+    vh_float origin[4];
+    vh_float axis_u[4];
+    vh_float axis_v[4];
+    vh_float step[4];
+    vh_float origin_lo[4];
+    vh_float axis_u_lo[4];
+    vh_float axis_v_lo[4];
+    vh_float step_lo[4];
+    vh_int view_index; /* selects the row of a per-view TF */
+    vh_int pad[3];
+} VhView;
+
+/* What every view of one launch shares. */
+typedef struct VhLaunch {
+    vh_int dims[4];          /* nx, ny, nz, unused */
+    vh_float value_lo;       /* value range lo */
+    vh_float value_span;     /* hi - lo; 0 means every sample has x = 0 */
+    vh_float ert;            /* early termination threshold on T; 0 = off */
+    vh_float fixed_scale;    /* 2^s: visibilities are accumulated as round(v * 2^s) in 64-bit integers */
+    vh_int width;            /* rays per image side (W = H) */
+    vh_int height;
+    vh_int samples;          /* K */
+    vh_int bins;             /* B */
+    vh_int entries;          /* N */
+    vh_int tf_rows;          /* rows of the TF table */
+    vh_int tf_row_kind;      /* 0 single row, 1 per slice index, 2 per view index */
+    vh_int pad0;
+} VhLaunch;
+
+#define VH_TF_SINGLE 0
+#define VH_TF_PER_SLICE 1
+#define VH_TF_PER_VIEW 2
+
+/* Per view, the kernel writes bins visibility sums and bins counts, then these extras. */
+#define VH_EXTRA_OPACITY 0    /* sum over rays of 1 - T_final, fixed point */
+#define VH_EXTRA_TERMINATED 1 /* rays stopped by early termination */
+#define VH_EXTRA_COUNT 2
+
+#ifndef __OPENCL_VERSION__
+#include <cstddef>
+static_assert(sizeof(VhView) == 144, "VhView layout must match OpenCL C");
+static_assert(offsetof(VhView, step) == 48 && offsetof(VhView, step_lo) == 112 && offsetof(VhView, view_index) == 128,
+              "VhView field offsets");
+static_assert(sizeof(VhLaunch) == 64, "VhLaunch layout must match OpenCL C");
+static_assert(offsetof(VhLaunch, value_lo) == 16 && offsetof(VhLaunch, width) == 32 &&
+                  offsetof(VhLaunch, tf_row_kind) == 56,
+              "VhLaunch field offsets");
+#endif
+
+#endif /* VH_TYPES_H */

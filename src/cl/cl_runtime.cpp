@@ -1,0 +1,142 @@
+// Device selection, context/queue creation and program building for vishist's OpenCL kernels.
+#include "cl/cl_runtime.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "cl/cl_error.hpp"
+#include "common/error.hpp"
+
+namespace vh::embedded {
+const std::map<std::string, std::string>& kernel_sources();
+}
+
+namespace vh {
+
+namespace {
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
+std::string device_type_name(cl_device_type type) {
+    if (type & CL_DEVICE_TYPE_GPU) return "GPU";
+    if (type & CL_DEVICE_TYPE_CPU) return "CPU";
+    if (type & CL_DEVICE_TYPE_ACCELERATOR) return "accelerator";
+    return "other";
+}
+
+DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
+    DeviceInfo info;
+    info.platform = platform.getInfo<CL_PLATFORM_NAME>();
+    info.name = device.getInfo<CL_DEVICE_NAME>();
+    info.type = device_type_name(device.getInfo<CL_DEVICE_TYPE>());
+    info.version = device.getInfo<CL_DEVICE_VERSION>();
+    info.compute_units = static_cast<int>(device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>());
+    info.global_memory = device.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
+    info.local_memory = device.getInfo<CL_DEVICE_LOCAL_MEM_SIZE>();
+    const std::string ext = device.getInfo<CL_DEVICE_EXTENSIONS>();
+    info.fp64 = ext.find("cl_khr_fp64") != std::string::npos;
+    info.int64_atomics = ext.find("cl_khr_int64_base_atomics") != std::string::npos;
+    return info;
+}
+
+std::vector<std::pair<cl::Platform, cl::Device>> all_devices() {
+    std::vector<std::pair<cl::Platform, cl::Device>> out;
+    std::vector<cl::Platform> platforms;
+    try {
+        cl::Platform::get(&platforms);
+    } catch (const cl::Error&) {
+        return out;  // CL_PLATFORM_NOT_FOUND_KHR: no ICD installed
+    }
+    for (const auto& platform : platforms) {
+        std::vector<cl::Device> devices;
+        try {
+            platform.getDevices(CL_DEVICE_TYPE_ALL, &devices);
+        } catch (const cl::Error&) {
+            continue;
+        }
+        for (const auto& d : devices) out.emplace_back(platform, d);
+    }
+    return out;
+}
+
+}  // namespace
+
+std::vector<DeviceInfo> list_devices() {
+    std::vector<DeviceInfo> out;
+    for (const auto& [platform, device] : all_devices()) out.push_back(describe(platform, device));
+    return out;
+}
+
+ClRuntime::ClRuntime(const std::optional<std::string>& device_filter) {
+    const auto devices = all_devices();
+    if (devices.empty())
+        throw Error("no OpenCL device found (install an OpenCL driver, e.g. `apt-get install pocl-opencl-icd`)");
+    std::optional<std::size_t> chosen;
+    if (device_filter) {
+        for (std::size_t i = 0; i < devices.size() && !chosen; ++i) {
+            const DeviceInfo info = describe(devices[i].first, devices[i].second);
+            if (lower(info.platform + ": " + info.name).find(lower(*device_filter)) != std::string::npos) chosen = i;
+        }
+        if (!chosen) throw UsageError("no OpenCL device matches --device '" + *device_filter + "' (see `vishist devices`)");
+    } else {
+        for (std::size_t i = 0; i < devices.size() && !chosen; ++i)
+            if (devices[i].second.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_GPU) chosen = i;
+        if (!chosen) chosen = 0;
+    }
+    device_ = devices[*chosen].second;
+    info_ = describe(devices[*chosen].first, device_);
+    if (!info_.int64_atomics)
+        throw Error("OpenCL device " + description() + " lacks cl_khr_int64_base_atomics, which the kernels need");
+    cl_call(*this, "clCreateContext", [&] { context_ = cl::Context(device_); });
+    cl_call(*this, "clCreateCommandQueue", [&] { queue_ = cl::CommandQueue(context_, device_); });
+}
+
+std::string kernel_source(const std::string& file) {
+    if (const char* dir = std::getenv("VISHIST_KERNEL_DIR"); dir && *dir) {
+        const std::string path = std::string(dir) + "/" + file;
+        std::ifstream in(path, std::ios::binary);
+        if (!in) throw InputError(path, "cannot read kernel source (VISHIST_KERNEL_DIR is set)");
+        std::ostringstream text;
+        text << in.rdbuf();
+        return text.str();
+    }
+    const auto& sources = embedded::kernel_sources();
+    const auto it = sources.find(file);
+    if (it == sources.end()) throw Error("kernel source '" + file + "' is not embedded in this build");
+    return it->second;
+}
+
+cl::Program ClRuntime::program(const std::string& file, const std::string& options) {
+    const std::string key = file + "|" + options;
+    for (const auto& [k, p] : programs_)
+        if (k == key) return p;
+    std::string source = kernel_source(file);
+    const std::string include = "#include \"vh_types.h\"";
+    if (const auto at = source.find(include); at != std::string::npos)
+        source.replace(at, include.size(), kernel_source("vh_types.h"));
+    cl::Program program;
+    cl_call(*this, "clCreateProgramWithSource", [&] { program = cl::Program(context_, source); });
+    try {
+        program.build(std::vector<cl::Device>{device_}, options.c_str());
+    } catch (const cl::Error& e) {
+        std::string log;
+        try {
+            log = program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device_);
+        } catch (const cl::Error&) {
+            log = "(no build log)";
+        }
+        throw ClError("clBuildProgram(" + file + ", \"" + options + "\"): build log:\n" + log + "\n", e.err(),
+                      description());
+    }
+    programs_.emplace_back(key, program);
+    return program;
+}
+
+}  // namespace vh

@@ -1,0 +1,60 @@
+// The OpenCL device, context and queue vishist runs on, and program building from the embedded kernels.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CL/opencl.hpp>
+
+namespace vh {
+
+struct DeviceInfo {
+    std::string platform;
+    std::string name;
+    std::string type;      // "CPU", "GPU", ...
+    std::string version;
+    int compute_units = 0;
+    std::uint64_t global_memory = 0;
+    std::uint64_t local_memory = 0;
+    bool fp64 = false;
+    bool int64_atomics = false;
+};
+
+// Every device of every platform (empty when no OpenCL platform is installed).
+std::vector<DeviceInfo> list_devices();
+
+class ClRuntime {
+public:
+    // Picks the first device whose "platform: name" contains `device_filter` (case-insensitive), else the first
+    // GPU, else the first device. Throws Error when there is no OpenCL device or none matches.
+    explicit ClRuntime(const std::optional<std::string>& device_filter = std::nullopt);
+
+    const cl::Context& context() const { return context_; }
+    const cl::Device& device() const { return device_; }
+    cl::CommandQueue& queue() { return queue_; }
+    const DeviceInfo& info() const { return info_; }
+    // "platform: device" for messages and JSON.
+    std::string description() const { return info_.platform + ": " + info_.name; }
+
+    // Builds (or takes from the in-process cache) a program from kernels/<file> with build options `options`.
+    // The text of `#include "vh_types.h"` is inlined. The build log is part of the error on failure.
+    cl::Program program(const std::string& file, const std::string& options);
+
+private:
+    cl::Device device_;
+    cl::Context context_;
+    cl::CommandQueue queue_;
+    DeviceInfo info_;
+    std::vector<std::pair<std::string, cl::Program>> programs_;
+};
+
+// Source of a kernel file: from $VISHIST_KERNEL_DIR when set (development), else the copy embedded at build time.
+std::string kernel_source(const std::string& file);
+
+// Wraps a cl:: call: a cl::Error becomes a ClError naming `call` and the device.
+template <typename F>
+auto cl_call(const ClRuntime& runtime, const char* call, F&& f) -> decltype(f());
+
+}  // namespace vh
+
+#include "cl/cl_runtime_inl.hpp"

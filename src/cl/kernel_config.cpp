@@ -1,0 +1,23 @@
+// Build options of the kernels from the host configuration.
+#include "cl/kernel_config.hpp"
+
+namespace vh {
+
+std::string opencl_voxel_type(VoxelType type) {
+    switch (type) {
+        case VoxelType::UInt8: return "uchar";
+        case VoxelType::UInt16: return "ushort";
+        case VoxelType::Int16: return "short";
+        case VoxelType::Float32: return "float";
+    }
+    return "uchar";
+}
+
+std::string visibility_build_options(VoxelType type, Interpolation interpolation, bool double_accumulation,
+                                     bool wide_index) {
+    return "-cl-std=CL1.2 -cl-fp32-correctly-rounded-divide-sqrt -DVOXEL_T=" + opencl_voxel_type(type) +
+           " -DVH_NEAREST=" + (interpolation == Interpolation::Nearest ? "1" : "0") +
+           " -DVH_DOUBLE=" + (double_accumulation ? "1" : "0") + " -DVH_INDEX_T=" + (wide_index ? "long" : "int");
+}
+
+}  // namespace vh

@@ -1,0 +1,83 @@
+// Shared option parsing and loading for the CLI subcommands.
+#include "cli/cli_common.hpp"
+
+#include <cstdio>
+#include <unistd.h>
+
+#include "common/error.hpp"
+
+namespace vh::cli {
+
+void add_volume_options(CLI::App& cmd, VolumeOptions& o) {
+    cmd.add_option("volume", o.path, "Volume file: .nrrd/.nhdr, .mhd/.mha, .nii/.nii.gz, or raw with --dims/--type")
+        ->required();
+    cmd.add_option("--dims", o.dims, "Raw volumes: nx ny nz")->expected(3);
+    cmd.add_option("--type", o.type, "Raw volumes: voxel type (uint8, uint16, int16, float32)")->capture_default_str();
+    cmd.add_option("--spacing", o.spacing, "Raw volumes: sx sy sz")->expected(3);
+    cmd.add_option("--endian", o.endian, "Raw volumes: byte order")->check(CLI::IsMember({"little", "big"}))->capture_default_str();
+    cmd.add_option("--byte-skip", o.byte_skip, "Raw volumes: header bytes to skip")->capture_default_str();
+}
+
+Volume load_volume(const VolumeOptions& o) {
+    std::optional<RawLayout> raw;
+    if (!o.dims.empty()) {
+        RawLayout layout;
+        for (int a = 0; a < 3; ++a) layout.dims[a] = o.dims[a];
+        layout.type = parse_voxel_type(o.type);
+        if (!o.spacing.empty())
+            for (int a = 0; a < 3; ++a) layout.spacing[a] = o.spacing[a];
+        layout.big_endian = o.endian == "big";
+        layout.byte_skip = o.byte_skip;
+        raw = layout;
+    }
+    return read_volume(o.path, raw);
+}
+
+void add_settings_options(CLI::App& cmd, SettingsOptions& o) {
+    HistogramSettings& s = o.settings;
+    cmd.add_option("--bins", s.bins, "Histogram bins B")->check(CLI::Range(1, 65536))->capture_default_str();
+    cmd.add_option("--tf-entries", s.tf_entries, "TF table entries N")->check(CLI::Range(1, 65536))->capture_default_str();
+    cmd.add_option("--step", s.step, "Sample step, in units of the smallest voxel spacing")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    cmd.add_option("--ray-spacing", s.ray_spacing, "Ray spacing, in units of the smallest voxel spacing")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    cmd.add_option("--ert", s.ert, "Early ray termination: stop a ray once T < ERT (0 = off)")
+        ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    cmd.add_option("--interpolation", o.interpolation, "Sampling: trilinear or nearest")
+        ->check(CLI::IsMember({"trilinear", "nearest"}))->capture_default_str();
+    cmd.add_option("--range", o.range, "Value range LO HI (default: the volume's min and max)")->expected(2);
+}
+
+HistogramSettings resolve(const SettingsOptions& o) {
+    HistogramSettings s = o.settings;
+    s.interpolation = parse_interpolation(o.interpolation);
+    if (!o.range.empty()) s.range = std::make_pair(o.range[0], o.range[1]);
+    validate(s);
+    return s;
+}
+
+TransferFunction load_tf(const std::string& path) {
+    return path.empty() ? ramp_transfer_function() : read_transfer_function(path);
+}
+
+Progress::Progress(std::string what, int total) : what_(std::move(what)), total_(total) {}
+
+void Progress::advance(int done) {
+    if (total_ <= 1) return;
+    if (::isatty(2)) {
+        std::fprintf(stderr, "\r%s: %d/%d", what_.c_str(), done, total_);
+        std::fflush(stderr);
+        return;
+    }
+    const int decile = done * 10 / total_;
+    if (decile != last_decile_) {
+        last_decile_ = decile;
+        std::fprintf(stderr, "%s: %d/%d\n", what_.c_str(), done, total_);
+    }
+}
+
+void Progress::finish() {
+    if (total_ > 1 && ::isatty(2)) std::fprintf(stderr, "\n");
+}
+
+}  // namespace vh::cli

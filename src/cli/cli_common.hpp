@@ -1,0 +1,50 @@
+// Options shared by several subcommands: volume (with raw layout), TF, histogram settings, device.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "io/volume_reader.hpp"
+#include "render/histogram_types.hpp"
+#include "tf/transfer_function.hpp"
+
+namespace vh::cli {
+
+struct VolumeOptions {
+    std::string path;
+    std::vector<std::int64_t> dims;  // raw only
+    std::string type = "uint8";
+    std::vector<double> spacing;
+    std::string endian = "little";
+    std::uint64_t byte_skip = 0;
+};
+void add_volume_options(CLI::App& cmd, VolumeOptions& options);
+Volume load_volume(const VolumeOptions& options);
+
+struct SettingsOptions {
+    HistogramSettings settings;
+    std::string interpolation = "trilinear";
+    std::vector<double> range;
+};
+void add_settings_options(CLI::App& cmd, SettingsOptions& options);
+HistogramSettings resolve(const SettingsOptions& options);
+
+// The TF file (or the ramp alpha = x when empty) sampled into a table over the volume's value range.
+TransferFunction load_tf(const std::string& path);
+
+// Prints "what: [done/total]" progress to stderr when stderr is a terminal, or every 10% otherwise.
+class Progress {
+public:
+    Progress(std::string what, int total);
+    void advance(int done);
+    void finish();
+
+private:
+    std::string what_;
+    int total_;
+    int last_decile_ = -1;
+};
+
+}  // namespace vh::cli
