@@ -172,6 +172,7 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     timing_.readback_ms = ms_since(t_read);
 
     std::vector<ViewHistogram> out(nviews);
+    evaluations_ += nviews;
     timing_.samples = 0;
     for (std::size_t v = 0; v < nviews; ++v) {
         ViewHistogram& h = out[v];
@@ -188,6 +189,14 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
         h.ert_bound = settings.ert * static_cast<double>(h.terminated_rays);
         finish_means(h);
     }
+    return out;
+}
+
+std::vector<ViewHistogram> HistogramEngine::compute_many(const std::vector<TfTable>& tfs,
+                                                         const HistogramSettings& settings, const View& view) {
+    std::vector<ViewHistogram> out;
+    out.reserve(tfs.size());
+    for (const TfTable& tf : tfs) out.push_back(compute(tf, settings, {view}).front());
     return out;
 }
 

@@ -25,6 +25,13 @@ public:
     std::vector<ViewHistogram> compute(const TfTable& tf, const HistogramSettings& settings,
                                        const std::vector<View>& views);
 
+    // One view, many TFs (a GA population): histograms in the order of `tfs`. Same results as calling compute per
+    // TF; the engine may share the TF-independent work (geometry, counts) between them.
+    std::vector<ViewHistogram> compute_many(const std::vector<TfTable>& tfs, const HistogramSettings& settings,
+                                            const View& view);
+    // Number of histogram evaluations since construction (for search reports).
+    std::uint64_t evaluations() const { return evaluations_; }
+
     const EngineTiming& last_timing() const { return timing_; }
     const KernelConfig& config() const { return config_; }
     ClRuntime& runtime() { return runtime_; }
@@ -39,6 +46,7 @@ private:
     cl::Buffer volume_buffer_;
     std::pair<double, double> min_max_;
     EngineTiming timing_;
+    std::uint64_t evaluations_ = 0;
 };
 
 // The (corrected alpha, 1 - corrected alpha) pairs the kernel reads, in double (rounded to float for float runs).
