@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers
-          clinfo libglm-dev libopenimageio-dev zlib1g-dev nlohmann-json3-dev libcli11-dev libgtest-dev googletest
+          clinfo libglm-dev libopenimageio-dev openimageio-tools zlib1g-dev nlohmann-json3-dev libcli11-dev libgtest-dev googletest
           libbenchmark-dev fonts-dejavu-core "$@")
 missing=()
 for p in "${packages[@]}"; do

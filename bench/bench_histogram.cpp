@@ -1,0 +1,211 @@
+// Throughput of the visibility-histogram kernel against local ceilings: a sampling-only kernel and a plain
+// multithreaded C++ loop doing the same work, measured side by side in one run (docs/performance.md).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <thread>
+
+#include "cl/cl_runtime.hpp"
+#include "io/volume_reader.hpp"
+#include "render/cpu_reference.hpp"
+#include "render/histogram_engine.hpp"
+#include "render/view_geometry.hpp"
+
+namespace {
+
+using namespace vh;
+
+ClRuntime& runtime() {
+    static ClRuntime instance;
+    return instance;
+}
+
+// engine (uint8) as loaded, and the same voxels widened to uint16 (v * 257) for the 16-bit case.
+const Volume& engine_volume(VoxelType type) {
+    static std::map<VoxelType, Volume> cache;
+    auto it = cache.find(type);
+    if (it != cache.end()) return it->second;
+    Volume v = read_volume(std::string(VISHIST_SHARED_DATA) + "/engine/engine.nhdr");
+    if (type == VoxelType::UInt16) {
+        Volume wide = v;
+        wide.type = VoxelType::UInt16;
+        wide.data.resize(v.data.size() * 2);
+        for (std::size_t i = 0; i < v.data.size(); ++i) {
+            const std::uint16_t value = static_cast<std::uint16_t>(std::to_integer<std::uint8_t>(v.data[i]) * 257);
+            std::memcpy(&wide.data[2 * i], &value, 2);
+        }
+        v = std::move(wide);
+    }
+    return cache.emplace(type, std::move(v)).first->second;
+}
+
+TfTable bench_tf(int entries) {
+    TfTable tf;
+    tf.entries = entries;
+    tf.alpha.resize(entries);
+    for (int i = 0; i < entries; ++i) {
+        const double x = (i + 0.5) / entries;
+        tf.alpha[i] = x < 0.1 ? 0.0 : std::min(1.0, 0.01 + 0.3 * std::exp(-std::pow((x - 0.7) / 0.1, 2)));
+    }
+    return tf;
+}
+
+// args: voxel type (0 uint8, 1 uint16), interpolation (0 trilinear, 1 nearest), view (0 axis, 1 oblique), bins,
+// precision (0 double, 1 float)
+void BM_HistogramKernel(benchmark::State& state) {
+    const Volume& volume = engine_volume(state.range(0) ? VoxelType::UInt16 : VoxelType::UInt8);
+    HistogramSettings settings;
+    settings.interpolation = state.range(1) ? Interpolation::Nearest : Interpolation::Trilinear;
+    settings.bins = static_cast<int>(state.range(3));
+    const View view = state.range(2) ? View{37, 23} : View{0, 0};
+    KernelConfig config;
+    config.double_accumulation = state.range(4) == 0;
+    HistogramEngine engine(runtime(), volume, config);
+    const TfTable tf = bench_tf(settings.tf_entries);
+    engine.compute(tf, settings, {view});  // warm-up: program build and first touch
+    double samples = 0, seconds = 0;
+    for (auto _ : state) {
+        engine.compute(tf, settings, {view});
+        samples += static_cast<double>(engine.last_timing().samples);
+        seconds += engine.last_timing().kernel_ms / 1000.0;
+    }
+    state.counters["Msamples/s"] = samples / seconds / 1e6;
+    state.SetLabel(runtime().info().name);
+}
+BENCHMARK(BM_HistogramKernel)
+    ->ArgNames({"u16", "nearest", "oblique", "bins", "float"})
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}, {32, 256, 4096}, {0}})
+    ->ArgsProduct({{0}, {0, 1}, {1}, {256}, {1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(0.5);
+
+// A 72-view sweep in one launch: histograms per second.
+void BM_Sweep(benchmark::State& state) {
+    const Volume& volume = engine_volume(VoxelType::UInt8);
+    HistogramSettings settings;
+    settings.ray_spacing = static_cast<double>(state.range(0));
+    HistogramEngine engine(runtime(), volume);
+    const TfTable tf = bench_tf(settings.tf_entries);
+    const auto views = view_sweep(72, 0.0);
+    engine.compute(tf, settings, {views[0]});
+    for (auto _ : state) engine.compute(tf, settings, views);
+    state.counters["histograms/s"] = benchmark::Counter(72.0 * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Sweep)->ArgName("ray_spacing")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
+// Ceiling 2: a plain C++ loop doing the same work as the kernel (float sampling, run accumulation, per-thread
+// histograms), on all hardware threads.
+double plain_loop_histogram(const Volume& volume, const TfTable& tf, const HistogramSettings& settings, const View& view,
+                            std::vector<double>& sums, std::vector<std::uint64_t>& counts) {
+    const ViewGeometry g = make_view_geometry(volume, view, settings.step, settings.ray_spacing);
+    const auto [lo, hi] = std::pair{0.0, 255.0};
+    const int bins = settings.bins, entries = tf.entries;
+    const auto pairs = corrected_tf_pairs(tf, settings.step);
+    const int nx = static_cast<int>(volume.dims[0]), ny = static_cast<int>(volume.dims[1]), nz = static_cast<int>(volume.dims[2]);
+    const auto* voxels = reinterpret_cast<const std::uint8_t*>(volume.data.data());
+    const bool nearest = settings.interpolation == Interpolation::Nearest;
+    const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::vector<double>> part_sum(threads, std::vector<double>(bins));
+    std::vector<std::vector<std::uint64_t>> part_count(threads, std::vector<std::uint64_t>(bins));
+    std::vector<double> part_samples(threads);
+    auto to_voxel = [&](glm::dvec3 p) {
+        return glm::vec3(p.x / volume.spacing[0] + nx / 2.0 - 0.5, p.y / volume.spacing[1] + ny / 2.0 - 0.5,
+                         p.z / volume.spacing[2] + nz / 2.0 - 0.5);
+    };
+    const glm::vec3 step = to_voxel(g.step * g.direction) - to_voxel(glm::dvec3(0));
+    auto work = [&](int t) {
+        auto& sum = part_sum[t];
+        auto& count = part_count[t];
+        double n = 0;
+        for (int b = t; b < g.height; b += threads)
+            for (int a = 0; a < g.width; ++a) {
+                const glm::vec3 start = to_voxel(g.ray_origin(a, b));
+                // clip once against [-0.5, n-0.5]
+                float s0 = -1e30f, s1 = 1e30f;
+                const float up[3] = {nx - 0.5f, ny - 0.5f, nz - 0.5f};
+                bool miss = false;
+                for (int ax = 0; ax < 3; ++ax) {
+                    if (step[ax] != 0.0f) {
+                        float u = (-0.5f - start[ax]) / step[ax], v = (up[ax] - start[ax]) / step[ax];
+                        s0 = std::max(s0, std::min(u, v));
+                        s1 = std::min(s1, std::max(u, v));
+                    } else if (start[ax] < -0.5f || start[ax] > up[ax]) miss = true;
+                }
+                if (miss || s0 > s1) continue;
+                const int k0 = std::max(0, static_cast<int>(std::ceil(s0 - 0.5f)));
+                const int k1 = std::min(g.samples_per_ray - 1, static_cast<int>(std::floor(s1 - 0.5f)));
+                double transmittance = 1.0, run = 0.0;
+                int run_bin = -1;
+                std::uint32_t run_n = 0;
+                for (int k = k0; k <= k1; ++k) {
+                    const glm::vec3 c = start + (k + 0.5f) * step;
+                    float f;
+                    if (nearest) {
+                        const int i = std::clamp(static_cast<int>(std::floor(c.x + 0.5f)), 0, nx - 1);
+                        const int j = std::clamp(static_cast<int>(std::floor(c.y + 0.5f)), 0, ny - 1);
+                        const int l = std::clamp(static_cast<int>(std::floor(c.z + 0.5f)), 0, nz - 1);
+                        f = voxels[i + nx * (j + ny * l)];
+                    } else {
+                        const glm::vec3 cc = glm::clamp(c, glm::vec3(0), glm::vec3(nx - 1, ny - 1, nz - 1));
+                        const int i = std::min(static_cast<int>(cc.x), nx - 2), j = std::min(static_cast<int>(cc.y), ny - 2),
+                                  l = std::min(static_cast<int>(cc.z), nz - 2);
+                        const float wx = cc.x - i, wy = cc.y - j, wz = cc.z - l;
+                        const std::uint8_t* p = voxels + i + nx * (j + ny * l);
+                        const int sy = nx, sz = nx * ny;
+                        const float c00 = p[0] + wx * (p[1] - p[0]), c10 = p[sy] + wx * (p[sy + 1] - p[sy]);
+                        const float c01 = p[sz] + wx * (p[sz + 1] - p[sz]),
+                                    c11 = p[sz + sy] + wx * (p[sz + sy + 1] - p[sz + sy]);
+                        const float c0 = c00 + wy * (c10 - c00), c1 = c01 + wy * (c11 - c01);
+                        f = c0 + wz * (c1 - c0);
+                    }
+                    const float rel = static_cast<float>(f - lo);
+                    const int bin = std::clamp(static_cast<int>(rel * bins / static_cast<float>(hi - lo)), 0, bins - 1);
+                    const int entry = std::clamp(static_cast<int>(rel * entries / static_cast<float>(hi - lo)), 0, entries - 1);
+                    if (bin != run_bin) {
+                        if (run_bin >= 0) sum[run_bin] += run, count[run_bin] += run_n;
+                        run_bin = bin, run = 0.0, run_n = 0;
+                    }
+                    ++run_n;
+                    run += transmittance * pairs[2 * entry];
+                    transmittance *= pairs[2 * entry + 1];
+                }
+                if (run_bin >= 0) sum[run_bin] += run, count[run_bin] += run_n;
+                n += k1 - k0 + 1;
+            }
+        part_samples[t] = n;
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
+    for (auto& th : pool) th.join();
+    sums.assign(bins, 0.0);
+    counts.assign(bins, 0);
+    double samples = 0;
+    for (int t = 0; t < threads; ++t) {
+        for (int b = 0; b < bins; ++b) sums[b] += part_sum[t][b], counts[b] += part_count[t][b];
+        samples += part_samples[t];
+    }
+    return samples;
+}
+
+void BM_PlainLoop(benchmark::State& state) {
+    const Volume& volume = engine_volume(VoxelType::UInt8);
+    HistogramSettings settings;
+    settings.interpolation = state.range(0) ? Interpolation::Nearest : Interpolation::Trilinear;
+    const View view = state.range(1) ? View{37, 23} : View{0, 0};
+    const TfTable tf = bench_tf(settings.tf_entries);
+    std::vector<double> sums;
+    std::vector<std::uint64_t> counts;
+    double samples = 0;
+    for (auto _ : state) samples += plain_loop_histogram(volume, tf, settings, view, sums, counts);
+    state.counters["Msamples/s"] = benchmark::Counter(samples / 1e6, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PlainLoop)->ArgNames({"nearest", "oblique"})->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+
+}  // namespace
+
+BENCHMARK_MAIN();
