@@ -62,7 +62,7 @@ void BM_HistogramKernel(benchmark::State& state) {
     settings.interpolation = state.range(1) ? Interpolation::Nearest : Interpolation::Trilinear;
     settings.bins = static_cast<int>(state.range(3));
     const View view = state.range(2) ? View{37, 23} : View{0, 0};
-    KernelConfig config;
+    KernelConfig config = default_kernel_config(runtime().info().type);
     config.double_accumulation = state.range(4) == 0;
     HistogramEngine engine(runtime(), volume, config);
     const TfTable tf = bench_tf(settings.tf_entries);

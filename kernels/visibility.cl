@@ -96,23 +96,122 @@ inline bool clip_ray(real3 start, real3 step, real3 upper, int samples, int* fir
     return true;
 }
 
+#ifndef VH_TILE_W
+#define VH_TILE_W 1 /* rays per work-item along a */
+#endif
+#ifndef VH_TILE_H
+#define VH_TILE_H 1 /* and along b */
+#endif
+#ifndef VH_SHARED_LOCAL
+#define VH_SHARED_LOCAL 1 /* 1: work-items of a group share the local histogram (atomics); 0: one item per group */
+#endif
+
+#if VH_SHARED_LOCAL
+#define LOCAL_ADD_U64(p, x) atom_add((p), (x))
+#define LOCAL_ADD_U32(p, x) atomic_add((p), (x))
+#else
+/* One work-item per group: the local histogram is private to it, so plain adds are exact and race-free. */
+#define LOCAL_ADD_U64(p, x) (*(p) += (x))
+#define LOCAL_ADD_U32(p, x) (*(p) += (x))
+#endif
+
 inline void flush_run(__local ulong* local_sum, __local uint* local_count, int bin, real sum, uint count,
                       real fixed_scale) {
-    if (count == 0) return;
     ulong fixed = (ulong)(sum * fixed_scale + (real)0.5);
-    if (fixed) atom_add(&local_sum[bin], fixed);
-    atomic_add(&local_count[bin], count);
+    if (fixed) LOCAL_ADD_U64(&local_sum[bin], fixed);
+    LOCAL_ADD_U32(&local_count[bin], count);
 }
 
-/* Global size (W', H', V) with W' and H' padded to the work-group size; local histograms hold `bins` entries.
-   tf holds per entry (alpha corrected for the step, 1 - corrected alpha), computed in double on the host and
-   stored in the accumulation precision.
+/* floor(rel * factor / span) with the rounding of one correctly rounded division, without dividing: the quotient
+   from the reciprocal is off by at most one, and the exact products decide. */
+inline int classify(float rel, float factor, float span, float inverse_span, int top) {
+    if (!(span > 0.0f)) return 0; /* hi == lo: every sample has x = 0 */
+    const float scaled = rel * factor;
+    int q = (int)floor(scaled * inverse_span);
+    q += (float)(q + 1) * span <= scaled ? 1 : 0;
+    q -= (float)q * span > scaled ? 1 : 0;
+    return clamp(q, 0, top);
+}
+
+/* Marches one ray and adds its runs to the local histogram. */
+inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, __global const VhView* v,
+                      const VhLaunch* launch, int a, int b, __local ulong* local_sum, __local uint* local_count,
+                      __local ulong* local_extra, real fixed_scale) {
+    const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
+    const real3 upper = convert_real3(dims) - (real)0.5;
+    const real3 step = view_vector(v->step, v->step_lo);
+    const real3 start = view_vector(v->origin, v->origin_lo) + (real)a * view_vector(v->axis_u, v->axis_u_lo) +
+                        (real)b * view_vector(v->axis_v, v->axis_v_lo);
+    int first = 0, last = -1;
+    if (!clip_ray(start, step, upper, launch->samples, &first, &last)) return;
+    const int bins = launch->bins, entries = launch->entries;
+    const float bin_factor = (float)bins, entry_factor = (float)entries;
+    const float span = launch->value_span, lo = launch->value_lo, ert = launch->ert;
+    const float inverse_span = span > 0.0f ? 1.0f / span : 0.0f;
+    const int tf_row = launch->tf_row_kind == VH_TF_PER_VIEW ? min(v->view_index, launch->tf_rows - 1) : 0;
+    __global const real2* tf_row_ptr = tf + (size_t)tf_row * entries;
+    real transmittance = 1.0;
+#if !VH_DOUBLE
+    real opacity = 0.0; /* 1 - T tracked directly while small, where T itself would lose the tiny decrements */
+#endif
+    bool live = true, terminated = false;
+    int run_bin = -1;
+    real run_sum = 0.0;
+    uint run_count = 0;
+    real3 position = start + ((real)first + (real)0.5) * step;
+    for (int k = first; k <= last; ++k, position = start + ((real)k + (real)0.5) * step) {
+        const float rel = sample_field(volume, position, dims) - lo;
+        const int bin = classify(rel, bin_factor, span, inverse_span, bins - 1);
+        if (bin != run_bin) {
+            if (run_bin >= 0) flush_run(local_sum, local_count, run_bin, run_sum, run_count, fixed_scale);
+            run_bin = bin;
+            run_sum = 0.0;
+            run_count = 0;
+        }
+        ++run_count;
+        if (live) {
+            if (transmittance < ert) {
+                live = false;
+                terminated = true;
+                continue;
+            }
+            const int entry = classify(rel, entry_factor, span, inverse_span, entries - 1);
+            if (launch->tf_row_kind == VH_TF_PER_SLICE) tf_row_ptr = tf + (size_t)min(k, launch->tf_rows - 1) * entries;
+            const real2 alpha = tf_row_ptr[entry];
+            const real visibility = transmittance * alpha.x;
+            run_sum += visibility;
+#if VH_DOUBLE
+            transmittance *= alpha.y;
+#else
+            if (opacity < 0.5f) {
+                opacity += visibility;
+                transmittance = 1.0f - opacity;
+            } else {
+                transmittance *= alpha.y;
+            }
+#endif
+        }
+    }
+    if (run_bin >= 0) flush_run(local_sum, local_count, run_bin, run_sum, run_count, fixed_scale);
+#if VH_DOUBLE
+    const real ray_opacity_real = 1.0 - transmittance;
+#else
+    const real ray_opacity_real = opacity < 0.5f ? opacity : 1.0f - transmittance;
+#endif
+    const ulong ray_opacity = (ulong)(ray_opacity_real * fixed_scale + (real)0.5);
+    if (ray_opacity) LOCAL_ADD_U64(&local_extra[VH_EXTRA_OPACITY], ray_opacity);
+    if (terminated) LOCAL_ADD_U64(&local_extra[VH_EXTRA_TERMINATED], 1UL);
+}
+
+/* Global size (W', H', V) in work-items, each marching a VH_TILE_W x VH_TILE_H tile of rays (W', H' padded to the
+   work-group size); local histograms hold `bins` entries. tf holds per entry (alpha corrected for the step,
+   1 - corrected alpha), computed in double on the host and stored in the accumulation precision.
    out_sum / out_count: V x bins; out_extra: V x VH_EXTRA_COUNT. */
 __kernel void visibility_histogram(__global const VOXEL_T* volume, __global const real2* tf,
                                    __global const VhView* views, const VhLaunch launch,
                                    __global ulong* out_sum, __global ulong* out_count, __global ulong* out_extra,
                                    __local ulong* local_sum, __local uint* local_count, __local ulong* local_extra) {
-    const int a = get_global_id(0), b = get_global_id(1), view = get_global_id(2);
+    const int view = get_global_id(2);
     const int lid = get_local_id(0) + get_local_size(0) * get_local_id(1);
     const int lsize = get_local_size(0) * get_local_size(1);
     const int bins = launch.bins;
@@ -120,78 +219,18 @@ __kernel void visibility_histogram(__global const VOXEL_T* volume, __global cons
         local_sum[i] = 0;
         local_count[i] = 0;
     }
-    if (lid < VH_EXTRA_COUNT) local_extra[lid] = 0;
+    for (int i = lid; i < VH_EXTRA_COUNT; i += lsize) local_extra[i] = 0;
     barrier(CLK_LOCAL_MEM_FENCE);
 
     const real fixed_scale = (real)launch.fixed_scale;
-    int first = 0, last = -1;
-    const int3 dims = (int3)(launch.dims[0], launch.dims[1], launch.dims[2]);
-    const real3 upper = convert_real3(dims) - (real)0.5;
     __global const VhView* v = &views[view];
-    const real3 step = view_vector(v->step, v->step_lo);
-    const real3 start = view_vector(v->origin, v->origin_lo) + (real)a * view_vector(v->axis_u, v->axis_u_lo) +
-                        (real)b * view_vector(v->axis_v, v->axis_v_lo);
-    const bool hits = a < launch.width && b < launch.height &&
-                      clip_ray(start, step, upper, launch.samples, &first, &last);
-    if (hits) {
-        const float bin_factor = (float)bins, entry_factor = (float)launch.entries;
-        const float span = launch.value_span, lo = launch.value_lo, ert = launch.ert;
-        int tf_row = launch.tf_row_kind == VH_TF_PER_VIEW ? min(v->view_index, launch.tf_rows - 1) : 0;
-        __global const real2* tf_row_ptr = tf + (size_t)tf_row * launch.entries;
-        real transmittance = 1.0;
-#if !VH_DOUBLE
-        real opacity = 0.0; /* 1 - T tracked directly while small, where T itself would lose the tiny decrements */
-#endif
-        bool live = true, terminated = false;
-        int run_bin = -1;
-        real run_sum = 0.0;
-        uint run_count = 0;
-        for (int k = first; k <= last; ++k) {
-            const float f = sample_field(volume, start + ((real)k + (real)0.5) * step, dims);
-            const float rel = f - lo;
-            /* floor((f-lo)*B/(hi-lo)) with one rounding, so integer data never falls across a bin edge */
-            const int bin = span > 0.0f ? clamp((int)floor(rel * bin_factor / span), 0, bins - 1) : 0;
-            if (bin != run_bin) {
-                if (run_bin >= 0) flush_run(local_sum, local_count, run_bin, run_sum, run_count, fixed_scale);
-                run_bin = bin;
-                run_sum = 0.0;
-                run_count = 0;
-            }
-            ++run_count;
-            if (live) {
-                if (transmittance < ert) {
-                    live = false;
-                    terminated = true;
-                    continue;
-                }
-                const int entry = span > 0.0f ? clamp((int)floor(rel * entry_factor / span), 0, launch.entries - 1) : 0;
-                if (launch.tf_row_kind == VH_TF_PER_SLICE)
-                    tf_row_ptr = tf + (size_t)min(k, launch.tf_rows - 1) * launch.entries;
-                const real2 alpha = tf_row_ptr[entry];
-                const real visibility = transmittance * alpha.x;
-                run_sum += visibility;
-#if VH_DOUBLE
-                transmittance *= alpha.y;
-#else
-                if (opacity < 0.5f) {
-                    opacity += visibility;
-                    transmittance = 1.0f - opacity;
-                } else {
-                    transmittance *= alpha.y;
-                }
-#endif
-            }
+    const int a0 = get_global_id(0) * VH_TILE_W, b0 = get_global_id(1) * VH_TILE_H;
+    for (int tb = 0; tb < VH_TILE_H; ++tb)
+        for (int ta = 0; ta < VH_TILE_W; ++ta) {
+            const int a = a0 + ta, b = b0 + tb;
+            if (a < launch.width && b < launch.height)
+                march_ray(volume, tf, v, &launch, a, b, local_sum, local_count, local_extra, fixed_scale);
         }
-        if (run_bin >= 0) flush_run(local_sum, local_count, run_bin, run_sum, run_count, fixed_scale);
-#if VH_DOUBLE
-        const real ray_opacity_real = 1.0 - transmittance;
-#else
-        const real ray_opacity_real = opacity < 0.5f ? opacity : 1.0f - transmittance;
-#endif
-        const ulong ray_opacity = (ulong)(ray_opacity_real * fixed_scale + (real)0.5);
-        if (ray_opacity) atom_add(&local_extra[VH_EXTRA_OPACITY], ray_opacity);
-        if (terminated) atom_add(&local_extra[VH_EXTRA_TERMINATED], 1UL);
-    }
     barrier(CLK_LOCAL_MEM_FENCE);
     __global ulong* view_sum = out_sum + (size_t)view * bins;
     __global ulong* view_count = out_count + (size_t)view * bins;
@@ -199,5 +238,6 @@ __kernel void visibility_histogram(__global const VOXEL_T* volume, __global cons
         if (local_sum[i]) atom_add(&view_sum[i], local_sum[i]);
         if (local_count[i]) atom_add(&view_count[i], (ulong)local_count[i]);
     }
-    if (lid < VH_EXTRA_COUNT && local_extra[lid]) atom_add(&out_extra[(size_t)view * VH_EXTRA_COUNT + lid], local_extra[lid]);
+    for (int i = lid; i < VH_EXTRA_COUNT; i += lsize)
+        if (local_extra[i]) atom_add(&out_extra[(size_t)view * VH_EXTRA_COUNT + i], local_extra[i]);
 }

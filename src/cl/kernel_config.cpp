@@ -20,4 +20,21 @@ std::string visibility_build_options(VoxelType type, Interpolation interpolation
            " -DVH_DOUBLE=" + (double_accumulation ? "1" : "0") + " -DVH_INDEX_T=" + (wide_index ? "long" : "int");
 }
 
+std::string visibility_build_options(VoxelType type, Interpolation interpolation, const KernelConfig& config,
+                                     bool wide_index) {
+    const bool shared_local = config.group_width * config.group_height > 1;
+    return visibility_build_options(type, interpolation, config.double_accumulation, wide_index) +
+           " -DVH_TILE_W=" + std::to_string(config.tile_width) + " -DVH_TILE_H=" + std::to_string(config.tile_height) +
+           " -DVH_SHARED_LOCAL=" + (shared_local ? "1" : "0");
+}
+
+KernelConfig default_kernel_config(const std::string& device_type) {
+    KernelConfig config;
+    if (device_type == "CPU") {
+        config.group_width = config.group_height = 1;
+        config.tile_width = config.tile_height = 8;
+    }
+    return config;
+}
+
 }  // namespace vh

@@ -8,8 +8,13 @@
 namespace vh {
 
 struct KernelConfig {
-    int group_width = 8;   // rays per work-group along the image's a axis
-    int group_height = 8;  // and along b; the result does not depend on either (integer accumulation)
+    // Work-items per work-group along the image's a and b axes, and rays per work-item (a tile). On CPU devices one
+    // work-item per group marching a tile avoids local atomics; GPUs want many items of one ray each. The result
+    // does not depend on any of these (integer accumulation).
+    int group_width = 8;
+    int group_height = 8;
+    int tile_width = 1;
+    int tile_height = 1;
     // Transmittance and visibility in double (when the device has cl_khr_fp64); float otherwise or when off.
     bool double_accumulation = true;
     // The most fraction bits of the 64-bit fixed-point accumulators; fewer are used when a view has many rays.
@@ -21,7 +26,13 @@ std::string opencl_voxel_type(VoxelType type);
 
 // Build options for visibility.cl; only values that are fixed per volume and configuration go in, so PoCL's
 // on-disk program cache stays warm across runs.
+std::string visibility_build_options(VoxelType type, Interpolation interpolation, const KernelConfig& config,
+                                     bool wide_index);
+// The sampling options alone (voxel type, interpolation, precision, index width), for kernels without tiles.
 std::string visibility_build_options(VoxelType type, Interpolation interpolation, bool double_accumulation,
                                      bool wide_index);
+
+// The configuration suited to a device type ("CPU", "GPU", ... as DeviceInfo::type).
+KernelConfig default_kernel_config(const std::string& device_type);
 
 }  // namespace vh

@@ -52,8 +52,9 @@ std::vector<double> corrected_tf_pairs(const TfTable& tf, double step_ratio) {
     return pairs;
 }
 
-HistogramEngine::HistogramEngine(ClRuntime& runtime, const Volume& volume, KernelConfig config)
-    : runtime_(runtime), volume_(volume), config_(config), min_max_(volume.min_max()) {
+HistogramEngine::HistogramEngine(ClRuntime& runtime, const Volume& volume, std::optional<KernelConfig> config)
+    : runtime_(runtime), volume_(volume), config_(config ? *config : default_kernel_config(runtime.info().type)),
+      min_max_(volume.min_max()) {
     if (!runtime_.info().fp64) config_.double_accumulation = false;
     const auto t0 = Clock::now();
     cl_call(runtime_, "clCreateBuffer(volume)", [&] {
@@ -137,8 +138,7 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     timing_.upload_ms = ms_since(t_upload);
 
     cl::Program program = runtime_.program(
-        "visibility.cl", visibility_build_options(volume_.type, settings.interpolation, config_.double_accumulation,
-                                                  wide_index));
+        "visibility.cl", visibility_build_options(volume_.type, settings.interpolation, config_, wide_index));
     const auto t_kernel = Clock::now();
     cl_call(runtime_, "clEnqueueNDRangeKernel(visibility_histogram)", [&] {
         cl::Kernel kernel(program, "visibility_histogram");
@@ -153,7 +153,9 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
         kernel.setArg(arg++, cl::Local(bins * sizeof(cl_ulong)));
         kernel.setArg(arg++, cl::Local(bins * sizeof(cl_uint)));
         kernel.setArg(arg++, cl::Local(VH_EXTRA_COUNT * sizeof(cl_ulong)));
-        const cl::NDRange global(round_up(g0.width, config_.group_width), round_up(g0.height, config_.group_height),
+        const int items_a = (g0.width + config_.tile_width - 1) / config_.tile_width;
+        const int items_b = (g0.height + config_.tile_height - 1) / config_.tile_height;
+        const cl::NDRange global(round_up(items_a, config_.group_width), round_up(items_b, config_.group_height),
                                  nviews);
         const cl::NDRange local(config_.group_width, config_.group_height, 1);
         runtime_.queue().enqueueNDRangeKernel(kernel, cl::NullRange, global, local);

@@ -1,5 +1,6 @@
 // The OpenCL visibility-histogram engine: uploads a volume once, then computes histograms for TFs and views.
 #pragma once
+#include <optional>
 #include <vector>
 
 #include "cl/cl_runtime.hpp"
@@ -19,7 +20,8 @@ struct EngineTiming {
 
 class HistogramEngine {
 public:
-    HistogramEngine(ClRuntime& runtime, const Volume& volume, KernelConfig config = {});
+    // Without a config, the one suited to the device type (default_kernel_config).
+    HistogramEngine(ClRuntime& runtime, const Volume& volume, std::optional<KernelConfig> config = std::nullopt);
 
     // All views in one launch. A per-view TF (TfRows::PerView) takes row min(i, rows-1) for view i.
     std::vector<ViewHistogram> compute(const TfTable& tf, const HistogramSettings& settings,

@@ -127,7 +127,7 @@ TEST(KernelInvariants, CountsDoNotDependOnTheTransferFunction) {
     }
 }
 
-TEST(KernelInvariants, BitwiseDeterministicAcrossWorkGroupSizes) {
+TEST(KernelInvariants, BitwiseDeterministicAcrossWorkGroupSizesAndTiles) {
     const Volume& volume = dataset("engine/engine.nhdr");
     HistogramSettings settings;
     settings.ray_spacing = 2.0;
@@ -135,10 +135,15 @@ TEST(KernelInvariants, BitwiseDeterministicAcrossWorkGroupSizes) {
     const TfTable tf = structured_tf(256);
     const std::vector<View> views = {{30, 10}, {95, 0}};
     std::vector<std::vector<ViewHistogram>> results;
-    for (auto [w, h] : {std::pair{8, 8}, std::pair{16, 4}, std::pair{32, 1}}) {
+    struct Shape {
+        int group_w, group_h, tile_w, tile_h;
+    };
+    for (Shape shape : {Shape{8, 8, 1, 1}, Shape{16, 4, 1, 1}, Shape{32, 1, 1, 1}, Shape{1, 1, 8, 8}, Shape{2, 2, 4, 2}}) {
         KernelConfig config;
-        config.group_width = w;
-        config.group_height = h;
+        config.group_width = shape.group_w;
+        config.group_height = shape.group_h;
+        config.tile_width = shape.tile_w;
+        config.tile_height = shape.tile_h;
         HistogramEngine engine(test::runtime(), volume, config);
         results.push_back(engine.compute(tf, settings, views));
         results.push_back(engine.compute(tf, settings, views));  // and across runs
