@@ -37,7 +37,7 @@ public:
     std::string description() const { return info_.platform + ": " + info_.name; }
 
     // Builds (or takes from the in-process cache) a program from kernels/<file> with build options `options`.
-    // The text of `#include "vh_types.h"` is inlined. The build log is part of the error on failure.
+    // Each `#include "x.h"` of a kernel file is inlined. The build log is part of the error on failure.
     cl::Program program(const std::string& file, const std::string& options);
 
 private:
