@@ -98,6 +98,44 @@ void BM_Sweep(benchmark::State& state) {
 }
 BENCHMARK(BM_Sweep)->ArgName("ray_spacing")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
+// A GA generation: 60 TFs at one view through compute_many (run cache built once, outside the timing), against 60
+// full-kernel histograms in the same run.
+std::vector<TfTable> population(int count, int entries) {
+    std::vector<TfTable> tfs(count, bench_tf(entries));
+    for (int p = 0; p < count; ++p)
+        for (int i = 0; i < entries; ++i) tfs[p].alpha[i] = std::min(1.0, tfs[p].alpha[i] * (0.5 + (p * 37 + i * 11) % 17 / 8.0));
+    return tfs;
+}
+
+void BM_PopulationCached(benchmark::State& state) {
+    const Volume& volume = engine_volume(VoxelType::UInt8);
+    HistogramSettings settings;
+    settings.ray_spacing = static_cast<double>(state.range(0));
+    HistogramEngine engine(runtime(), volume);
+    const auto tfs = population(60, settings.tf_entries);
+    engine.compute_many(tfs, settings, {0, 0});
+    for (auto _ : state) engine.compute_many(tfs, settings, {0, 0});
+    const auto info = *engine.run_cache_info();
+    state.counters["histograms/s"] = benchmark::Counter(60.0 * state.iterations(), benchmark::Counter::kIsRate);
+    state.counters["GA_60x20_s"] = benchmark::Counter(20.0 * state.iterations(), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+    state.counters["cache_build_ms"] = info.build_ms;
+    state.counters["samples_per_run"] = static_cast<double>(info.samples) / static_cast<double>(info.runs);
+}
+BENCHMARK(BM_PopulationCached)->ArgName("ray_spacing")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
+void BM_PopulationFullKernel(benchmark::State& state) {
+    const Volume& volume = engine_volume(VoxelType::UInt8);
+    HistogramSettings settings;
+    settings.ray_spacing = static_cast<double>(state.range(0));
+    HistogramEngine engine(runtime(), volume);
+    const auto tfs = population(60, settings.tf_entries);
+    engine.compute(tfs[0], settings, {{0, 0}});
+    for (auto _ : state)
+        for (const auto& tf : tfs) engine.compute(tf, settings, {{0, 0}});
+    state.counters["histograms/s"] = benchmark::Counter(60.0 * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PopulationFullKernel)->ArgName("ray_spacing")->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
 // Ceiling 2: a plain C++ loop doing the same work as the kernel (float sampling, run accumulation, per-thread
 // histograms), on all hardware threads.
 double plain_loop_histogram(const Volume& volume, const TfTable& tf, const HistogramSettings& settings, const View& view,

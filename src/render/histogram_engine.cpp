@@ -93,22 +93,8 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
         vp.view_index = static_cast<vh_int>(i);
         vp.pad[0] = vp.pad[1] = vp.pad[2] = 0;
     }
-    const auto [lo, hi] = value_range(settings);
-    const double rays = static_cast<double>(g0.width) * g0.height;
-    const int fixed_bits = std::min(config_.max_fixed_bits, 62 - static_cast<int>(std::ceil(std::log2(rays + 1.0))) - 1);
-    const double fixed_scale = std::ldexp(1.0, fixed_bits);
-
-    VhLaunch launch{};
-    for (int a = 0; a < 3; ++a) launch.dims[a] = static_cast<vh_int>(volume_.dims[a]);
-    launch.value_lo = static_cast<float>(lo);
-    launch.value_span = static_cast<float>(hi - lo);
-    launch.ert = static_cast<float>(settings.ert);
-    launch.fixed_scale = static_cast<float>(fixed_scale);
-    launch.width = g0.width;
-    launch.height = g0.height;
-    launch.samples = g0.samples_per_ray;
-    launch.bins = settings.bins;
-    launch.entries = settings.tf_entries;
+    const double fixed_scale = std::ldexp(1.0, fixed_bits_for(g0));
+    VhLaunch launch = launch_for(g0, settings, fixed_scale);
     launch.tf_rows = tf.rows;
     launch.tf_row_kind = tf.row_kind == TfRows::Single ? VH_TF_SINGLE
                          : tf.row_kind == TfRows::PerSlice ? VH_TF_PER_SLICE : VH_TF_PER_VIEW;
@@ -194,11 +180,249 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     return out;
 }
 
+int HistogramEngine::fixed_bits_for(const ViewGeometry& g) const {
+    // A view's total visibility is at most its number of rays: keep the sum below 2^62.
+    const double rays = static_cast<double>(g.width) * g.height;
+    return std::min(config_.max_fixed_bits, 62 - static_cast<int>(std::ceil(std::log2(rays + 1.0))) - 1);
+}
+
+VhLaunch HistogramEngine::launch_for(const ViewGeometry& g, const HistogramSettings& settings,
+                                     double fixed_scale) const {
+    const auto [lo, hi] = value_range(settings);
+    VhLaunch launch{};
+    for (int a = 0; a < 3; ++a) launch.dims[a] = static_cast<vh_int>(volume_.dims[a]);
+    launch.value_lo = static_cast<float>(lo);
+    launch.value_span = static_cast<float>(hi - lo);
+    launch.ert = static_cast<float>(settings.ert);
+    launch.fixed_scale = static_cast<float>(fixed_scale);
+    launch.width = g.width;
+    launch.height = g.height;
+    launch.samples = g.samples_per_ray;
+    launch.bins = settings.bins;
+    launch.entries = settings.tf_entries;
+    launch.tf_rows = 1;
+    launch.tf_row_kind = VH_TF_SINGLE;
+    return launch;
+}
+
+// The runs of every ray of one view for one set of TF-independent settings.
+struct HistogramEngine::RunCache {
+    View view;
+    HistogramSettings settings;
+    std::pair<double, double> range;
+    ViewGeometry geometry;
+    double fixed_scale = 1.0;
+    int classes = 0;
+    std::vector<int> class_bin, class_entry;
+    cl::Buffer runs, offsets, class_bin_buffer;
+    std::vector<std::uint64_t> counts;
+    RunCacheInfo info;
+
+    bool matches(const HistogramSettings& s, const View& v, std::pair<double, double> r) const {
+        return v.yaw == view.yaw && v.pitch == view.pitch && s.bins == settings.bins &&
+               s.tf_entries == settings.tf_entries && s.step == settings.step && s.ray_spacing == settings.ray_spacing &&
+               s.interpolation == settings.interpolation && r == range;
+    }
+};
+
+namespace {
+constexpr std::size_t kLanes = 8;         // VH_LANES in population.cl
+constexpr std::size_t kMaxChunks = 16;    // VH_MAX_CHUNKS
+constexpr int kRaysPerItem = 256;         // VH_RAYS_PER_ITEM
+constexpr std::uint64_t kMaxRunBytes = std::uint64_t{1} << 30;
+}  // namespace
+
+std::optional<HistogramEngine::RunCacheInfo> HistogramEngine::run_cache_info() const {
+    if (!run_cache_) return std::nullopt;
+    return run_cache_->info;
+}
+
+bool HistogramEngine::run_cache_applies(const std::vector<TfTable>& tfs, const HistogramSettings& settings) const {
+    if (!runtime_.info().fp64 || settings.ert > 0.0) return false;  // runs cannot stop part-way at T < ert
+    if (settings.tf_entries + settings.bins >= 65536) return false;   // class ids are 16 bits
+    for (const TfTable& tf : tfs)
+        if (tf.rows != 1 || tf.entries != settings.tf_entries) return false;
+    return static_cast<std::uint64_t>(settings.bins) * kLanes * sizeof(cl_ulong) <= runtime_.info().local_memory / 2;
+}
+
+void HistogramEngine::build_run_cache(const HistogramSettings& settings, const View& view) {
+    const auto t0 = Clock::now();
+    auto cache = std::make_shared<RunCache>();
+    cache->view = view;
+    cache->settings = settings;
+    cache->range = value_range(settings);
+    cache->geometry = make_view_geometry(volume_, view, settings.step, settings.ray_spacing);
+    const ViewGeometry& g = cache->geometry;
+    cache->fixed_scale = std::ldexp(1.0, fixed_bits_for(g));
+
+    // Classes: cells of the merged partition of [0,1] by entries and bins (exact integer arithmetic).
+    const std::int64_t n = settings.tf_entries, b = settings.bins;
+    std::vector<int> class_base(n), bin_low(n), bin_high(n);
+    for (std::int64_t e = 0; e < n; ++e) {
+        bin_low[e] = static_cast<int>(e * b / n);
+        bin_high[e] = static_cast<int>(((e + 1) * b + n - 1) / n - 1);
+        class_base[e] = cache->classes;
+        for (int bin = bin_low[e]; bin <= bin_high[e]; ++bin) {
+            cache->class_bin.push_back(bin);
+            cache->class_entry.push_back(static_cast<int>(e));
+        }
+        cache->classes += bin_high[e] - bin_low[e] + 1;
+    }
+
+    VhView vp{};
+    split(to_voxel_point(g.ray_origin(0, 0), volume_), vp.origin, vp.origin_lo);
+    split(to_voxel_vector(g.ray_spacing * g.axis_u, volume_), vp.axis_u, vp.axis_u_lo);
+    split(to_voxel_vector(g.ray_spacing * g.axis_v, volume_), vp.axis_v, vp.axis_v_lo);
+    split(to_voxel_vector(g.step * g.direction, volume_), vp.step, vp.step_lo);
+    const VhLaunch launch = launch_for(g, settings, cache->fixed_scale);
+    const std::size_t rays = static_cast<std::size_t>(g.width) * g.height;
+    KernelConfig build_config = config_;
+    build_config.double_accumulation = true;
+    const bool wide_index = volume_.voxel_count() >= (std::int64_t{1} << 31);
+    cl::Program program = runtime_.program(
+        "population.cl", visibility_build_options(volume_.type, settings.interpolation, true, wide_index));
+    const auto& ctx = runtime_.context();
+    auto& q = runtime_.queue();
+    cl_call(runtime_, "build_runs", [&] {
+        cl::Buffer view_buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(VhView), &vp);
+        auto int_buffer = [&](std::vector<int>& v) {
+            return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(int), v.data());
+        };
+        cl::Buffer base_buffer = int_buffer(class_base), low_buffer = int_buffer(bin_low),
+                   high_buffer = int_buffer(bin_high);
+        cache->class_bin_buffer = int_buffer(cache->class_bin);
+        cl::Buffer totals(ctx, CL_MEM_READ_WRITE, rays * sizeof(cl_uint));
+        cl::Buffer count_buffer(ctx, CL_MEM_READ_WRITE, settings.bins * sizeof(cl_ulong));
+        q.enqueueFillBuffer(count_buffer, cl_ulong{0}, 0, settings.bins * sizeof(cl_ulong));
+        cl::Kernel kernel(program, "build_runs");
+        kernel.setArg(0, volume_buffer_);
+        kernel.setArg(1, view_buffer);
+        kernel.setArg(2, sizeof(VhLaunch), &launch);
+        kernel.setArg(3, base_buffer);
+        kernel.setArg(4, low_buffer);
+        kernel.setArg(5, high_buffer);
+        kernel.setArg(6, cache->class_bin_buffer);
+        kernel.setArg(7, totals);
+        kernel.setArg(8, sizeof(cl_mem), nullptr);  // offsets unused in pass 1
+        kernel.setArg(9, sizeof(cl_mem), nullptr);  // runs == 0 selects pass 1
+        kernel.setArg(10, count_buffer);
+        kernel.setArg(11, cl::Local(settings.bins * sizeof(cl_uint)));
+        const cl::NDRange global((g.width + 7) / 8, (g.height + 7) / 8);
+        q.enqueueNDRangeKernel(kernel, cl::NullRange, global, cl::NDRange(1, 1));
+        std::vector<cl_uint> per_ray(rays);
+        q.enqueueReadBuffer(totals, CL_TRUE, 0, rays * sizeof(cl_uint), per_ray.data());
+        cache->counts.resize(settings.bins);
+        q.enqueueReadBuffer(count_buffer, CL_TRUE, 0, settings.bins * sizeof(cl_ulong), cache->counts.data());
+        std::vector<cl_ulong> offsets(rays + 1, 0);
+        for (std::size_t r = 0; r < rays; ++r) offsets[r + 1] = offsets[r] + per_ray[r];
+        cache->info.runs = offsets[rays];
+        if (cache->info.runs * sizeof(cl_uint) > kMaxRunBytes)
+            throw Error("the run cache of this view would need " + std::to_string(cache->info.runs * 4 >> 20) + " MiB");
+        cache->offsets = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, offsets.size() * sizeof(cl_ulong),
+                                    offsets.data());
+        cache->runs = cl::Buffer(ctx, CL_MEM_READ_WRITE, std::max<std::uint64_t>(1, cache->info.runs) * sizeof(cl_uint));
+        kernel.setArg(8, cache->offsets);
+        kernel.setArg(9, cache->runs);
+        q.enqueueNDRangeKernel(kernel, cl::NullRange, global, cl::NDRange(1, 1));
+        q.finish();
+    });
+    cache->info.rays = rays;
+    cache->info.classes = cache->classes;
+    for (auto c : cache->counts) cache->info.samples += c;
+    cache->info.build_ms = ms_since(t0);
+    run_cache_ = std::move(cache);
+}
+
+std::vector<ViewHistogram> HistogramEngine::evaluate_runs(const std::vector<TfTable>& tfs,
+                                                          const HistogramSettings& settings, const View& view,
+                                                          std::size_t first, std::size_t count) {
+    const RunCache& cache = *run_cache_;
+    const std::size_t lanes = (count + kLanes - 1) / kLanes * kLanes;
+    const std::size_t classes = static_cast<std::size_t>(cache.classes), bins = static_cast<std::size_t>(settings.bins);
+    std::vector<double> alpha(classes * lanes, 0.0), keep(classes * lanes, 1.0), log_keep(classes * lanes, 0.0);
+    for (std::size_t p = 0; p < count; ++p) {
+        const TfTable& tf = tfs[first + p];
+        for (std::size_t c = 0; c < classes; ++c) {
+            const double a = tf.alpha[cache.class_entry[c]];
+            const double log_through = a >= 1.0 ? -INFINITY : settings.step * std::log1p(-a);
+            alpha[c * lanes + p] = corrected_opacity(a, settings.step);
+            keep[c * lanes + p] = std::exp(log_through);
+            log_keep[c * lanes + p] = log_through;
+        }
+    }
+    std::vector<cl_ulong> sums(bins * lanes), opacity(lanes);
+    const auto t_kernel = Clock::now();
+    cl::Program program = runtime_.program(
+        "population.cl", visibility_build_options(volume_.type, settings.interpolation, true,
+                                                  volume_.voxel_count() >= (std::int64_t{1} << 31)));
+    cl_call(runtime_, "evaluate_population", [&] {
+        const auto& ctx = runtime_.context();
+        auto& q = runtime_.queue();
+        auto table = [&](std::vector<double>& v) {
+            return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(double), v.data());
+        };
+        cl::Buffer alpha_buffer = table(alpha), keep_buffer = table(keep), log_buffer = table(log_keep);
+        cl::Buffer sum_buffer(ctx, CL_MEM_READ_WRITE, sums.size() * sizeof(cl_ulong));
+        cl::Buffer opacity_buffer(ctx, CL_MEM_READ_WRITE, opacity.size() * sizeof(cl_ulong));
+        q.enqueueFillBuffer(sum_buffer, cl_ulong{0}, 0, sums.size() * sizeof(cl_ulong));
+        q.enqueueFillBuffer(opacity_buffer, cl_ulong{0}, 0, opacity.size() * sizeof(cl_ulong));
+        cl::Kernel kernel(program, "evaluate_population");
+        int arg = 0;
+        kernel.setArg(arg++, cache.runs);
+        kernel.setArg(arg++, cache.offsets);
+        kernel.setArg(arg++, static_cast<cl_int>(cache.info.rays));
+        kernel.setArg(arg++, alpha_buffer);
+        kernel.setArg(arg++, keep_buffer);
+        kernel.setArg(arg++, log_buffer);
+        kernel.setArg(arg++, cache.class_bin_buffer);
+        kernel.setArg(arg++, static_cast<cl_int>(lanes));
+        kernel.setArg(arg++, static_cast<cl_int>(bins));
+        kernel.setArg(arg++, cache.fixed_scale);
+        kernel.setArg(arg++, sum_buffer);
+        kernel.setArg(arg++, opacity_buffer);
+        kernel.setArg(arg++, cl::Local(bins * lanes * sizeof(cl_ulong)));
+        kernel.setArg(arg++, cl::Local(lanes * sizeof(cl_ulong)));
+        const std::size_t items = (cache.info.rays + kRaysPerItem - 1) / kRaysPerItem;
+        q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(items), cl::NDRange(1));
+        q.enqueueReadBuffer(sum_buffer, CL_FALSE, 0, sums.size() * sizeof(cl_ulong), sums.data());
+        q.enqueueReadBuffer(opacity_buffer, CL_TRUE, 0, opacity.size() * sizeof(cl_ulong), opacity.data());
+    });
+    timing_.kernel_ms = ms_since(t_kernel);
+    timing_.samples = cache.info.samples * count;
+    std::vector<ViewHistogram> out(count);
+    for (std::size_t p = 0; p < count; ++p) {
+        ViewHistogram& h = out[p];
+        h.view = view;
+        h.count = cache.counts;
+        h.visibility_sum.resize(bins);
+        for (std::size_t b = 0; b < bins; ++b) h.visibility_sum[b] = static_cast<double>(sums[b * lanes + p]) / cache.fixed_scale;
+        h.ray_opacity_sum = static_cast<double>(opacity[p]) / cache.fixed_scale;
+        finish_means(h);
+    }
+    evaluations_ += count;
+    return out;
+}
+
 std::vector<ViewHistogram> HistogramEngine::compute_many(const std::vector<TfTable>& tfs,
                                                          const HistogramSettings& settings, const View& view) {
+    validate(settings);
+    for (const TfTable& tf : tfs) validate(tf, "transfer function");
     std::vector<ViewHistogram> out;
     out.reserve(tfs.size());
-    for (const TfTable& tf : tfs) out.push_back(compute(tf, settings, {view}).front());
+    if (!run_cache_applies(tfs, settings)) {
+        for (const TfTable& tf : tfs) out.push_back(compute(tf, settings, {view}).front());
+        return out;
+    }
+    if (!run_cache_ || !run_cache_->matches(settings, view, value_range(settings))) build_run_cache(settings, view);
+    const std::size_t local_budget = runtime_.info().local_memory / 2;
+    std::size_t per_launch = std::min(kMaxChunks * kLanes,
+                                      local_budget / (static_cast<std::size_t>(settings.bins) * sizeof(cl_ulong)) /
+                                          kLanes * kLanes);
+    per_launch = std::max(per_launch, kLanes);
+    for (std::size_t first = 0; first < tfs.size(); first += per_launch) {
+        auto part = evaluate_runs(tfs, settings, view, first, std::min(per_launch, tfs.size() - first));
+        for (auto& h : part) out.push_back(std::move(h));
+    }
     return out;
 }
 

@@ -1,5 +1,6 @@
 // The OpenCL visibility-histogram engine: uploads a volume once, then computes histograms for TFs and views.
 #pragma once
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -7,7 +8,9 @@
 #include "cl/kernel_config.hpp"
 #include "io/volume.hpp"
 #include "render/histogram_types.hpp"
+#include "render/view_geometry.hpp"
 #include "tf/transfer_function.hpp"
+#include "vh_types.h"
 
 namespace vh {
 
@@ -41,7 +44,24 @@ public:
     // The value range a computation with `settings` uses (cached min/max of the volume by default).
     std::pair<double, double> value_range(const HistogramSettings& settings) const;
 
+    // The per-view run cache of compute_many: how it was built (for benches and docs).
+    struct RunCacheInfo {
+        std::uint64_t rays = 0, runs = 0, samples = 0;
+        int classes = 0;
+        double build_ms = 0.0;
+    };
+    std::optional<RunCacheInfo> run_cache_info() const;
+    // Whether compute_many can use the run cache for these settings/TFs (else it loops over compute).
+    bool run_cache_applies(const std::vector<TfTable>& tfs, const HistogramSettings& settings) const;
+
 private:
+    struct RunCache;
+    void build_run_cache(const HistogramSettings& settings, const View& view);
+    std::vector<ViewHistogram> evaluate_runs(const std::vector<TfTable>& tfs, const HistogramSettings& settings,
+                                             const View& view, std::size_t first, std::size_t count);
+    int fixed_bits_for(const ViewGeometry& geometry) const;
+    VhLaunch launch_for(const ViewGeometry& geometry, const HistogramSettings& settings, double fixed_scale) const;
+
     ClRuntime& runtime_;
     const Volume& volume_;
     KernelConfig config_;
@@ -49,6 +69,7 @@ private:
     std::pair<double, double> min_max_;
     EngineTiming timing_;
     std::uint64_t evaluations_ = 0;
+    std::shared_ptr<RunCache> run_cache_;
 };
 
 // The (corrected alpha, 1 - corrected alpha) pairs the kernel reads, in double (rounded to float for float runs).
