@@ -8,5 +8,8 @@ namespace vh::cli {
 void add_devices_command(CLI::App& app);
 void add_histogram_command(CLI::App& app);
 void add_distance_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_sweep_command(CLI::App& app);
+void add_plot_command(CLI::App& app);
 
 }  // namespace vh::cli

@@ -13,6 +13,9 @@ int main(int argc, char** argv) {
     vh::cli::add_devices_command(app);
     vh::cli::add_histogram_command(app);
     vh::cli::add_distance_command(app);
+    vh::cli::add_render_command(app);
+    vh::cli::add_sweep_command(app);
+    vh::cli::add_plot_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

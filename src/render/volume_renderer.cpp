@@ -1,0 +1,125 @@
+// Host side of the render kernel: ray grid in double, colour/opacity tables, one launch per image.
+#include "render/volume_renderer.hpp"
+
+#include <chrono>
+
+#include "cl/kernel_config.hpp"
+#include "vh_types.h"
+
+namespace vh {
+
+namespace {
+
+// A double as float hi + lo (as the histogram engine passes its views).
+void split(const glm::dvec3& value, float hi[4], float lo[4]) {
+    for (int a = 0; a < 3; ++a) {
+        hi[a] = static_cast<float>(value[a]);
+        lo[a] = static_cast<float>(value[a] - static_cast<double>(hi[a]));
+    }
+    hi[3] = lo[3] = 0.0f;
+}
+glm::dvec3 to_voxel_point(const glm::dvec3& p, const Volume& vol) {
+    glm::dvec3 c;
+    for (int a = 0; a < 3; ++a) c[a] = p[a] / vol.spacing[a] + vol.dims[a] / 2.0 - 0.5;
+    return c;
+}
+glm::dvec3 to_voxel_vector(const glm::dvec3& v, const Volume& vol) {
+    glm::dvec3 c;
+    for (int a = 0; a < 3; ++a) c[a] = v[a] / vol.spacing[a];
+    return c;
+}
+int round_up(int value, int multiple) { return (value + multiple - 1) / multiple * multiple; }
+
+}  // namespace
+
+VolumeRenderer::VolumeRenderer(ClRuntime& runtime, const Volume& volume, bool double_precision)
+    : runtime_(runtime), volume_(volume), double_precision_(double_precision && runtime.info().fp64),
+      min_max_(volume.min_max()) {
+    cl_call(runtime_, "clCreateBuffer(volume)", [&] {
+        volume_buffer_ = cl::Buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, volume_.data.size(),
+                                    const_cast<std::byte*>(volume_.data.data()));
+    });
+}
+
+RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings& settings, const View& view) {
+    validate(settings);
+    const ViewGeometry g = make_render_geometry(volume_, view, settings);
+    const auto [lo, hi] = settings.range ? *settings.range : min_max_;
+    const RenderTable table = make_render_table(tf, settings, lo, hi);
+    const int entries = settings.tf_entries;
+
+    VhView vp{};
+    split(to_voxel_point(g.ray_origin(0, 0), volume_), vp.origin, vp.origin_lo);
+    split(to_voxel_vector(g.ray_spacing * g.axis_u, volume_), vp.axis_u, vp.axis_u_lo);
+    split(to_voxel_vector(g.ray_spacing * g.axis_v, volume_), vp.axis_v, vp.axis_v_lo);
+    split(to_voxel_vector(g.step * g.direction, volume_), vp.step, vp.step_lo);
+
+    std::vector<cl_float4> colors(entries);
+    std::vector<double> pairs_double(2 * static_cast<std::size_t>(entries));
+    for (int i = 0; i < entries; ++i) {
+        colors[i] = {{static_cast<float>(table.rgb[i][0]), static_cast<float>(table.rgb[i][1]),
+                      static_cast<float>(table.rgb[i][2]), 0.0f}};
+        pairs_double[2 * i] = table.alpha[i];
+        pairs_double[2 * i + 1] = table.transparency[i];
+    }
+    const std::vector<float> pairs_float(pairs_double.begin(), pairs_double.end());
+    const void* pairs = double_precision_ ? static_cast<const void*>(pairs_double.data())
+                                          : static_cast<const void*>(pairs_float.data());
+    const std::size_t pairs_bytes = pairs_double.size() * (double_precision_ ? sizeof(double) : sizeof(float));
+    const std::size_t pixels = static_cast<std::size_t>(g.width) * g.height;
+    const bool wide_index = volume_.voxel_count() >= (std::int64_t{1} << 31);
+
+    const std::string options = "-cl-std=CL1.2 -cl-fp32-correctly-rounded-divide-sqrt -DVOXEL_T=" +
+                                opencl_voxel_type(volume_.type) + " -DVH_NEAREST=" +
+                                (settings.interpolation == Interpolation::Nearest ? "1" : "0") +
+                                " -DVH_DOUBLE=" + (double_precision_ ? "1" : "0") +
+                                " -DVH_INDEX_T=" + (wide_index ? "long" : "int");
+    cl::Program program = runtime_.program("render.cl", options);
+    RgbImage image(g.width, g.height);
+    const auto t0 = std::chrono::steady_clock::now();
+    cl_call(runtime_, "render_image", [&] {
+        cl::Buffer color_buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                                colors.size() * sizeof(cl_float4), colors.data());
+        cl::Buffer alpha_buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, pairs_bytes,
+                                const_cast<void*>(pairs));
+        cl::Buffer view_buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(VhView), &vp);
+        cl::Buffer out_buffer(runtime_.context(), CL_MEM_WRITE_ONLY, pixels * 3 * sizeof(float));
+        cl::Kernel kernel(program, "render_image");
+        const cl_int4 dims{{static_cast<cl_int>(volume_.dims[0]), static_cast<cl_int>(volume_.dims[1]),
+                            static_cast<cl_int>(volume_.dims[2]), 0}};
+        const cl_int4 grid{{g.width, g.height, g.samples_per_ray, entries}};
+        const cl_float4 background{{static_cast<float>(settings.background[0]),
+                                    static_cast<float>(settings.background[1]),
+                                    static_cast<float>(settings.background[2]), 0.0f}};
+        const cl_float4 inv_spacing{{static_cast<float>(1.0 / volume_.spacing[0]),
+                                     static_cast<float>(1.0 / volume_.spacing[1]),
+                                     static_cast<float>(1.0 / volume_.spacing[2]), 0.0f}};
+        const cl_float4 light{{static_cast<float>(-g.direction.x), static_cast<float>(-g.direction.y),
+                               static_cast<float>(-g.direction.z), 0.0f}};
+        const ShadingParams& sp = settings.shading_params;
+        const cl_float4 shading{{static_cast<float>(sp.ambient), static_cast<float>(sp.diffuse),
+                                 static_cast<float>(sp.specular), static_cast<float>(sp.shininess)}};
+        int arg = 0;
+        kernel.setArg(arg++, volume_buffer_);
+        kernel.setArg(arg++, color_buffer);
+        kernel.setArg(arg++, alpha_buffer);
+        kernel.setArg(arg++, view_buffer);
+        kernel.setArg(arg++, dims);
+        kernel.setArg(arg++, static_cast<cl_float>(lo));
+        kernel.setArg(arg++, static_cast<cl_float>(hi - lo));
+        kernel.setArg(arg++, grid);
+        kernel.setArg(arg++, background);
+        kernel.setArg(arg++, inv_spacing);
+        kernel.setArg(arg++, light);
+        kernel.setArg(arg++, shading);
+        kernel.setArg(arg++, static_cast<cl_int>(settings.shading ? 1 : 0));
+        kernel.setArg(arg++, out_buffer);
+        const cl::NDRange global(round_up(g.width, 8), round_up(g.height, 8));
+        runtime_.queue().enqueueNDRangeKernel(kernel, cl::NullRange, global, cl::NDRange(8, 8));
+        runtime_.queue().enqueueReadBuffer(out_buffer, CL_TRUE, 0, pixels * 3 * sizeof(float), image.data().data());
+    });
+    kernel_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return image;
+}
+
+}  // namespace vh
