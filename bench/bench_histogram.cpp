@@ -76,6 +76,22 @@ void BM_HistogramKernel(benchmark::State& state) {
     state.counters["Msamples/s"] = samples / seconds / 1e6;
     state.SetLabel(runtime().info().name);
 }
+// Ceiling 1: the sampling-only kernel (same grid, clipping and sampling; no classification, no histogram).
+void BM_SamplingOnlyKernel(benchmark::State& state) {
+    const Volume& volume = engine_volume(VoxelType::UInt8);
+    HistogramSettings settings;
+    settings.interpolation = state.range(0) ? Interpolation::Nearest : Interpolation::Trilinear;
+    const View view = state.range(1) ? View{37, 23} : View{0, 0};
+    HistogramEngine engine(runtime(), volume);
+    engine.compute(bench_tf(settings.tf_entries), settings, {view});
+    const double samples = static_cast<double>(engine.last_timing().samples);
+    engine.sample_only_ms(settings, view);
+    double seconds = 0;
+    for (auto _ : state) seconds += engine.sample_only_ms(settings, view) / 1000.0;
+    state.counters["Msamples/s"] = samples * state.iterations() / seconds / 1e6;
+}
+BENCHMARK(BM_SamplingOnlyKernel)->ArgNames({"nearest", "oblique"})->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+
 BENCHMARK(BM_HistogramKernel)
     ->ArgNames({"u16", "nearest", "oblique", "bins", "float"})
     ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}, {32, 256, 4096}, {0}})

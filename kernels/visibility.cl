@@ -138,3 +138,26 @@ __kernel void visibility_histogram(__global const VOXEL_T* volume, __global cons
     for (int i = lid; i < VH_EXTRA_COUNT; i += lsize)
         if (local_extra[i]) atom_add(&out_extra[(size_t)view * VH_EXTRA_COUNT + i], local_extra[i]);
 }
+
+/* Ceiling for benchmarks: the same ray grid, clipping and sampling with no classification or histogram; each
+   work-item writes the sum of its samples so the compiler cannot drop them. */
+__kernel void sample_only(__global const VOXEL_T* volume, __global const VhView* views, const VhLaunch launch,
+                          __global float* out) {
+    const int3 dims = (int3)(launch.dims[0], launch.dims[1], launch.dims[2]);
+    const real3 upper = convert_real3(dims) - (real)0.5;
+    __global const VhView* v = &views[get_global_id(2)];
+    const real3 step = view_vector(v->step, v->step_lo);
+    float total = 0.0f;
+    const int a0 = get_global_id(0) * VH_TILE_W, b0 = get_global_id(1) * VH_TILE_H;
+    for (int tb = 0; tb < VH_TILE_H; ++tb)
+        for (int ta = 0; ta < VH_TILE_W; ++ta) {
+            const int a = a0 + ta, b = b0 + tb;
+            if (a >= launch.width || b >= launch.height) continue;
+            const real3 start = view_vector(v->origin, v->origin_lo) + (real)a * view_vector(v->axis_u, v->axis_u_lo) +
+                                (real)b * view_vector(v->axis_v, v->axis_v_lo);
+            int first = 0, last = -1;
+            if (!clip_ray(start, step, upper, launch.samples, &first, &last)) continue;
+            for (int k = first; k <= last; ++k) total += sample_field(volume, start + ((real)k + (real)0.5) * step, dims);
+        }
+    out[get_global_id(0) + get_global_size(0) * (get_global_id(1) + get_global_size(1) * get_global_id(2))] = total;
+}

@@ -37,6 +37,17 @@ glm::dvec3 to_voxel_vector(const glm::dvec3& v, const Volume& vol) {
     return c;
 }
 
+// The kernel's view of one view's ray grid, in continuous voxel coordinates.
+VhView view_parameters(const ViewGeometry& g, const Volume& volume, int view_index) {
+    VhView vp{};
+    split(to_voxel_point(g.ray_origin(0, 0), volume), vp.origin, vp.origin_lo);
+    split(to_voxel_vector(g.ray_spacing * g.axis_u, volume), vp.axis_u, vp.axis_u_lo);
+    split(to_voxel_vector(g.ray_spacing * g.axis_v, volume), vp.axis_v, vp.axis_v_lo);
+    split(to_voxel_vector(g.step * g.direction, volume), vp.step, vp.step_lo);
+    vp.view_index = view_index;
+    return vp;
+}
+
 int round_up(int value, int multiple) { return (value + multiple - 1) / multiple * multiple; }
 
 }  // namespace
@@ -85,13 +96,7 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     for (std::size_t i = 0; i < views.size(); ++i) {
         const ViewGeometry g = make_view_geometry(volume_, views[i], settings.step, settings.ray_spacing);
         if (i == 0) g0 = g;
-        VhView& vp = view_params[i];
-        split(to_voxel_point(g.ray_origin(0, 0), volume_), vp.origin, vp.origin_lo);
-        split(to_voxel_vector(g.ray_spacing * g.axis_u, volume_), vp.axis_u, vp.axis_u_lo);
-        split(to_voxel_vector(g.ray_spacing * g.axis_v, volume_), vp.axis_v, vp.axis_v_lo);
-        split(to_voxel_vector(g.step * g.direction, volume_), vp.step, vp.step_lo);
-        vp.view_index = static_cast<vh_int>(i);
-        vp.pad[0] = vp.pad[1] = vp.pad[2] = 0;
+        view_params[i] = view_parameters(g, volume_, static_cast<int>(i));
     }
     const double fixed_scale = std::ldexp(1.0, fixed_bits_for(g0));
     VhLaunch launch = launch_for(g0, settings, fixed_scale);
@@ -178,6 +183,33 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
         finish_means(h);
     }
     return out;
+}
+
+double HistogramEngine::sample_only_ms(const HistogramSettings& settings, const View& view) {
+    const ViewGeometry g = make_view_geometry(volume_, view, settings.step, settings.ray_spacing);
+    VhView vp = view_parameters(g, volume_, 0);
+    const VhLaunch launch = launch_for(g, settings, 1.0);
+    cl::Program program = runtime_.program(
+        "visibility.cl", visibility_build_options(volume_.type, settings.interpolation, config_,
+                                                  volume_.voxel_count() >= (std::int64_t{1} << 31)));
+    const int items_a = round_up((g.width + config_.tile_width - 1) / config_.tile_width, config_.group_width);
+    const int items_b = round_up((g.height + config_.tile_height - 1) / config_.tile_height, config_.group_height);
+    double ms = 0.0;
+    cl_call(runtime_, "sample_only", [&] {
+        cl::Buffer view_buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(VhView), &vp);
+        cl::Buffer out(runtime_.context(), CL_MEM_WRITE_ONLY, sizeof(float) * items_a * items_b);
+        cl::Kernel kernel(program, "sample_only");
+        kernel.setArg(0, volume_buffer_);
+        kernel.setArg(1, view_buffer);
+        kernel.setArg(2, sizeof(VhLaunch), &launch);
+        kernel.setArg(3, out);
+        const auto t0 = Clock::now();
+        runtime_.queue().enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(items_a, items_b, 1),
+                                              cl::NDRange(config_.group_width, config_.group_height, 1));
+        runtime_.queue().finish();
+        ms = ms_since(t0);
+    });
+    return ms;
 }
 
 int HistogramEngine::fixed_bits_for(const ViewGeometry& g) const {
@@ -269,11 +301,7 @@ void HistogramEngine::build_run_cache(const HistogramSettings& settings, const V
         cache->classes += bin_high[e] - bin_low[e] + 1;
     }
 
-    VhView vp{};
-    split(to_voxel_point(g.ray_origin(0, 0), volume_), vp.origin, vp.origin_lo);
-    split(to_voxel_vector(g.ray_spacing * g.axis_u, volume_), vp.axis_u, vp.axis_u_lo);
-    split(to_voxel_vector(g.ray_spacing * g.axis_v, volume_), vp.axis_v, vp.axis_v_lo);
-    split(to_voxel_vector(g.step * g.direction, volume_), vp.step, vp.step_lo);
+    VhView vp = view_parameters(g, volume_, 0);
     const VhLaunch launch = launch_for(g, settings, cache->fixed_scale);
     const std::size_t rays = static_cast<std::size_t>(g.width) * g.height;
     KernelConfig build_config = config_;

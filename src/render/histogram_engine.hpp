@@ -44,6 +44,9 @@ public:
     // The value range a computation with `settings` uses (cached min/max of the volume by default).
     std::pair<double, double> value_range(const HistogramSettings& settings) const;
 
+    // Benchmark ceiling: the same rays and sampling with no histogram (kernel `sample_only`); milliseconds.
+    double sample_only_ms(const HistogramSettings& settings, const View& view);
+
     // The per-view run cache of compute_many: how it was built (for benches and docs).
     struct RunCacheInfo {
         std::uint64_t rays = 0, runs = 0, samples = 0;
