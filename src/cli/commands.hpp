@@ -11,5 +11,7 @@ void add_distance_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_sweep_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
+void add_goal_command(CLI::App& app);
+void add_optimize_command(CLI::App& app);
 
 }  // namespace vh::cli

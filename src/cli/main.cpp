@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
     vh::cli::add_render_command(app);
     vh::cli::add_sweep_command(app);
     vh::cli::add_plot_command(app);
+    vh::cli::add_goal_command(app);
+    vh::cli::add_optimize_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

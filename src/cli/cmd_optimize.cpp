@@ -1,0 +1,180 @@
+// `vishist optimize`: search a TF whose visibility histogram is near a goal (SPEC §7), by GA or depth heuristic.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "cl/cl_runtime.hpp"
+#include "cli/cli_common.hpp"
+#include "cli/commands.hpp"
+#include "common/error.hpp"
+#include "io/histogram_json.hpp"
+#include "render/histogram_engine.hpp"
+#include "render/view_geometry.hpp"
+#include "search/search.hpp"
+
+namespace vh::cli {
+
+namespace {
+
+struct OptimizeOptions {
+    VolumeOptions volume;
+    SettingsOptions settings;
+    std::string tf, goal, method;
+    std::vector<double> interval;
+    double scale = 1.0, add = 0.0;
+    double yaw = 0.0, pitch = 0.0;
+    GaOptions ga;
+    std::string crossover = "one-point", metric = "emd";
+    double factor = 0.0;
+    std::string output, report, histograms, device;
+    std::string precision = "double";
+};
+
+struct Given {
+    bool scale, add, interval, goal, yaw, pitch, bins, factor;
+};
+
+void run_optimize(OptimizeOptions o, const Given& given) {
+    SearchRequest q;
+    q.method = parse_search_method(o.method);
+    q.ga = o.ga;
+    q.ga.crossover = parse_crossover(o.crossover);
+    parse_metric(o.metric, q.ga.metric);
+    if (given.factor) {
+        if (q.method != SearchMethod::Heuristic) throw UsageError("--factor belongs to --method heuristic");
+        q.heuristic_factor = o.factor;
+    }
+    if (given.goal) {
+        if (given.interval || given.scale || given.add)
+            throw UsageError("--goal takes its interval and amount from the goal file; leave out --interval/--scale/--add");
+        const GoalFile goal = read_goal_file(o.goal);
+        if (given.bins && o.settings.settings.bins != static_cast<int>(goal.goal.size()))
+            throw UsageError("--bins " + std::to_string(o.settings.settings.bins) + " differs from the goal's " +
+                             std::to_string(goal.goal.size()) + " bins");
+        o.settings.settings.bins = static_cast<int>(goal.goal.size());
+        q.goal = goal.goal;
+        q.interval = goal.interval;
+        q.amount = goal.amount;
+        if (!given.yaw) o.yaw = goal.view.yaw;
+        if (!given.pitch) o.pitch = goal.view.pitch;
+    } else {
+        if (!given.interval) throw UsageError("give --goal FILE, or --interval X0 X1 with --scale F (or --add D)");
+        if (given.scale == given.add) throw UsageError("with --interval give exactly one of --scale F and --add D");
+        q.interval = {o.interval[0], o.interval[1]};
+        q.amount = given.scale ? GoalAmount{GoalKind::Scale, o.scale} : GoalAmount{GoalKind::Add, o.add};
+        validate(q.interval);
+        validate(q.amount);
+    }
+    q.view = {o.yaw, o.pitch};
+    q.settings = resolve(o.settings);
+    if (q.method == SearchMethod::Genetic) validate(q.ga, q.settings.tf_entries);
+
+    const Volume volume = load_volume(o.volume);
+    ClRuntime runtime(o.device.empty() ? std::nullopt : std::optional<std::string>(o.device));
+    std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
+    KernelConfig config;
+    config.double_accumulation = o.precision == "double";
+    HistogramEngine engine(runtime, volume, config);
+    const auto [lo, hi] = engine.value_range(q.settings);
+    TransferFunction start_tf;
+    if (o.tf.empty()) {
+        q.start = sample_table(ramp_transfer_function(), q.settings.tf_entries, lo, hi);
+    } else {
+        q.start = read_tf_table_file(o.tf, q.settings.tf_entries, lo, hi);
+        try {
+            start_tf = read_transfer_function(o.tf);
+        } catch (const Error&) {
+        }
+    }
+    if (q.start.rows != 1) throw UsageError(o.tf + ": the start TF must be one-dimensional (its table has several rows)");
+    const ViewGeometry g = make_view_geometry(volume, q.view, q.settings.step, q.settings.ray_spacing);
+    std::fprintf(stderr, "vishist: %s on %s, view (%g, %g), image %dx%d, %d samples/ray, %d bins\n", o.method.c_str(),
+                 volume.path.c_str(), q.view.yaw, q.view.pitch, g.width, g.height, g.samples_per_ray, q.settings.bins);
+
+    const SearchOutcome out = run_search(engine, q);
+    write_tf_table_file(out.result, start_tf.data_space ? TransferFunction{} : start_tf, o.output);
+    SearchReport report = make_report(q, out, engine);
+    report.extra["start_tf"] = o.tf.empty() ? std::string("ramp") : o.tf;
+    report.extra["result_tf"] = o.output;
+    if (given.goal) report.extra["goal_file"] = o.goal;
+    report.extra["device"] = runtime.description();
+    if (!o.report.empty()) write_text_atomically(o.report, to_json(report).dump(1) + "\n");
+    if (!o.histograms.empty()) {
+        HistogramRun run;
+        run.volume_path = volume.path;
+        run.dims = volume.dims;
+        run.spacing = volume.spacing;
+        run.voxel_type = to_string(volume.type);
+        run.range = {lo, hi};
+        run.settings = q.settings;
+        run.image_width = g.width;
+        run.image_height = g.height;
+        run.samples_per_ray = g.samples_per_ray;
+        run.device = runtime.description();
+        run.tf_source = "start, goal, result of vishist optimize";
+        for (const std::vector<double>* h : {&out.start_histogram, &out.goal, &out.result_histogram}) {
+            ViewHistogram v;
+            v.view = q.view;
+            v.visibility = *h;
+            run.views.push_back(v);
+        }
+        nlohmann::json doc = to_json(run);
+        doc["labels"] = {"start", "goal", "result"};
+        write_text_atomically(o.histograms, doc.dump(1) + "\n");
+    }
+    auto show = [](const std::optional<double>& v) { return v ? std::to_string(*v) : std::string("undefined"); };
+    std::fprintf(stderr,
+                 "vishist: %s distance %.6g -> %.6g, increase %s of %s asked, %llu evaluations, %.2f s; wrote %s\n",
+                 report.metric.c_str(), out.start_distance, out.result_distance, show(out.increase_reached).c_str(),
+                 show(out.increase_asked).c_str(), static_cast<unsigned long long>(out.evaluations), out.wall_seconds,
+                 o.output.c_str());
+    if (!o.report.empty()) std::fprintf(stderr, "vishist: wrote %s\n", o.report.c_str());
+}
+
+}  // namespace
+
+void add_optimize_command(CLI::App& app) {
+    auto o = std::make_shared<OptimizeOptions>();
+    CLI::App* cmd = app.add_subcommand("optimize", "Search a TF whose visibility histogram is near a goal (SPEC §7)");
+    add_volume_options(*cmd, o->volume);
+    cmd->add_option("--tf", o->tf, "Starting TF JSON (default: the ramp alpha = x)");
+    CLI::Option* goal = cmd->add_option("--goal", o->goal, "Goal file written by `vishist goal`");
+    CLI::Option* interval = cmd->add_option("--interval", o->interval, "Instead of --goal: interval X0 X1")->expected(2);
+    CLI::Option* scale = cmd->add_option("--scale", o->scale, "With --interval: goal = F * start on the interval");
+    CLI::Option* add = cmd->add_option("--add", o->add, "With --interval: goal = max(0, start + D) on the interval");
+    cmd->add_option("--method", o->method, "ga or heuristic")->check(CLI::IsMember({"ga", "heuristic"}))->required();
+    CLI::Option* yaw = cmd->add_option("--yaw", o->yaw, "View yaw in degrees (default: the goal's, else 0)");
+    CLI::Option* pitch = cmd->add_option("--pitch", o->pitch, "View pitch in degrees (default: the goal's, else 0)");
+    cmd->add_option("--seed", o->ga.seed, "GA random seed")->capture_default_str();
+    cmd->add_option("--population", o->ga.population, "GA population P (even)")->capture_default_str();
+    cmd->add_option("--excluded", o->ga.excluded, "GA: the U least fit left out of selection")->capture_default_str();
+    cmd->add_option("--generations", o->ga.generations, "GA generations (the initial one included)")->capture_default_str();
+    cmd->add_option("--p-c", o->ga.p_c, "GA crossover probability")->capture_default_str();
+    cmd->add_option("--p-m", o->ga.p_m, "GA mutation probability per gene")->capture_default_str();
+    cmd->add_option("--crossover", o->crossover, "GA crossover: one-point or two-point")->capture_default_str();
+    cmd->add_option("--metric", o->metric, "Distance: emd, l1, l2, lp:P, intersection, quadratic, match")
+        ->capture_default_str();
+    cmd->add_option("--random-share", o->ga.random_share, "GA: share of fully random tables in the first generation")
+        ->capture_default_str();
+    cmd->add_option("--intervals", o->ga.intervals, "GA: equal TF intervals scaled by one random factor each")
+        ->capture_default_str();
+    cmd->add_option("--elite", o->ga.elite, "GA: fittest members copied unchanged to the next generation")
+        ->capture_default_str();
+    CLI::Option* factor = cmd->add_option("--factor", o->factor,
+                                          "Heuristic: opacity factor inside the interval (default: the increase asked)");
+    add_settings_options(*cmd, o->settings);
+    CLI::Option* bins = cmd->get_option("--bins");
+    cmd->add_option("-o,--output", o->output, "Result TF JSON (with the exact table under \"table\")")->required();
+    cmd->add_option("--report", o->report, "Report JSON: histograms, distances, increase, evaluations, time");
+    cmd->add_option("--histograms", o->histograms, "Histogram JSON with three views: start, goal, result (for plots)");
+    cmd->add_option("--device", o->device, "OpenCL device: a substring of 'platform: name' (see `devices`)");
+    cmd->add_option("--precision", o->precision, "Accumulation precision of T and visibility on the device")
+        ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
+    cmd->callback([o, goal, interval, scale, add, yaw, pitch, bins, factor] {
+        const Given given{scale->count() > 0, add->count() > 0, interval->count() > 0, goal->count() > 0,
+                          yaw->count() > 0,   pitch->count() > 0, bins->count() > 0,   factor->count() > 0};
+        run_optimize(*o, given);
+    });
+}
+
+}  // namespace vh::cli

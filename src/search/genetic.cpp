@@ -1,0 +1,208 @@
+// The genetic algorithm of SPEC §7 with a seeded, library-independent RNG (search/random.hpp).
+#include "search/genetic.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "common/error.hpp"
+#include "search/random.hpp"
+
+namespace vh {
+
+Crossover parse_crossover(const std::string& text) {
+    if (text == "one-point" || text == "1" || text == "one") return Crossover::OnePoint;
+    if (text == "two-point" || text == "2" || text == "two") return Crossover::TwoPoint;
+    throw UsageError("--crossover must be one-point or two-point (got \"" + text + "\")");
+}
+
+std::string to_string(Crossover crossover) { return crossover == Crossover::OnePoint ? "one-point" : "two-point"; }
+
+void validate(const GaOptions& o, int entries) {
+    auto fail = [](const std::string& what) { throw UsageError(what); };
+    if (o.population < 4 || o.population % 2 != 0)
+        fail("--population must be even and >= 4 (got " + std::to_string(o.population) + ")");
+    if (o.excluded < 0 || o.excluded > o.population - 2)
+        fail("--excluded must be in [0, population - 2] = [0, " + std::to_string(o.population - 2) +
+             "] so that two distinct parents remain (got " + std::to_string(o.excluded) + ")");
+    if (o.generations < 1) fail("--generations must be >= 1 (got " + std::to_string(o.generations) + ")");
+    if (!(o.p_c >= 0.0 && o.p_c <= 1.0)) fail("--p-c must be a probability in [0, 1] (got " + std::to_string(o.p_c) + ")");
+    if (!(o.p_m >= 0.0 && o.p_m <= 1.0)) fail("--p-m must be a probability in [0, 1] (got " + std::to_string(o.p_m) + ")");
+    if (!(o.random_share >= 0.0 && o.random_share <= 1.0))
+        fail("--random-share must be in [0, 1] (got " + std::to_string(o.random_share) + ")");
+    if (o.intervals < 1 || o.intervals > entries)
+        fail("--intervals must be in [1, TF entries = " + std::to_string(entries) + "] (got " +
+             std::to_string(o.intervals) + ")");
+    if (o.elite < 0 || o.elite > o.population)
+        fail("--elite must be in [0, population] (got " + std::to_string(o.elite) + ")");
+    if (!(o.outside_low >= 0.0 && o.outside_low <= o.outside_high && std::isfinite(o.outside_high)))
+        fail("the outside factor range must satisfy 0 <= low <= high < inf");
+    if (entries < 2 && o.p_c > 0.0) fail("crossover needs a TF table of at least 2 entries");
+}
+
+double fitness(double distance) {
+    if (!(distance < std::numeric_limits<double>::infinity())) return 0.0;
+    return 1.0 / std::max(distance, 1e-300);
+}
+
+namespace {
+
+struct Scored {
+    std::vector<double> genes;
+    std::vector<double> histogram;
+    double distance = 0.0;
+};
+
+// Roulette wheel over weights (uniform when they sum to 0), skipping index `skip` (-1: none).
+std::size_t roulette(SearchRng& rng, const std::vector<double>& weights, std::ptrdiff_t skip) {
+    double total = 0.0;
+    std::size_t candidates = 0;
+    for (std::size_t i = 0; i < weights.size(); ++i)
+        if (static_cast<std::ptrdiff_t>(i) != skip) {
+            total += weights[i];
+            ++candidates;
+        }
+    if (!(total > 0.0)) {
+        std::uint64_t pick = rng.below(candidates);
+        for (std::size_t i = 0; i < weights.size(); ++i)
+            if (static_cast<std::ptrdiff_t>(i) != skip && pick-- == 0) return i;
+    }
+    const double target = rng.uniform() * total;
+    double run = 0.0;
+    std::size_t last = 0;
+    for (std::size_t i = 0; i < weights.size(); ++i) {
+        if (static_cast<std::ptrdiff_t>(i) == skip || weights[i] <= 0.0) continue;
+        run += weights[i];
+        last = i;
+        if (target < run) return i;
+    }
+    return last;  // rounding at the top end
+}
+
+}  // namespace
+
+GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, const Interval& interval,
+                     double increase_asked, const GaOptions& options, const EvaluateFn& evaluate) {
+    validate(start, "start transfer function");
+    if (start.rows != 1) throw UsageError("the genetic search starts from a one-row (1D) TF");
+    validate(options, start.entries);
+    validate(interval);
+    const int n = start.entries, pop = options.population;
+    SearchRng rng(options.seed);
+
+    // Initial population.
+    const bool more = !(increase_asked < 1.0);  // NaN / undefined counts as "more"
+    const double inside_high = std::max(2.0, std::min(16.0, 2.0 * (std::isfinite(increase_asked) ? increase_asked : 1.0)));
+    const int random_members = static_cast<int>(std::floor(options.random_share * pop));
+    std::vector<std::vector<double>> genomes;
+    genomes.reserve(pop);
+    for (int m = 0; m < pop; ++m) {
+        std::vector<double> g(static_cast<std::size_t>(n));
+        if (m < random_members) {
+            for (double& v : g) v = rng.uniform();
+        } else {
+            for (int part = 0; part < options.intervals; ++part) {
+                // Entries [e0, e1) of the table: an equal share of N (the first N % intervals parts one longer).
+                const int e0 = static_cast<int>(static_cast<long long>(part) * n / options.intervals);
+                const int e1 = static_cast<int>(static_cast<long long>(part + 1) * n / options.intervals);
+                const Interval range{static_cast<double>(e0) / n, static_cast<double>(e1) / n};
+                const bool meets = range.x0 <= interval.x1 && (range.x1 > interval.x0 || e1 == n);
+                const double factor = meets ? (more ? rng.uniform(1.0, inside_high) : rng.uniform(0.0, 1.0))
+                                            : rng.uniform(options.outside_low, options.outside_high);
+                for (int i = e0; i < e1; ++i)
+                    g[static_cast<std::size_t>(i)] = std::clamp(start.alpha[static_cast<std::size_t>(i)] * factor, 0.0, 1.0);
+            }
+        }
+        genomes.push_back(std::move(g));
+    }
+
+    GaResult result;
+    auto score = [&](std::vector<std::vector<double>>& genes) {
+        std::vector<TfTable> tables(genes.size());
+        for (std::size_t i = 0; i < genes.size(); ++i) {
+            tables[i].entries = n;
+            tables[i].alpha = genes[i];
+        }
+        std::vector<std::vector<double>> hists = evaluate(tables);
+        if (hists.size() != genes.size()) throw Error("internal: evaluation returned the wrong number of histograms");
+        result.evaluations += genes.size();
+        std::vector<Scored> scored(genes.size());
+        for (std::size_t i = 0; i < genes.size(); ++i) {
+            scored[i].distance = distance(hists[i], goal, options.metric);
+            scored[i].genes = std::move(genes[i]);
+            scored[i].histogram = std::move(hists[i]);
+        }
+        return scored;
+    };
+    auto to_member = [n](const Scored& s) {
+        GaMember m;
+        m.table.entries = n;
+        m.table.alpha = s.genes;
+        m.histogram = s.histogram;
+        m.distance = s.distance;
+        return m;
+    };
+
+    std::vector<Scored> current = score(genomes);
+    bool have_best = false;
+    for (int gen = 0;; ++gen) {
+        // Fittest first; ties keep the population order (stable), so the order is fully determined.
+        std::vector<std::size_t> order(current.size());
+        std::iota(order.begin(), order.end(), 0);
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t a, std::size_t b) { return fitness(current[a].distance) > fitness(current[b].distance); });
+        GaGeneration stats;
+        stats.best = current[order.front()].distance;
+        double sum = 0.0;
+        int finite = 0;
+        for (const Scored& s : current)
+            if (std::isfinite(s.distance)) {
+                sum += s.distance;
+                ++finite;
+            }
+        stats.mean = finite ? sum / finite : std::numeric_limits<double>::infinity();
+        result.generations.push_back(stats);
+        if (!have_best || fitness(current[order.front()].distance) > fitness(result.best_ever.distance)) {
+            result.best_ever = to_member(current[order.front()]);
+            result.best_ever_generation = gen;
+            have_best = true;
+        }
+        if (gen + 1 == options.generations) {
+            result.result = to_member(current[order.front()]);
+            break;
+        }
+
+        // Selection on the P - U fittest, roulette by normalised fitness (normalising does not change the draw).
+        const std::size_t kept = static_cast<std::size_t>(pop - options.excluded);
+        std::vector<double> weights(kept);
+        for (std::size_t i = 0; i < kept; ++i) weights[i] = fitness(current[order[i]].distance);
+        std::vector<std::vector<double>> children;
+        children.reserve(pop);
+        for (int e = 0; e < options.elite; ++e) children.push_back(current[order[static_cast<std::size_t>(e)]].genes);
+        while (static_cast<int>(children.size()) < pop) {
+            const std::size_t first = roulette(rng, weights, -1);
+            const std::size_t second = roulette(rng, weights, static_cast<std::ptrdiff_t>(first));
+            std::vector<double> a = current[order[first]].genes, b = current[order[second]].genes;
+            if (rng.chance(options.p_c)) {
+                if (options.crossover == Crossover::OnePoint) {
+                    const int cut = rng.between(1, n - 1);  // genes [cut, N) swap
+                    std::swap_ranges(a.begin() + cut, a.end(), b.begin() + cut);
+                } else {
+                    int c1 = rng.between(1, n - 1), c2 = rng.between(1, n - 1);
+                    if (c1 > c2) std::swap(c1, c2);  // genes [c1, c2) swap; c1 == c2 swaps nothing
+                    std::swap_ranges(a.begin() + c1, a.begin() + c2, b.begin() + c1);
+                }
+            }
+            for (std::vector<double>* child : {&a, &b}) {
+                for (double& gene : *child)
+                    if (rng.chance(options.p_m)) gene = rng.uniform();
+                if (static_cast<int>(children.size()) < pop) children.push_back(std::move(*child));
+            }
+        }
+        current = score(children);
+    }
+    return result;
+}
+
+}  // namespace vh

@@ -1,0 +1,188 @@
+// Runs the GA or the depth heuristic on the engine and gathers what the report needs.
+#include "search/search.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "common/error.hpp"
+#include "render/view_geometry.hpp"
+#include "search/slice_counts.hpp"
+
+namespace vh {
+
+SearchMethod parse_search_method(const std::string& text) {
+    if (text == "ga") return SearchMethod::Genetic;
+    if (text == "heuristic") return SearchMethod::Heuristic;
+    throw UsageError("--method must be ga or heuristic (got \"" + text + "\")");
+}
+
+std::string to_string(SearchMethod method) { return method == SearchMethod::Genetic ? "ga" : "heuristic"; }
+
+
+SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t evaluations0 = engine.evaluations();
+    validate(q.settings);
+    validate(q.interval);
+    validate(q.start, "start transfer function");
+    if (q.start.rows != 1) throw UsageError("the start TF must be one-dimensional (one row)");
+    if (q.method == SearchMethod::Genetic) validate(q.ga, q.start.entries);
+    SearchOutcome out;
+    out.start_histogram = engine.compute(q.start, q.settings, {q.view}).front().visibility;
+    if (q.goal) {
+        if (q.goal->size() != out.start_histogram.size())
+            throw UsageError("the goal has " + std::to_string(q.goal->size()) + " bins but --bins is " +
+                             std::to_string(out.start_histogram.size()));
+        validate_histogram(*q.goal, "goal");
+        out.goal = *q.goal;
+    } else {
+        out.goal = make_goal(out.start_histogram, q.interval, q.amount);
+    }
+    out.start_distance = distance(out.start_histogram, out.goal, q.ga.metric);
+    out.increase_asked = interval_increase(out.goal, out.start_histogram, q.interval);
+
+    if (q.method == SearchMethod::Genetic) {
+        EvaluateFn evaluate = [&](const std::vector<TfTable>& tables) {
+            std::vector<ViewHistogram> hs = engine.compute_many(tables, q.settings, q.view);
+            std::vector<std::vector<double>> ms;
+            ms.reserve(hs.size());
+            for (ViewHistogram& h : hs) ms.push_back(std::move(h.visibility));
+            return ms;
+        };
+        GaResult ga = run_genetic(q.start, out.goal, q.interval, out.increase_asked.value_or(1.0), q.ga, evaluate);
+        out.result = ga.result.table;
+        out.result_histogram = ga.result.histogram;
+        out.result_distance = ga.result.distance;
+        out.generations = ga.generations;
+        out.ga = std::move(ga);
+    } else {
+        out.slice_counts = slice_counts(engine.runtime(), engine.volume(), q.settings, q.view, q.interval,
+                                        engine.config().double_accumulation);
+        // The factor: fixed when given; otherwise the grid 2^(j/2), j = -12 .. 8, in one compute_many, then the
+        // candidate whose increase is nearest the asked one (|log(reached / asked)|), refined by bisection in log
+        // factor between its neighbours (docs/search.md). The distance alone cannot choose: partial-matching EMD is
+        // 0 whenever one histogram lies under the other bin by bin, as F * M does over M.
+        const double asked = out.increase_asked.value_or(1.0);
+        const bool more = !(asked < 1.0);
+        auto gap_of = [&](const std::optional<double>& inc) {
+            if (!inc) return std::numeric_limits<double>::infinity();
+            if (asked > 0.0 && *inc > 0.0) return std::abs(std::log(*inc / asked));
+            return *inc == asked ? 0.0 : std::numeric_limits<double>::infinity();
+        };
+        std::vector<double> factors;
+        if (q.heuristic_factor) factors.push_back(*q.heuristic_factor);
+        else
+            for (int j = kHeuristicGridLow; j <= kHeuristicGridHigh; ++j) factors.push_back(std::exp2(j / 2.0));
+        std::vector<HeuristicResult> candidates;
+        std::vector<TfTable> tables;
+        for (double f : factors) {
+            candidates.push_back(depth_heuristic(q.start, q.interval, f, out.slice_counts, more));
+            tables.push_back(candidates.back().table);
+        }
+        std::vector<ViewHistogram> hs = engine.compute_many(tables, q.settings, q.view);
+        auto add_candidate = [&](std::size_t i) {
+            out.heuristic_candidates.push_back({candidates[i].factor, distance(hs[i].visibility, out.goal, q.ga.metric),
+                                                interval_increase(hs[i].visibility, out.start_histogram, q.interval)});
+        };
+        std::size_t best = 0;
+        for (std::size_t i = 0; i < hs.size(); ++i) {
+            add_candidate(i);
+            const auto& c = out.heuristic_candidates[i];
+            const auto& b = out.heuristic_candidates[best];
+            if (gap_of(c.increase) < gap_of(b.increase) ||
+                (gap_of(c.increase) == gap_of(b.increase) && fitness(c.distance) > fitness(b.distance)))
+                best = i;
+        }
+        if (!q.heuristic_factor && hs.size() > 1) {
+            // Bracket: the neighbour on the other side of the asked increase, if any.
+            const double inc_best = out.heuristic_candidates[best].increase.value_or(asked);
+            std::size_t other = best;
+            if (inc_best < asked && best + 1 < hs.size()) other = best + 1;
+            if (inc_best > asked && best > 0) other = best - 1;
+            double lo_f = std::min(factors[best], factors[other]), hi_f = std::max(factors[best], factors[other]);
+            for (int step = 0; other != best && step < kHeuristicBisections; ++step) {
+                const double mid = std::sqrt(lo_f * hi_f);
+                candidates.push_back(depth_heuristic(q.start, q.interval, mid, out.slice_counts, more));
+                hs.push_back(engine.compute(candidates.back().table, q.settings, {q.view}).front());
+                const std::size_t i = hs.size() - 1;
+                add_candidate(i);
+                const auto& c = out.heuristic_candidates[i];
+                if (gap_of(c.increase) < gap_of(out.heuristic_candidates[best].increase)) best = i;
+                if (c.increase.value_or(asked) < asked) lo_f = mid;
+                else hi_f = mid;
+            }
+        }
+        HeuristicResult h = std::move(candidates[best]);
+        out.result = h.table;
+        out.result_histogram = hs[best].visibility;
+        out.result_distance = out.heuristic_candidates[best].distance;
+        out.heuristic = std::move(h);
+    }
+    out.increase_reached = interval_increase(out.result_histogram, out.start_histogram, q.interval);
+    out.evaluations = engine.evaluations() - evaluations0;
+    out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+SearchReport make_report(const SearchRequest& q, const SearchOutcome& o, const HistogramEngine& engine) {
+    SearchReport r;
+    r.method = to_string(q.method);
+    r.seed = q.ga.seed;
+    const ViewGeometry g = make_view_geometry(engine.volume(), q.view, q.settings.step, q.settings.ray_spacing);
+    const auto [lo, hi] = engine.value_range(q.settings);
+    r.settings = {{"bins", q.settings.bins},
+                  {"tf_entries", q.settings.tf_entries},
+                  {"step", q.settings.step},
+                  {"ray_spacing", q.settings.ray_spacing},
+                  {"ert", q.settings.ert},
+                  {"interpolation", to_string(q.settings.interpolation)},
+                  {"range", {lo, hi}},
+                  {"image", {g.width, g.height}},
+                  {"samples_per_ray", g.samples_per_ray},
+                  {"precision", engine.config().double_accumulation ? "double" : "float"}};
+    r.metric = metric_name(q.ga.metric);
+    r.start = o.start_histogram;
+    r.goal = o.goal;
+    r.result = o.result_histogram;
+    r.start_distance = o.start_distance;
+    r.result_distance = o.result_distance;
+    r.interval = q.interval;
+    r.increase_asked = o.increase_asked;
+    r.increase_reached = o.increase_reached;
+    r.evaluations = o.evaluations;
+    r.wall_seconds = o.wall_seconds;
+    r.generations = o.generations;
+    auto number = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    r.extra["view"] = {{"yaw", q.view.yaw}, {"pitch", q.view.pitch}};
+    r.extra["volume"] = engine.volume().path;
+    r.extra["interval_bins"] = interval_bins(q.settings.bins, q.interval);
+    if (o.ga) {
+        const GaOptions& a = q.ga;
+        r.extra["ga"] = {{"population", a.population}, {"excluded", a.excluded}, {"generations", a.generations},
+                         {"p_c", a.p_c}, {"p_m", a.p_m}, {"crossover", to_string(a.crossover)},
+                         {"random_share", a.random_share}, {"intervals", a.intervals}, {"elite", a.elite},
+                         {"outside_factor", {a.outside_low, a.outside_high}}};
+        r.extra["best_ever"] = {{"generation", o.ga->best_ever_generation},
+                                {"distance", number(o.ga->best_ever.distance)},
+                                {"histogram", o.ga->best_ever.histogram},
+                                {"increase_reached", interval_increase(o.ga->best_ever.histogram, o.start_histogram,
+                                                                       q.interval).value_or(NAN)}};
+        if (!std::isfinite(r.extra["best_ever"]["increase_reached"].get<double>()))
+            r.extra["best_ever"]["increase_reached"] = nullptr;
+    }
+    if (o.heuristic) {
+        nlohmann::json tried = nlohmann::json::array();
+        for (const HeuristicCandidate& c : o.heuristic_candidates)
+            tried.push_back({{"factor", c.factor}, {"distance", number(c.distance)},
+                             {"increase", c.increase ? nlohmann::json(*c.increase) : nlohmann::json(nullptr)}});
+        r.extra["heuristic"] = {{"factor", o.heuristic->factor},
+                                {"factor_chosen", q.heuristic_factor ? "given" : "candidate whose increase is nearest the asked"},
+                                {"candidates", tried},
+                                {"slice_counts", o.slice_counts},
+                                {"weights", o.heuristic->weights}};
+    }
+    return r;
+}
+
+}  // namespace vh
