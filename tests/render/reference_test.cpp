@@ -37,7 +37,8 @@ TfTable structured_tf(int entries) {
 
 struct Comparison {
     double max_relative_mean = 0.0;  // over bins holding at least 0.1% of the samples
-    double max_relative_count = 0.0;
+    double max_relative_count = 0.0;  // over the same bins
+    double max_count_difference = 0.0;  // samples, over all bins
 };
 
 Comparison compare(const ViewHistogram& kernel, const ViewHistogram& ref) {
@@ -46,7 +47,8 @@ Comparison compare(const ViewHistogram& kernel, const ViewHistogram& ref) {
     for (auto n : ref.count) total += n;
     for (std::size_t b = 0; b < ref.count.size(); ++b) {
         const double cr = static_cast<double>(ref.count[b]), ck = static_cast<double>(kernel.count[b]);
-        if (cr > 0) c.max_relative_count = std::max(c.max_relative_count, std::abs(ck - cr) / cr);
+        c.max_count_difference = std::max(c.max_count_difference, std::abs(ck - cr));
+        if (cr >= 1e-3 * total) c.max_relative_count = std::max(c.max_relative_count, std::abs(ck - cr) / cr);
         if (cr >= 1e-3 * total && ref.visibility[b] > 1e-12)
             c.max_relative_mean =
                 std::max(c.max_relative_mean, std::abs(kernel.visibility[b] - ref.visibility[b]) / ref.visibility[b]);
@@ -69,12 +71,14 @@ TEST_P(DatasetTest, KernelMatchesCpuReference) {
         for (std::size_t v = 0; v < views.size(); ++v) {
             const ViewHistogram ref = reference_histogram(volume, tf, settings, views[v]);
             const Comparison c = compare(kernel[v], ref);
-            std::printf("[ stats    ] %s %s view (%g, %g): max relative error per bin: mean %.3g, count %.3g\n",
+            std::printf("[ stats    ] %s %s view (%g, %g): max relative error per bin: mean %.3g, count %.3g; "
+                        "max count difference %g samples\n",
                         GetParam().c_str(), to_string(interpolation).c_str(), views[v].yaw, views[v].pitch,
-                        c.max_relative_mean, c.max_relative_count);
+                        c.max_relative_mean, c.max_relative_count, c.max_count_difference);
             // Float sampling positions and values versus double: a few samples land in a neighbouring bin.
             EXPECT_LT(c.max_relative_mean, 1e-3) << "view " << v;
             EXPECT_LT(c.max_relative_count, 1e-3) << "view " << v;
+            EXPECT_LE(c.max_count_difference, 4.0) << "view " << v;  // samples that land on the other side of a tie
             EXPECT_NEAR(kernel[v].ray_opacity_sum, ref.ray_opacity_sum, 1e-4 * ref.ray_opacity_sum);
         }
     }
