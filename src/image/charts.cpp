@@ -69,18 +69,18 @@ void draw_axes(RgbImage& image, const ChartFrame& f, const ChartOptions& options
     if (!options.title.empty()) image.draw_text((f.left + f.right) / 2, 28, options.title, 18, kAxis, TextAlign::Center);
 }
 
-void draw_interval(RgbImage& image, const ChartFrame& f, const ChartOptions& options) {
+void draw_interval(RgbImage& image, const ChartFrame& f, const ChartOptions& options, double alpha = 1.0) {
     if (!options.interval) return;
     const auto [x0, x1] = *options.interval;
     const int p0 = static_cast<int>(std::lround(f.x_pixel(std::clamp(x0, 0.0, 1.0))));
     const int p1 = static_cast<int>(std::lround(f.x_pixel(std::clamp(x1, 0.0, 1.0))));
-    image.fill_rect(p0, f.top, std::max(p1, p0 + 1), f.bottom, kInterval);
+    image.fill_rect(p0, f.top, std::max(p1, p0 + 1), f.bottom, kInterval, alpha);
     const Rgb edge{0.85f, 0.6f, 0.0f};
     for (int y = f.top; y < f.bottom; y += 8) {
         image.draw_line(p0, y, p0, std::min(y + 4, f.bottom), edge);
         image.draw_line(p1, y, p1, std::min(y + 4, f.bottom), edge);
     }
-    image.draw_text((p0 + p1) / 2, f.top + 16, "interval", 12, edge, TextAlign::Center);
+    image.draw_text((p0 + p1) / 2, f.bottom - 8, "interval", 12, edge, TextAlign::Center);
 }
 
 void draw_legend(RgbImage& image, const ChartFrame& f, const std::vector<std::string>& labels) {
@@ -176,7 +176,6 @@ RgbImage draw_tf_chart(const TransferFunction& tf, const std::vector<double>& da
     const int band = 24;
     f.bottom -= band + 8;  // the colour band sits below the plot area
     RgbImage image(o.width, o.height, kBackground);
-    draw_interval(image, f, o);
     // Data histogram behind, log-scaled counts normalised to the plot height.
     if (!data_counts.empty()) {
         double max_log = 0.0;
@@ -190,6 +189,7 @@ RgbImage draw_tf_chart(const TransferFunction& tf, const std::vector<double>& da
                             {0.78f, 0.78f, 0.8f});
         }
     }
+    draw_interval(image, f, o, 0.5);
     draw_axes(image, f, o, "normalised value x", band + 6);
     // Colour band under the axis: the TF colour at full strength.
     for (int px = f.left; px < f.right; ++px) {
@@ -210,6 +210,7 @@ RgbImage draw_tf_chart(const TransferFunction& tf, const std::vector<double>& da
     if (!data_counts.empty()) legend.push_back("data histogram (log count)");
     int y = f.top + 12;
     const int x = f.right - 230;
+    image.fill_rect(x - 8, f.top + 4, f.right - 4, f.top + 12 + 20 * static_cast<int>(legend.size()), kBackground, 0.85);
     image.fill_rect(x, y, x + 20, y + 3, kAxis);
     image.draw_text(x + 26, y + 6, legend[0], 13, kAxis);
     if (legend.size() > 1) {

@@ -126,11 +126,13 @@ RgbImage draw_ring_figure(const HistogramRun& run, const RgbImage& center, const
         image.paste(center, static_cast<int>(layout.cx - center.width() / 2.0), static_cast<int>(layout.cy - center.height() / 2.0));
 
     // Angle labels outside the ring.
-    for (int deg = 0; deg < 360; deg += 90) {
-        const double a = deg / kDegrees, radius = layout.outer_radius + 20.0;
-        image.draw_text(static_cast<int>(layout.cx + radius * std::sin(a)), static_cast<int>(layout.cy - radius * std::cos(a) + 6),
-                        "yaw " + std::to_string(deg), 14, dim, TextAlign::Center);
-    }
+    const int label_y = static_cast<int>(layout.cy) + 5;
+    image.draw_text(static_cast<int>(layout.cx), static_cast<int>(layout.cy - layout.outer_radius) - 10, "yaw 0", 14, dim,
+                    TextAlign::Center);
+    image.draw_text(static_cast<int>(layout.cx + layout.outer_radius) + 8, label_y, "90", 14, dim, TextAlign::Left);
+    image.draw_text(static_cast<int>(layout.cx), static_cast<int>(layout.cy + layout.outer_radius) + 22, "180", 14, dim,
+                    TextAlign::Center);
+    image.draw_text(static_cast<int>(layout.cx - layout.outer_radius) - 8, label_y, "270", 14, dim, TextAlign::Right);
 
     // Legend panel.
     const int lx = options.size + 10;
