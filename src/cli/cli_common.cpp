@@ -38,9 +38,9 @@ void add_settings_options(CLI::App& cmd, SettingsOptions& o) {
     cmd.add_option("--bins", s.bins, "Histogram bins B")->check(CLI::Range(1, 65536))->capture_default_str();
     cmd.add_option("--tf-entries", s.tf_entries, "TF table entries N")->check(CLI::Range(1, 65536))->capture_default_str();
     cmd.add_option("--step", s.step, "Sample step, in units of the smallest voxel spacing")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(CLI::Range(1e-4, 1e4))->capture_default_str();
     cmd.add_option("--ray-spacing", s.ray_spacing, "Ray spacing, in units of the smallest voxel spacing")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(CLI::Range(1e-4, 1e4))->capture_default_str();
     cmd.add_option("--ert", s.ert, "Early ray termination: stop a ray once T < ERT (0 = off)")
         ->check(CLI::Range(0.0, 1.0))->capture_default_str();
     cmd.add_option("--interpolation", o.interpolation, "Sampling: trilinear or nearest")

@@ -21,7 +21,9 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+        std::fprintf(stderr, "vishist: error: %s (see --help)\n", e.what());
+        return e.get_exit_code();
     } catch (const std::exception& e) {
         std::fprintf(stderr, "vishist: error: %s\n", e.what());
         return 1;
