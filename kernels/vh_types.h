@@ -44,7 +44,7 @@ typedef struct VhLaunch {
     vh_int entries;          /* N */
     vh_int tf_rows;          /* rows of the TF table */
     vh_int tf_row_kind;      /* 0 single row, 1 per slice index, 2 per view index */
-    vh_int pad0;
+    vh_int bin_shift;        /* log2(N/B) when N/B is a power of two (bin = entry >> shift), else -1 */
 } VhLaunch;
 
 #define VH_TF_SINGLE 0

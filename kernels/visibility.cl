@@ -58,7 +58,10 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
     real3 position = start + ((real)first + (real)0.5) * step;
     for (int k = first; k <= last; ++k, position = start + ((real)k + (real)0.5) * step) {
         const float rel = sample_field(volume, position, dims) - lo;
-        const int bin = classify(rel, bin_factor, span, inverse_span, bins - 1);
+        const int entry = classify(rel, entry_factor, span, inverse_span, entries - 1);
+        /* floor(x N) >> log2(N/B) == floor(x B) exactly when N/B is a power of two */
+        const int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift
+                                               : classify(rel, bin_factor, span, inverse_span, bins - 1);
         if (bin != run_bin) {
             if (run_bin >= 0) flush_run(local_sum, local_count, run_bin, run_sum, run_count, fixed_scale);
             run_bin = bin;
@@ -72,7 +75,6 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
                 terminated = true;
                 continue;
             }
-            const int entry = classify(rel, entry_factor, span, inverse_span, entries - 1);
             if (launch->tf_row_kind == VH_TF_PER_SLICE) tf_row_ptr = tf + (size_t)min(k, launch->tf_rows - 1) * entries;
             const real2 alpha = tf_row_ptr[entry];
             const real visibility = transmittance * alpha.x;

@@ -1,6 +1,7 @@
 // OpenCL path of the visibility histogram: per-view geometry in double on the host, one launch for all views.
 #include "render/histogram_engine.hpp"
 
+#include <bit>
 #include <chrono>
 #include <cmath>
 
@@ -234,6 +235,11 @@ VhLaunch HistogramEngine::launch_for(const ViewGeometry& g, const HistogramSetti
     launch.entries = settings.tf_entries;
     launch.tf_rows = 1;
     launch.tf_row_kind = VH_TF_SINGLE;
+    launch.bin_shift = -1;
+    if (settings.tf_entries % settings.bins == 0) {
+        const int ratio = settings.tf_entries / settings.bins;
+        if ((ratio & (ratio - 1)) == 0) launch.bin_shift = std::countr_zero(static_cast<unsigned>(ratio));
+    }
     return launch;
 }
 

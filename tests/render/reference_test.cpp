@@ -220,3 +220,26 @@ TEST(KernelInvariants, DepthAndViewTablesMatchTheReference) {
 
 }  // namespace
 }  // namespace vh
+
+namespace vh {
+namespace {
+
+TEST(KernelInvariants, BinsThatDoNotDivideTheEntriesMatchTheReference) {
+    const Volume& volume = dataset("headsq_quarter_mri/headsq_quarter.nhdr");
+    for (auto [bins, entries] : {std::pair{48, 256}, std::pair{32, 200}, std::pair{7, 7}}) {
+        HistogramSettings settings;
+        settings.ray_spacing = 3.0;
+        settings.bins = bins;
+        settings.tf_entries = entries;
+        HistogramEngine engine(test::runtime(), volume);
+        const TfTable tf = structured_tf(entries);
+        const ViewHistogram kernel = engine.compute(tf, settings, {{15, 35}}).front();
+        const ViewHistogram ref = reference_histogram(volume, tf, settings, {15, 35});
+        const Comparison c = compare(kernel, ref);
+        EXPECT_LT(c.max_relative_mean, 1e-3) << bins << " bins, " << entries << " entries";
+        EXPECT_LE(c.max_count_difference, 4.0) << bins << " bins, " << entries << " entries";
+    }
+}
+
+}  // namespace
+}  // namespace vh
