@@ -26,6 +26,7 @@ struct OptimizeOptions {
     GaOptions ga;
     std::string crossover = "one-point", metric = "emd";
     double factor = 0.0;
+    std::vector<double> outside;
     std::string output, report, histograms, device;
     std::string precision = "double";
 };
@@ -39,6 +40,10 @@ void run_optimize(OptimizeOptions o, const Given& given) {
     q.method = parse_search_method(o.method);
     q.ga = o.ga;
     q.ga.crossover = parse_crossover(o.crossover);
+    if (!o.outside.empty()) {
+        q.ga.outside_low = o.outside[0];
+        q.ga.outside_high = o.outside[1];
+    }
     parse_metric(o.metric, q.ga.metric);
     if (given.factor) {
         if (q.method != SearchMethod::Heuristic) throw UsageError("--factor belongs to --method heuristic");
@@ -100,27 +105,29 @@ void run_optimize(OptimizeOptions o, const Given& given) {
     report.extra["device"] = runtime.description();
     if (!o.report.empty()) write_text_atomically(o.report, to_json(report).dump(1) + "\n");
     if (!o.histograms.empty()) {
-        HistogramRun run;
-        run.volume_path = volume.path;
-        run.dims = volume.dims;
-        run.spacing = volume.spacing;
-        run.voxel_type = to_string(volume.type);
-        run.range = {lo, hi};
-        run.settings = q.settings;
-        run.image_width = g.width;
-        run.image_height = g.height;
-        run.samples_per_ray = g.samples_per_ray;
-        run.device = runtime.description();
-        run.tf_source = "start, goal, result of vishist optimize";
-        for (const std::vector<double>* h : {&out.start_histogram, &out.goal, &out.result_histogram}) {
+        const char* names[3] = {"start", "goal", "result"};
+        const std::vector<double>* hists[3] = {&out.start_histogram, &out.goal, &out.result_histogram};
+        for (int i = 0; i < 3; ++i) {
+            HistogramRun run;
+            run.volume_path = volume.path;
+            run.dims = volume.dims;
+            run.spacing = volume.spacing;
+            run.voxel_type = to_string(volume.type);
+            run.range = {lo, hi};
+            run.settings = q.settings;
+            run.image_width = g.width;
+            run.image_height = g.height;
+            run.samples_per_ray = g.samples_per_ray;
+            run.device = runtime.description();
+            run.tf_source = std::string(names[i]) + " of vishist optimize --method " + o.method;
             ViewHistogram v;
             v.view = q.view;
-            v.visibility = *h;
+            v.visibility = *hists[i];
             run.views.push_back(v);
+            const std::string path = o.histograms + "." + names[i] + ".json";
+            write_histogram_json(run, path);
+            std::fprintf(stderr, "vishist: wrote %s\n", path.c_str());
         }
-        nlohmann::json doc = to_json(run);
-        doc["labels"] = {"start", "goal", "result"};
-        write_text_atomically(o.histograms, doc.dump(1) + "\n");
     }
     auto show = [](const std::optional<double>& v) { return v ? std::to_string(*v) : std::string("undefined"); };
     std::fprintf(stderr,
@@ -160,13 +167,16 @@ void add_optimize_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--elite", o->ga.elite, "GA: fittest members copied unchanged to the next generation")
         ->capture_default_str();
+    cmd->add_option("--outside-factor", o->outside, "GA: range LO HI of the random factors outside the goal interval")
+        ->expected(2);
+    cmd->add_flag("!--no-start", o->ga.include_start, "GA: leave the start TF itself out of the first generation");
     CLI::Option* factor = cmd->add_option("--factor", o->factor,
                                           "Heuristic: opacity factor inside the interval (default: the increase asked)");
     add_settings_options(*cmd, o->settings);
     CLI::Option* bins = cmd->get_option("--bins");
     cmd->add_option("-o,--output", o->output, "Result TF JSON (with the exact table under \"table\")")->required();
     cmd->add_option("--report", o->report, "Report JSON: histograms, distances, increase, evaluations, time");
-    cmd->add_option("--histograms", o->histograms, "Histogram JSON with three views: start, goal, result (for plots)");
+    cmd->add_option("--histograms", o->histograms, "Write PREFIX.start.json, PREFIX.goal.json, PREFIX.result.json histogram files (for plot)");
     cmd->add_option("--device", o->device, "OpenCL device: a substring of 'platform: name' (see `devices`)");
     cmd->add_option("--precision", o->precision, "Accumulation precision of T and visibility on the device")
         ->check(CLI::IsMember({"double", "float"}))->capture_default_str();

@@ -101,6 +101,8 @@ GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, cons
         std::vector<double> g(static_cast<std::size_t>(n));
         if (m < random_members) {
             for (double& v : g) v = rng.uniform();
+        } else if (m == random_members && options.include_start) {
+            g = start.alpha;  // the draw with every factor 1: the start itself
         } else {
             for (int part = 0; part < options.intervals; ++part) {
                 // Entries [e0, e1) of the table: an equal share of N (the first N % intervals parts one longer).

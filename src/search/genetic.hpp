@@ -28,9 +28,12 @@ struct GaOptions {
     double random_share = 0.25;
     int intervals = 16;      // equal intervals of the table scaled by one factor each
     // Factor ranges of the scaled copies (docs/search.md): inside the goal interval [1, max(2, min(16, 2F))]
-    // when the goal asks for more (F = asked increase), [0, 1] when it asks for less; elsewhere [0.5, 1.5].
+    // when the goal asks for more (F = asked increase), [0, 1] when it asks for less; elsewhere [0, 2].
     double outside_low = 0.0, outside_high = 2.0;
-    int elite = 0;           // members copied unchanged into the next generation (SPEC: none)
+    // Members copied unchanged into the next generation. SPEC §7 names none; one keeps the best so far in every
+    // generation, so the result (the last generation's fittest) is the best ever found (docs/search.md).
+    int elite = 1;
+    bool include_start = true;  // the first scaled copy is the start itself (all factors 1)
 };
 // Throws UsageError naming the option ("--population must be even and >= 4 (got 7)").
 void validate(const GaOptions& options, int entries);

@@ -59,7 +59,7 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
     } else {
         out.slice_counts = slice_counts(engine.runtime(), engine.volume(), q.settings, q.view, q.interval,
                                         engine.config().double_accumulation);
-        // The factor: fixed when given; otherwise the grid 2^(j/2), j = -12 .. 8, in one compute_many, then the
+        // The factor: fixed when given; otherwise the grid 2^(j/2), j = -24 .. 8, in one compute_many, then the
         // candidate whose increase is nearest the asked one (|log(reached / asked)|), refined by bisection in log
         // factor between its neighbours (docs/search.md). The distance alone cannot choose: partial-matching EMD is
         // 0 whenever one histogram lies under the other bin by bin, as F * M does over M.
@@ -161,7 +161,7 @@ SearchReport make_report(const SearchRequest& q, const SearchOutcome& o, const H
         const GaOptions& a = q.ga;
         r.extra["ga"] = {{"population", a.population}, {"excluded", a.excluded}, {"generations", a.generations},
                          {"p_c", a.p_c}, {"p_m", a.p_m}, {"crossover", to_string(a.crossover)},
-                         {"random_share", a.random_share}, {"intervals", a.intervals}, {"elite", a.elite},
+                         {"random_share", a.random_share}, {"intervals", a.intervals}, {"elite", a.elite}, {"include_start", a.include_start},
                          {"outside_factor", {a.outside_low, a.outside_high}}};
         r.extra["best_ever"] = {{"generation", o.ga->best_ever_generation},
                                 {"distance", number(o.ga->best_ever.distance)},

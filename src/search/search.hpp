@@ -29,7 +29,7 @@ struct SearchRequest {
 };
 
 // Heuristic factors tried when --factor is not given: 2^(j/2) for j in [low, high], then bisection steps.
-inline constexpr int kHeuristicGridLow = -12, kHeuristicGridHigh = 8, kHeuristicBisections = 8;
+inline constexpr int kHeuristicGridLow = -24, kHeuristicGridHigh = 8, kHeuristicBisections = 8;
 
 struct HeuristicCandidate {
     double factor = 1.0;

@@ -45,7 +45,7 @@ TEST(GeneticTest, KnownAnswerIsApproachedWithTheDefaults) {
     EXPECT_EQ(o.evaluations, 1u + 60u * 20u);
     ASSERT_EQ(o.generations.size(), 20u);
     EXPECT_GT(o.start_distance, 0.5);
-    // Measured: 2.2266 -> 0.0750, increase 6.07 of 6.25 (seed 7).
+    // Measured: 2.2266 -> 0.0746, increase 6.07 of 6.25 (seed 7).
     EXPECT_LT(o.result_distance, 0.05 * o.start_distance);
     EXPECT_LE(o.generations.back().best, o.generations.front().best);
     EXPECT_EQ(o.generations.back().best, o.result_distance);
