@@ -50,6 +50,7 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
     real transmittance = 1.0;
 #if !VH_DOUBLE
     real opacity = 0.0; /* 1 - T tracked directly while small, where T itself would lose the tiny decrements */
+    real opacity_carry = 0.0, run_carry = 0.0; /* Kahan compensation: long runs of tiny visibilities stay exact */
 #endif
     bool live = true, terminated = false;
     int run_bin = -1;
@@ -67,6 +68,9 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
             run_bin = bin;
             run_sum = 0.0;
             run_count = 0;
+#if !VH_DOUBLE
+            run_carry = 0.0f;
+#endif
         }
         ++run_count;
         if (live) {
@@ -78,12 +82,22 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
             if (launch->tf_row_kind == VH_TF_PER_SLICE) tf_row_ptr = tf + (size_t)min(k, launch->tf_rows - 1) * entries;
             const real2 alpha = tf_row_ptr[entry];
             const real visibility = transmittance * alpha.x;
+#if VH_DOUBLE
             run_sum += visibility;
+#else
+            {
+                const real y = visibility - run_carry, t = run_sum + y;
+                run_carry = (t - run_sum) - y;
+                run_sum = t;
+            }
+#endif
 #if VH_DOUBLE
             transmittance *= alpha.y;
 #else
             if (opacity < 0.5f) {
-                opacity += visibility;
+                const real y = visibility - opacity_carry, t = opacity + y;
+                opacity_carry = (t - opacity) - y;
+                opacity = t;
                 transmittance = 1.0f - opacity;
             } else {
                 transmittance *= alpha.y;

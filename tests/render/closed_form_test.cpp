@@ -1,5 +1,6 @@
 // SPEC §8 closed forms on the OpenCL kernel: slab and two-layer scenes at the extremes of opacity, length and step.
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -70,10 +71,12 @@ TEST_P(SlabTest, MeanVisibilityIsClosedForm) {
         ASSERT_EQ(h.count[0] % n, 0u);
         const double rays_hit = static_cast<double>(h.count[0] / n);
         for (int b = 1; b < settings.bins; ++b) EXPECT_EQ(h.count[b], 0u);
-        // Stated tolerances: double accumulation 1e-9 relative; float accumulation 2e-6 relative + n * 2^-24 of
-        // the ray's visibility (T and the run sum are float; see docs/accuracy.md).
+        // Stated tolerances: double accumulation 1e-9 relative; float accumulation (Kahan-compensated) 2e-6 + n * 2e-10
+        // relative (T, the run sum and the opacity are float; docs/accuracy.md gives the measured errors).
         // Fixed-point accumulation adds at most 2^-(s+1) per run and per ray (s = 48 here): kAbsolute.
-        const double tol = use_double ? 1e-9 : 2e-6 + n * 6e-8;
+        const double tol = use_double ? 1e-9 : 2e-6 + n * 2e-10;
+        std::printf("[ stats    ] slab alpha %.9g n %ld step %g %s: relative error of M %.3g\n", c.alpha, n, c.step,
+                    use_double ? "double" : "float", std::abs(h.visibility[0] - expected_mean) / expected_mean);
         EXPECT_NEAR(h.visibility[0], expected_mean, tol * expected_mean + kAbsolute / n)
             << "alpha " << c.alpha << " n " << n << " step " << c.step << (use_double ? " double" : " float");
         EXPECT_NEAR(h.ray_opacity_sum, rays_hit * ray_visibility, tol * rays_hit * ray_visibility + kAbsolute * rays_hit);
