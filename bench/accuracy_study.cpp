@@ -59,8 +59,9 @@ double max_relative_error(const ViewHistogram& h, double step, const ViewHistogr
     return worst;
 }
 
-// EMD of the shapes: both histograms normalised to unit mass (partial matching would call any histogram that lies
-// below the reference in every bin a perfect match).
+// EMD of where the visibility goes: the shares S_b / sum S of both histograms (unit mass; partial matching would
+// call any histogram lying below the reference a perfect match). On M itself the EMD is dominated by sparse bins
+// whose mean is the noise of a handful of samples, so M's error is given per bin over the well-sampled bins.
 double shape_emd(const std::vector<double>& a, const std::vector<double>& b) {
     double sa = 0, sb = 0;
     for (double v : a) sa += v;
@@ -106,7 +107,7 @@ void draw_pareto(const std::vector<Row>& rows, const std::string& path) {
         image.draw_line(left, py(std::pow(10, d)), width - right, py(std::pow(10, d)), grid);
         image.draw_text(left - 8, static_cast<int>(py(std::pow(10, d))) + 5, "1e" + std::to_string(int(d)), 14, ink, TextAlign::Right);
     }
-    image.draw_text(left, 30, "Speed/accuracy: EMD to the converged reference vs time per histogram (log-log)", 18, ink);
+    image.draw_text(left, 30, "Speed/accuracy: EMD (visibility shares) to the converged reference vs time per histogram", 18, ink);
     image.draw_text((left + width - right) / 2, height - 25, "time per histogram (ms)", 16, ink, TextAlign::Center);
     image.draw_text(10, top - 10, "EMD (bins)", 14, ink);
     std::map<std::string, int> dataset_index;
@@ -190,7 +191,7 @@ int main(int argc, char** argv) {
                     HistogramEngine& e = setting.float_precision ? float_engine : engine;
                     const auto [h, ms] = timed(e, tf, setting.settings, view, 3);
                     Row row{short_name, setting.name == "step 1.00" ? "default" : setting.name, bins};
-                    row.emd = shape_emd(h.visibility, reference.visibility);
+                    row.emd = shape_emd(h.visibility_sum, reference.visibility_sum);
                     row.max_relative = max_relative_error(h, setting.settings.step, reference, reference_settings.step);
                     row.ms = ms;
                     row.msamples_per_s = e.last_timing().samples / (e.last_timing().kernel_ms * 1e3);
@@ -201,8 +202,8 @@ int main(int argc, char** argv) {
             }
         }
         std::ostringstream csv, md;
-        csv << "dataset,setting,bins,emd,max_relative_error,ms_per_histogram,msamples_per_s\n";
-        md << "| dataset | setting | bins | EMD (bins) | max rel. error per bin | ms / histogram | M samples/s |\n"
+        csv << "dataset,setting,bins,emd_of_s_shares,max_relative_error_of_m,ms_per_histogram,msamples_per_s\n";
+        md << "| dataset | setting | bins | EMD of S shares (bins) | max rel. error of M per bin | ms / histogram | M samples/s |\n"
               "|---|---|---|---|---|---|---|\n";
         char line[512];
         for (const Row& r : rows) {

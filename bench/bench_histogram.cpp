@@ -14,6 +14,7 @@
 #include "render/cpu_reference.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/view_geometry.hpp"
+#include "search/search.hpp"
 
 namespace {
 
@@ -133,7 +134,6 @@ void BM_PopulationCached(benchmark::State& state) {
     for (auto _ : state) engine.compute_many(tfs, settings, {0, 0});
     const auto info = *engine.run_cache_info();
     state.counters["histograms/s"] = benchmark::Counter(60.0 * state.iterations(), benchmark::Counter::kIsRate);
-    state.counters["GA_60x20_s"] = benchmark::Counter(20.0 * state.iterations(), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
     state.counters["cache_build_ms"] = info.build_ms;
     state.counters["samples_per_run"] = static_cast<double>(info.samples) / static_cast<double>(info.runs);
 }
@@ -151,6 +151,27 @@ void BM_PopulationFullKernel(benchmark::State& state) {
     state.counters["histograms/s"] = benchmark::Counter(60.0 * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PopulationFullKernel)->ArgName("ray_spacing")->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+// A default GA run (P = 60, 20 generations, EMD) on engine at ray spacing 1, wall time including the run-cache build.
+void BM_GeneticAlgorithm(benchmark::State& state) {
+    const Volume& volume = engine_volume(VoxelType::UInt8);
+    SearchRequest request;
+    request.method = SearchMethod::Genetic;
+    request.settings.ray_spacing = 1.0;
+    request.start.entries = request.settings.tf_entries;
+    for (int i = 0; i < request.start.entries; ++i) request.start.alpha.push_back(0.1 * (i + 0.5) / request.start.entries);
+    request.interval = {0.5, 0.8};
+    request.amount = {GoalKind::Scale, 2.0};
+    double evaluations = 0;
+    for (auto _ : state) {
+        HistogramEngine engine(runtime(), volume);  // a fresh engine: the run cache is built inside the timing
+        const SearchOutcome outcome = run_search(engine, request);
+        evaluations += static_cast<double>(outcome.evaluations);
+    }
+    state.counters["evaluations"] = evaluations / state.iterations();
+    state.counters["histograms/s"] = benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_GeneticAlgorithm)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(2);
 
 // Ceiling 2: a plain C++ loop doing the same work as the kernel (float sampling, run accumulation, per-thread
 // histograms), on all hardware threads.
