@@ -72,6 +72,19 @@ void BM_FastPartial(benchmark::State& state) {
     report(state);
 }
 
+// The same with 2^18 bins of distinct inputs in rotation (at least 16 pairs): BM_FastPartial cycles through 16 pairs
+// only, few enough for the branch predictor to learn the partial path's data-dependent branches at <= 1024 bins.
+void BM_FastPartialManyInputs(benchmark::State& state) {
+    const int n = static_cast<int>(state.range(0));
+    const auto pairs = make_pairs(n, 1.3, std::max(16, (1 << 18) / n), 2);
+    std::size_t k = 0;
+    for (auto _ : state) {
+        const Pair& p = pairs[k++ % pairs.size()];
+        benchmark::DoNotOptimize(vh::emd(p.a, p.b));
+    }
+    report(state);
+}
+
 void simplex_bench(benchmark::State& state, vh::EmdInit init, double ratio) {
     const auto pairs = make_pairs(static_cast<int>(state.range(0)), ratio, 8, 3);
     vh::DistanceOptions o;
@@ -98,6 +111,7 @@ void BM_SimplexVogelEqual(benchmark::State& s) { simplex_bench(s, vh::EmdInit::V
 
 BENCHMARK(BM_FastEqualMass)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096);
 BENCHMARK(BM_FastPartial)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096);
+BENCHMARK(BM_FastPartialManyInputs)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096);
 BENCHMARK(BM_SimplexNorthWestPartial)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimplexVogelPartial)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimplexNorthWestEqual)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096)->Unit(benchmark::kMicrosecond);

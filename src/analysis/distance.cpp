@@ -35,37 +35,42 @@ double exact_scale(std::span<const double> a, std::span<const double> b) {
     return std::ldexp(1.0, -e);
 }
 
-// One pass over both histograms: totals, the largest value, and whether any value is NaN, infinite or negative.
+// One pass over both histograms: totals, the largest value, and whether any value may be NaN, infinite or
+// negative. Written so that it vectorises: NaN and infinity show in the totals (a total that is not finite), a
+// negative value in the minimum. `bad` can also be set by totals that overflow from finite values; the caller
+// re-checks bin by bin (check_pair), which only throws for a real NaN, infinity or negative value.
 struct PairScan {
     double ta = 0, tb = 0, mx = 0;
     bool bad = false;
 };
 PairScan scan_pair(std::span<const double> a, std::span<const double> b) {
-    const std::size_t n = a.size();
-    double ta[4] = {0, 0, 0, 0}, tb[4] = {0, 0, 0, 0}, mx[4] = {0, 0, 0, 0};
-    bool bad = false;
-    constexpr double big = std::numeric_limits<double>::max();
+    const std::size_t n = std::min(a.size(), b.size());
+    const double* pa = a.data();
+    const double* pb = b.data();
+    double ta[4] = {0, 0, 0, 0}, tb[4] = {0, 0, 0, 0}, mx[4] = {0, 0, 0, 0}, mn[4] = {0, 0, 0, 0};
     std::size_t i = 0;
     for (; i + 4 <= n; i += 4)
         for (int t = 0; t < 4; ++t) {
-            const double x = a[i + t], y = b[i + t];
-            bad |= !(x >= 0.0 && x <= big) | !(y >= 0.0 && y <= big);
+            const double x = pa[i + t], y = pb[i + t];
             ta[t] += x;
             tb[t] += y;
-            mx[t] = std::max(mx[t], std::max(x, y));
+            const double hi = x > y ? x : y, lo = x < y ? x : y;
+            mx[t] = mx[t] > hi ? mx[t] : hi;
+            mn[t] = mn[t] < lo ? mn[t] : lo;
         }
     for (; i < n; ++i) {
-        const double x = a[i], y = b[i];
-        bad |= !(x >= 0.0 && x <= big) | !(y >= 0.0 && y <= big);
+        const double x = pa[i], y = pb[i];
         ta[0] += x;
         tb[0] += y;
         mx[0] = std::max(mx[0], std::max(x, y));
+        mn[0] = std::min(mn[0], std::min(x, y));
     }
     PairScan s;
     s.ta = (ta[0] + ta[1]) + (ta[2] + ta[3]);
     s.tb = (tb[0] + tb[1]) + (tb[2] + tb[3]);
     s.mx = std::max(std::max(mx[0], mx[1]), std::max(mx[2], mx[3]));
-    s.bad = bad;
+    const double lo = std::min(std::min(mn[0], mn[1]), std::min(mn[2], mn[3]));
+    s.bad = !std::isfinite(s.ta) || !std::isfinite(s.tb) || !(lo >= 0.0) || a.size() != b.size();
     return s;
 }
 

@@ -1,4 +1,5 @@
-// EMD fast paths on a line: CDF difference for equal mass, a dual greedy (1-Lipschitz potential >= 0) for partial matching.
+// EMD fast paths on a line: CDF difference for equal mass; for partial matching a primal slope trick (sorted array),
+// with the dual greedy (1-Lipschitz potential >= 0, pairing heap) as the O(n log n) worst-case and ill-conditioned path.
 #include "analysis/emd_line.hpp"
 
 #include <algorithm>
@@ -103,17 +104,7 @@ struct PairingHeap {
 // |T_k| < E exactly when P_{<k} < Q_{<k}, and |T_k| orders like C_k = P_{<k} - Q_{<k}; these comparisons use
 // prefix sums of p and q separately so a tiny p next to a huge q is still ordered correctly. The value is then
 // evaluated as sum (p_i - q_i) phi_i, with no cancellation against the (possibly huge) T_k.
-double line_transport_cost_partial(std::span<const double> p, std::span<const double> q) {
-    const std::size_t n = std::min(p.size(), q.size());
-    double P = 0.0, Q = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        P += p[i];
-        Q += q[i];
-    }
-    return line_transport_cost_partial(p, q, P, Q);
-}
-
-double line_transport_cost_partial(std::span<const double> p, std::span<const double> q, double P, double Q) {
+double line_transport_cost_partial_potential(std::span<const double> p, std::span<const double> q, double P, double Q) {
     const std::size_t n = std::min(p.size(), q.size());
     if (n <= 1) return 0.0;
     if (P > Q) {
@@ -171,6 +162,84 @@ double line_transport_cost_partial(std::span<const double> p, std::span<const do
     }
     const double v = v0 + v1;
     return v > 0 ? v : 0.0;
+}
+
+namespace {
+
+// The primal slope trick (docs/distances.md): p the lighter side. a_k = sum_{i<=k} (q_i - p_i) is the excess of
+// capacity over supply up to bin k. The optimal cost is the L1 isotonic regression of a_0..a_{n-2} onto
+// non-decreasing sequences with values in [0, E], E = a_{n-1} = Q - P, computed with one multiset L of breakpoints
+// (floor: infinitely many zeros). Per bin: cost += max(L) - a when positive; then "pop max, push max(a,0) twice"
+// if max(L) > a, else "push a". L is a sorted array (ascending, g[0] = 0 the floor): both cases are one insertion
+// of f = max(a,0) twice below the elements greater than f, the max dropping off the top when it was one of them.
+// The final cost adds sum over L of max(s - E, 0). Returns -1 when more than `budget` element shifts would be
+// needed (the caller then uses the O(n log n) potential greedy), so the worst case stays O(n log n).
+double slope_trick_partial(const double* p, const double* q, std::size_t n, std::size_t budget) {
+    thread_local std::vector<double> store;
+    if (store.size() < n + 4) store.resize(n + 4);
+    double* g = store.data();
+    g[0] = 0.0;
+    std::size_t t = 1, shifts = 0;
+    double a = 0.0, cost = 0.0;
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+        a += q[k] - p[k];
+        const double f = std::max(a, 0.0);
+        // max(L) - a is > 0 exactly when the max is popped (with a < 0 the max may be the floor, 0). std::max, not a
+        // branch: the outcome is as good as random.
+        cost += std::max(g[t - 1] - a, 0.0);
+        std::size_t j = t - 1;
+        while (g[j] > f) {  // the floor g[0] = 0 <= f stops it
+            g[j + 2] = g[j];
+            --j;
+        }
+        g[j + 1] = f;
+        g[j + 2] = f;  // beyond the new size when nothing was popped: harmless
+        ++t;
+        shifts += t - 2 - j;
+        if (shifts > budget) return -1.0;
+    }
+    a += q[n - 1] - p[n - 1];  // = E, by the same running sum
+    double c0 = 0.0, c1 = 0.0;
+    std::size_t i = 1;
+    for (; i + 1 < t; i += 2) {
+        c0 += std::max(g[i] - a, 0.0);
+        c1 += std::max(g[i + 1] - a, 0.0);
+    }
+    for (; i < t; ++i) {
+        c0 += std::max(g[i] - a, 0.0);
+    }
+    return cost + (c0 + c1);
+}
+
+}  // namespace
+
+double line_transport_cost_partial(std::span<const double> p, std::span<const double> q, double P, double Q) {
+    const std::size_t n = std::min(p.size(), q.size());
+    if (n <= 1) return 0.0;
+    if (P > Q) {
+        std::swap(p, q);
+        std::swap(P, Q);
+    }
+    // The slope trick works with the running excess a_k and differences of its values, so its absolute error is
+    // about n * eps * Q; relative to the cost (which scales with P) that is fine while Q / P is moderate. Past
+    // kMaxRatio, and when the multiset work exceeds the budget, the potential greedy (separate prefix sums of p and
+    // q, cancellation-free value) is used.
+    constexpr double kMaxRatio = 1024.0;
+    if (Q <= kMaxRatio * P) {
+        const double c = slope_trick_partial(p.data(), q.data(), n, 24 * n + 1024);
+        if (c >= 0.0) return c;
+    }
+    return line_transport_cost_partial_potential(p, q, P, Q);
+}
+
+double line_transport_cost_partial(std::span<const double> p, std::span<const double> q) {
+    const std::size_t n = std::min(p.size(), q.size());
+    double P = 0.0, Q = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        P += p[i];
+        Q += q[i];
+    }
+    return line_transport_cost_partial(p, q, P, Q);
 }
 
 }  // namespace vh

@@ -9,9 +9,14 @@ double line_transport_cost_equal(std::span<const double> p, std::span<const doub
 
 // Optimal partial transport cost: all of the lighter histogram moved into the heavier one (each bin j of the
 // heavier receives at most its mass), minimising sum f_ij |i - j|. Exact for any masses; O(n log n) worst case.
+// A primal slope trick on a sorted array (O(n + shifts), shifts bounded by a budget of 24n + 1024) when the
+// totals differ by at most 1024x, the dual potential greedy below otherwise or when the budget runs out.
 // Both spans must have the same length, values finite and >= 0 (not checked here).
 double line_transport_cost_partial(std::span<const double> p, std::span<const double> q);
 // The same with the totals P = sum p, Q = sum q already known.
 double line_transport_cost_partial(std::span<const double> p, std::span<const double> q, double P, double Q);
+// The dual potential greedy alone (pairing heap, O(n log n); comparisons on separate prefix sums of p and q and a
+// cancellation-free value, so a tiny histogram against a huge one keeps full relative accuracy). For tests.
+double line_transport_cost_partial_potential(std::span<const double> p, std::span<const double> q, double P, double Q);
 
 }  // namespace vh
