@@ -49,6 +49,10 @@ VhView view_parameters(const ViewGeometry& g, const Volume& volume, int view_ind
     return vp;
 }
 
+// Local buffers rounded up to whole 4 KiB pages: on CPU devices the local histograms of work-groups running on
+// different cores would otherwise share cache lines, and every flush would bounce them between the cores.
+std::size_t padded_local_bytes(std::size_t bytes) { return (bytes + 4095) / 4096 * 4096; }
+
 int round_up(int value, int multiple) { return (value + multiple - 1) / multiple * multiple; }
 
 }  // namespace
@@ -142,9 +146,9 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
         kernel.setArg(arg++, sum_buffer);
         kernel.setArg(arg++, count_buffer);
         kernel.setArg(arg++, extra_buffer);
-        kernel.setArg(arg++, cl::Local(bins * sizeof(cl_ulong)));
-        kernel.setArg(arg++, cl::Local(bins * sizeof(cl_uint)));
-        kernel.setArg(arg++, cl::Local(VH_EXTRA_COUNT * sizeof(cl_ulong)));
+        kernel.setArg(arg++, cl::Local(padded_local_bytes(bins * sizeof(cl_ulong))));
+        kernel.setArg(arg++, cl::Local(padded_local_bytes(bins * sizeof(cl_uint))));
+        kernel.setArg(arg++, cl::Local(padded_local_bytes(VH_EXTRA_COUNT * sizeof(cl_ulong))));
         const int items_a = (g0.width + config_.tile_width - 1) / config_.tile_width;
         const int items_b = (g0.height + config_.tile_height - 1) / config_.tile_height;
         const cl::NDRange global(round_up(items_a, config_.group_width), round_up(items_b, config_.group_height),
@@ -340,7 +344,7 @@ void HistogramEngine::build_run_cache(const HistogramSettings& settings, const V
         kernel.setArg(8, sizeof(cl_mem), nullptr);  // offsets unused in pass 1
         kernel.setArg(9, sizeof(cl_mem), nullptr);  // runs == 0 selects pass 1
         kernel.setArg(10, count_buffer);
-        kernel.setArg(11, cl::Local(settings.bins * sizeof(cl_uint)));
+        kernel.setArg(11, cl::Local(padded_local_bytes(settings.bins * sizeof(cl_uint))));
         const cl::NDRange global((g.width + 7) / 8, (g.height + 7) / 8);
         q.enqueueNDRangeKernel(kernel, cl::NullRange, global, cl::NDRange(1, 1));
         std::vector<cl_uint> per_ray(rays);
@@ -414,8 +418,8 @@ std::vector<ViewHistogram> HistogramEngine::evaluate_runs(const std::vector<TfTa
         kernel.setArg(arg++, cache.fixed_scale);
         kernel.setArg(arg++, sum_buffer);
         kernel.setArg(arg++, opacity_buffer);
-        kernel.setArg(arg++, cl::Local(bins * lanes * sizeof(cl_ulong)));
-        kernel.setArg(arg++, cl::Local(lanes * sizeof(cl_ulong)));
+        kernel.setArg(arg++, cl::Local(padded_local_bytes(bins * lanes * sizeof(cl_ulong))));
+        kernel.setArg(arg++, cl::Local(padded_local_bytes(lanes * sizeof(cl_ulong))));
         const std::size_t items = (cache.info.rays + kRaysPerItem - 1) / kRaysPerItem;
         q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(items), cl::NDRange(1));
         q.enqueueReadBuffer(sum_buffer, CL_FALSE, 0, sums.size() * sizeof(cl_ulong), sums.data());
