@@ -24,12 +24,11 @@ __kernel void render_image(__global const VOXEL_T* volume, __global const float4
     int first = 0, last = -1;
     if (clip_ray(start, step, upper, samples, &first, &last)) {
         const float entry_factor = (float)entries;
+        const float inverse_span = value_span > 0.0f ? 1.0f / value_span : 0.0f;
         for (int k = first; k <= last; ++k) {
             const real3 c = start + ((real)k + (real)0.5) * step;
             const float f = sample_field(volume, c, dims);
-            const int entry = value_span > 0.0f ? clamp((int)floor((f - value_lo) * entry_factor / value_span), 0,
-                                                        entries - 1)
-                                                : 0;
+            const int entry = classify(f - value_lo, entry_factor, value_span, inverse_span, entries - 1);
             const real2 a_pair = alpha[entry];
             if (a_pair.x == 0) continue;
             real3 rgb = convert_real3(color[entry].xyz);

@@ -37,7 +37,8 @@ inline float load_voxel(__global const VOXEL_T* volume, VH_INDEX_T index) { retu
 /* f at continuous voxel coordinate c (SPEC §1: trilinear between centres, clamp-to-edge; or nearest). */
 inline float sample_field(__global const VOXEL_T* volume, real3 c, int3 dims) {
 #if VH_NEAREST
-    int3 i = clamp(convert_int3(floor(c + (real)0.5)), (int3)(0), dims - 1);
+    /* c >= -0.5 inside the box, so truncation is floor */
+    int3 i = clamp(convert_int3(fmax(c + (real)0.5, (real3)(0))), (int3)(0), dims - 1);
     return load_voxel(volume, i.x + (VH_INDEX_T)dims.x * (i.y + (VH_INDEX_T)dims.y * i.z));
 #else
     real3 cc = clamp(c, (real3)(0), convert_real3(dims - 1));
@@ -102,7 +103,8 @@ inline bool clip_ray(real3 start, real3 step, real3 upper, int samples, int* fir
 inline int classify(float rel, float factor, float span, float inverse_span, int top) {
     if (!(span > 0.0f)) return 0; /* hi == lo: every sample has x = 0 */
     const float scaled = rel * factor;
-    int q = (int)floor(scaled * inverse_span);
+    /* truncation is floor for x >= 0 (and floor() is a library call on some CPU devices); below 0 clamps to 0 */
+    int q = (int)clamp(scaled * inverse_span, 0.0f, (float)top + 1.0f);
     q += (float)(q + 1) * span <= scaled ? 1 : 0;
     q -= (float)q * span > scaled ? 1 : 0;
     return clamp(q, 0, top);
