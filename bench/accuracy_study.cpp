@@ -110,6 +110,7 @@ void draw_pareto(const std::vector<Row>& rows, const std::string& path) {
     image.draw_text(left, 30, "Speed/accuracy: EMD (visibility shares) to the converged reference vs time per histogram", 18, ink);
     image.draw_text((left + width - right) / 2, height - 25, "time per histogram (ms)", 16, ink, TextAlign::Center);
     image.draw_text(10, top - 10, "EMD (bins)", 14, ink);
+    image.draw_text(width - right + 20, top, "32 bins; lines: Pareto fronts", 13, ink);
     std::map<std::string, int> dataset_index;
     for (const Row& r : rows) dataset_index.emplace(r.dataset, static_cast<int>(dataset_index.size()));
     for (const auto& [dataset, index] : dataset_index) {
@@ -130,9 +131,9 @@ void draw_pareto(const std::vector<Row>& rows, const std::string& path) {
                 previous = p;
             }
         }
-        const int ly = top + 20 + 24 * index;
+        const int ly = top + 30 + 24 * index;
         image.fill_disc(width - right + 30, ly - 5, 6, color);
-        image.draw_text(width - right + 45, ly, dataset + " (32 bins; line = Pareto front)", 14, ink);
+        image.draw_text(width - right + 45, ly, dataset, 14, ink);
     }
     write_png(image, path);
 }
