@@ -9,7 +9,7 @@
 #include "common/error.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
-#include "render/view_geometry.hpp"
+#include "render/histogram_run.hpp"
 
 namespace vh::cli {
 
@@ -32,30 +32,16 @@ void run_histogram(const HistogramOptions& o) {
     const TransferFunction tf = load_tf(o.tf);
     ClRuntime runtime(o.device.empty() ? std::nullopt : std::optional<std::string>(o.device));
     std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
-    KernelConfig config;
+    KernelConfig config = default_kernel_config(runtime.info().type);
     config.double_accumulation = o.precision == "double";
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
     const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
     const auto t_compute = std::chrono::steady_clock::now();
-    HistogramRun run;
-    run.views = engine.compute(table, settings, views);
+    HistogramRun run = make_histogram_run(volume, settings, {lo, hi}, runtime.description(), tf.source,
+                                          engine.compute(table, settings, views));
     const double compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compute).count();
-
-    const ViewGeometry g = make_view_geometry(volume, views.front(), settings.step, settings.ray_spacing);
-    run.volume_path = volume.path;
-    run.dims = volume.dims;
-    run.spacing = volume.spacing;
-    run.voxel_type = to_string(volume.type);
-    run.range = {lo, hi};
-    run.settings = settings;
-    run.settings.range = std::make_pair(lo, hi);
-    run.image_width = g.width;
-    run.image_height = g.height;
-    run.samples_per_ray = g.samples_per_ray;
-    run.device = runtime.description();
-    run.tf_source = tf.source;
     const EngineTiming& t = engine.last_timing();
     run.timing_ms = {{"kernel", t.kernel_ms},
                      {"compute", compute_ms},
@@ -67,7 +53,7 @@ void run_histogram(const HistogramOptions& o) {
     if (!o.csv.empty()) write_histogram_csv(run, o.csv);
     if (o.json.empty() && o.csv.empty()) std::cout << to_json(run).dump(1) << "\n";
     std::fprintf(stderr, "vishist: %zu view(s), %d bins, image %dx%d, %d samples/ray, %.1f ms (%.1f M samples/s)\n",
-                 views.size(), settings.bins, g.width, g.height, g.samples_per_ray, compute_ms,
+                 views.size(), settings.bins, run.image_width, run.image_height, run.samples_per_ray, compute_ms,
                  t.kernel_ms > 0 ? t.samples / (t.kernel_ms * 1000.0) : 0.0);
     if (!o.json.empty()) std::fprintf(stderr, "vishist: wrote %s\n", o.json.c_str());
     if (!o.csv.empty()) std::fprintf(stderr, "vishist: wrote %s\n", o.csv.c_str());

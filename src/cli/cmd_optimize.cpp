@@ -77,7 +77,7 @@ void run_optimize(OptimizeOptions o, const Given& given) {
     const Volume volume = load_volume(o.volume);
     ClRuntime runtime(o.device.empty() ? std::nullopt : std::optional<std::string>(o.device));
     std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
-    KernelConfig config;
+    KernelConfig config = default_kernel_config(runtime.info().type);
     config.double_accumulation = o.precision == "double";
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(q.settings);

@@ -10,6 +10,7 @@
 #include "image/ring_figure.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
+#include "render/histogram_run.hpp"
 #include "render/view_geometry.hpp"
 #include "render/volume_renderer.hpp"
 
@@ -45,24 +46,10 @@ void run_sweep(const SweepOptions& o) {
 
     // All V views in one launch.
     const auto t_compute = Clock::now();
-    HistogramRun run;
-    run.views = engine.compute(table, settings, views);
+    HistogramRun run = make_histogram_run(volume, settings, {lo, hi}, runtime.description(), tf.source,
+                                          engine.compute(table, settings, views));
     const double compute_ms = ms_since(t_compute);
     const double per_second = compute_ms > 0 ? views.size() / (compute_ms / 1000.0) : 0.0;
-
-    const ViewGeometry g = make_view_geometry(volume, views.front(), settings.step, settings.ray_spacing);
-    run.volume_path = volume.path;
-    run.dims = volume.dims;
-    run.spacing = volume.spacing;
-    run.voxel_type = to_string(volume.type);
-    run.range = {lo, hi};
-    run.settings = settings;
-    run.settings.range = std::make_pair(lo, hi);
-    run.image_width = g.width;
-    run.image_height = g.height;
-    run.samples_per_ray = g.samples_per_ray;
-    run.device = runtime.description();
-    run.tf_source = tf.source;
 
     // The centre rendering, sized to the ring's inner circle.
     RingFigureOptions figure;
@@ -102,7 +89,7 @@ void run_sweep(const SweepOptions& o) {
     std::fprintf(stderr,
                  "vishist: %zu views, %d bins, image %dx%d, %d samples/ray: %.1f ms in one launch = %.1f histograms/s "
                  "(kernel %.1f ms, %.1f M samples/s)\n",
-                 views.size(), settings.bins, g.width, g.height, g.samples_per_ray, compute_ms, per_second, t.kernel_ms,
+                 views.size(), settings.bins, run.image_width, run.image_height, run.samples_per_ray, compute_ms, per_second, t.kernel_ms,
                  t.kernel_ms > 0 ? t.samples / (t.kernel_ms * 1000.0) : 0.0);
     std::fprintf(stderr, "vishist: wrote %s\n", o.output.c_str());
     if (!o.json.empty()) std::fprintf(stderr, "vishist: wrote %s\n", o.json.c_str());

@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/view_geometry.hpp"
+#include "render/kernel_view.hpp"
 #include "vh_types.h"
 
 namespace vh {
@@ -18,42 +19,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-// A double as float hi + lo.
-void split(const glm::dvec3& value, float hi[4], float lo[4]) {
-    for (int a = 0; a < 3; ++a) {
-        hi[a] = static_cast<float>(value[a]);
-        lo[a] = static_cast<float>(value[a] - static_cast<double>(hi[a]));
-    }
-    hi[3] = lo[3] = 0.0f;
-}
-// World point/vector to continuous voxel coordinates (voxel centres at integers).
-glm::dvec3 to_voxel_point(const glm::dvec3& p, const Volume& vol) {
-    glm::dvec3 c;
-    for (int a = 0; a < 3; ++a) c[a] = p[a] / vol.spacing[a] + vol.dims[a] / 2.0 - 0.5;
-    return c;
-}
-glm::dvec3 to_voxel_vector(const glm::dvec3& v, const Volume& vol) {
-    glm::dvec3 c;
-    for (int a = 0; a < 3; ++a) c[a] = v[a] / vol.spacing[a];
-    return c;
-}
-
-// The kernel's view of one view's ray grid, in continuous voxel coordinates.
-VhView view_parameters(const ViewGeometry& g, const Volume& volume, int view_index) {
-    VhView vp{};
-    split(to_voxel_point(g.ray_origin(0, 0), volume), vp.origin, vp.origin_lo);
-    split(to_voxel_vector(g.ray_spacing * g.axis_u, volume), vp.axis_u, vp.axis_u_lo);
-    split(to_voxel_vector(g.ray_spacing * g.axis_v, volume), vp.axis_v, vp.axis_v_lo);
-    split(to_voxel_vector(g.step * g.direction, volume), vp.step, vp.step_lo);
-    vp.view_index = view_index;
-    return vp;
-}
-
 // Local buffers rounded up to whole 4 KiB pages: on CPU devices the local histograms of work-groups running on
 // different cores would otherwise share cache lines, and every flush would bounce them between the cores.
 std::size_t padded_local_bytes(std::size_t bytes) { return (bytes + 4095) / 4096 * 4096; }
-
-int round_up(int value, int multiple) { return (value + multiple - 1) / multiple * multiple; }
 
 }  // namespace
 
@@ -101,7 +69,7 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     for (std::size_t i = 0; i < views.size(); ++i) {
         const ViewGeometry g = make_view_geometry(volume_, views[i], settings.step, settings.ray_spacing);
         if (i == 0) g0 = g;
-        view_params[i] = view_parameters(g, volume_, static_cast<int>(i));
+        view_params[i] = kernel_view(g, volume_, static_cast<int>(i));
     }
     const double fixed_scale = std::ldexp(1.0, fixed_bits_for(g0));
     VhLaunch launch = launch_for(g0, settings, fixed_scale);
@@ -192,7 +160,7 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
 
 double HistogramEngine::sample_only_ms(const HistogramSettings& settings, const View& view) {
     const ViewGeometry g = make_view_geometry(volume_, view, settings.step, settings.ray_spacing);
-    VhView vp = view_parameters(g, volume_, 0);
+    VhView vp = kernel_view(g, volume_, 0);
     const VhLaunch launch = launch_for(g, settings, 1.0);
     cl::Program program = runtime_.program(
         "visibility.cl", visibility_build_options(volume_.type, settings.interpolation, config_,
@@ -311,11 +279,9 @@ void HistogramEngine::build_run_cache(const HistogramSettings& settings, const V
         cache->classes += bin_high[e] - bin_low[e] + 1;
     }
 
-    VhView vp = view_parameters(g, volume_, 0);
+    VhView vp = kernel_view(g, volume_, 0);
     const VhLaunch launch = launch_for(g, settings, cache->fixed_scale);
     const std::size_t rays = static_cast<std::size_t>(g.width) * g.height;
-    KernelConfig build_config = config_;
-    build_config.double_accumulation = true;
     const bool wide_index = volume_.voxel_count() >= (std::int64_t{1} << 31);
     cl::Program program = runtime_.program(
         "population.cl", visibility_build_options(volume_.type, settings.interpolation, true, wide_index));

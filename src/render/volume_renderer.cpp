@@ -4,33 +4,10 @@
 #include <chrono>
 
 #include "cl/kernel_config.hpp"
+#include "render/kernel_view.hpp"
 #include "vh_types.h"
 
 namespace vh {
-
-namespace {
-
-// A double as float hi + lo (as the histogram engine passes its views).
-void split(const glm::dvec3& value, float hi[4], float lo[4]) {
-    for (int a = 0; a < 3; ++a) {
-        hi[a] = static_cast<float>(value[a]);
-        lo[a] = static_cast<float>(value[a] - static_cast<double>(hi[a]));
-    }
-    hi[3] = lo[3] = 0.0f;
-}
-glm::dvec3 to_voxel_point(const glm::dvec3& p, const Volume& vol) {
-    glm::dvec3 c;
-    for (int a = 0; a < 3; ++a) c[a] = p[a] / vol.spacing[a] + vol.dims[a] / 2.0 - 0.5;
-    return c;
-}
-glm::dvec3 to_voxel_vector(const glm::dvec3& v, const Volume& vol) {
-    glm::dvec3 c;
-    for (int a = 0; a < 3; ++a) c[a] = v[a] / vol.spacing[a];
-    return c;
-}
-int round_up(int value, int multiple) { return (value + multiple - 1) / multiple * multiple; }
-
-}  // namespace
 
 VolumeRenderer::VolumeRenderer(ClRuntime& runtime, const Volume& volume, bool double_precision)
     : runtime_(runtime), volume_(volume), double_precision_(double_precision && runtime.info().fp64),
@@ -48,11 +25,7 @@ RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings
     const RenderTable table = make_render_table(tf, settings, lo, hi);
     const int entries = settings.tf_entries;
 
-    VhView vp{};
-    split(to_voxel_point(g.ray_origin(0, 0), volume_), vp.origin, vp.origin_lo);
-    split(to_voxel_vector(g.ray_spacing * g.axis_u, volume_), vp.axis_u, vp.axis_u_lo);
-    split(to_voxel_vector(g.ray_spacing * g.axis_v, volume_), vp.axis_v, vp.axis_v_lo);
-    split(to_voxel_vector(g.step * g.direction, volume_), vp.step, vp.step_lo);
+    VhView vp = kernel_view(g, volume_, 0);
 
     std::vector<cl_float4> colors(entries);
     std::vector<double> pairs_double(2 * static_cast<std::size_t>(entries));

@@ -7,33 +7,10 @@
 #include "cl/cl_error.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/view_geometry.hpp"
+#include "render/kernel_view.hpp"
 #include "vh_types.h"
 
 namespace vh {
-
-namespace {
-
-// The ray parameters exactly as HistogramEngine::compute builds them (src/render/histogram_engine.cpp).
-void split(const glm::dvec3& value, float hi[4], float lo[4]) {
-    for (int a = 0; a < 3; ++a) {
-        hi[a] = static_cast<float>(value[a]);
-        lo[a] = static_cast<float>(value[a] - static_cast<double>(hi[a]));
-    }
-    hi[3] = lo[3] = 0.0f;
-}
-glm::dvec3 to_voxel_point(const glm::dvec3& p, const Volume& vol) {
-    glm::dvec3 c;
-    for (int a = 0; a < 3; ++a) c[a] = p[a] / vol.spacing[a] + vol.dims[a] / 2.0 - 0.5;
-    return c;
-}
-glm::dvec3 to_voxel_vector(const glm::dvec3& v, const Volume& vol) {
-    glm::dvec3 c;
-    for (int a = 0; a < 3; ++a) c[a] = v[a] / vol.spacing[a];
-    return c;
-}
-int round_up(int value, int multiple) { return (value + multiple - 1) / multiple * multiple; }
-
-}  // namespace
 
 std::vector<std::uint64_t> slice_counts(ClRuntime& runtime, const Volume& volume, const HistogramSettings& settings,
                                         const View& view, const Interval& interval, bool double_positions) {
@@ -44,11 +21,7 @@ std::vector<std::uint64_t> slice_counts(ClRuntime& runtime, const Volume& volume
     const int bin_lo = bins.front(), bin_hi = bins.back();
     if (!runtime.info().fp64) double_positions = false;
 
-    VhView vp{};
-    split(to_voxel_point(g.ray_origin(0, 0), volume), vp.origin, vp.origin_lo);
-    split(to_voxel_vector(g.ray_spacing * g.axis_u, volume), vp.axis_u, vp.axis_u_lo);
-    split(to_voxel_vector(g.ray_spacing * g.axis_v, volume), vp.axis_v, vp.axis_v_lo);
-    split(to_voxel_vector(g.step * g.direction, volume), vp.step, vp.step_lo);
+    VhView vp = kernel_view(g, volume, 0);
     const auto [lo, hi] = value_range(volume, settings);
     VhLaunch launch{};
     for (int a = 0; a < 3; ++a) launch.dims[a] = static_cast<vh_int>(volume.dims[a]);
