@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "common/error.hpp"
+#include "io/json_file.hpp"
 
 namespace vh {
 
@@ -164,14 +165,7 @@ void write_histogram_csv(const HistogramRun& run, const std::string& path) {
 }
 
 HistogramRun read_histogram_json(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, "cannot open histogram file");
-    json doc;
-    try {
-        doc = json::parse(in);
-    } catch (const json::exception& e) {
-        throw InputError(path, std::string("is not valid JSON: ") + e.what());
-    }
+    json doc = read_json_file(path, "histogram file");
     return histogram_run_from_json(doc, path);
 }
 

@@ -6,6 +6,7 @@
 
 #include "analysis/distance.hpp"
 #include "common/error.hpp"
+#include "io/json_file.hpp"
 #include "io/histogram_json.hpp"
 
 namespace vh {
@@ -105,14 +106,7 @@ std::vector<double> histogram_list(const json& doc, const char* key, const std::
 }  // namespace
 
 GoalFile read_goal_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, "cannot open goal file");
-    json doc;
-    try {
-        doc = json::parse(in);
-    } catch (const json::exception& e) {
-        throw InputError(path, std::string("is not valid JSON: ") + e.what());
-    }
+    json doc = read_json_file(path, "goal file");
     if (!doc.is_object() || doc.value("kind", std::string()) != "vishist-goal")
         throw InputError(path, "is not a goal file (made by `vishist goal`; no \"kind\": \"vishist-goal\")");
     GoalFile g;

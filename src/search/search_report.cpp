@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "io/json_file.hpp"
 #include "io/histogram_json.hpp"
 
 namespace vh {
@@ -90,14 +91,7 @@ std::optional<TfTable> tf_table_from_json(const json& doc, const std::string& wh
 }
 
 TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, "cannot open transfer function file");
-    json doc;
-    try {
-        doc = json::parse(in);
-    } catch (const json::exception& e) {
-        throw InputError(path, std::string("is not valid JSON: ") + e.what());
-    }
+    json doc = read_json_file(path, "transfer function file");
     if (auto table = tf_table_from_json(doc, path)) {
         if (table->entries != entries)
             throw UsageError(path + ": its table has " + std::to_string(table->entries) +

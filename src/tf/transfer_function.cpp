@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "io/json_file.hpp"
 #include "io/histogram_json.hpp"
 
 namespace vh {
@@ -125,14 +126,7 @@ void validate(const TransferFunction& tf, const std::string& what) {
 }
 
 TransferFunction read_transfer_function(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, "cannot open transfer function file");
-    json doc;
-    try {
-        doc = json::parse(in);
-    } catch (const json::exception& e) {
-        throw InputError(path, std::string("is not valid JSON: ") + e.what());
-    }
+    json doc = read_json_file(path, "transfer function file");
     TransferFunction tf;
     try {
         if (doc.is_array()) {
