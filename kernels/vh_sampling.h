@@ -34,12 +34,17 @@ typedef float3 real3;
 
 inline float load_voxel(__global const VOXEL_T* volume, VH_INDEX_T index) { return (float)volume[index]; }
 
+/* Index of the voxel nearest to continuous voxel coordinate c (ties go up). */
+inline VH_INDEX_T nearest_index(real3 c, int3 dims) {
+    /* c >= -0.5 inside the box, so truncation is floor */
+    const int3 i = clamp(convert_int3(fmax(c + (real)0.5, (real3)(0))), (int3)(0), dims - 1);
+    return i.x + (VH_INDEX_T)dims.x * (i.y + (VH_INDEX_T)dims.y * i.z);
+}
+
 /* f at continuous voxel coordinate c (SPEC §1: trilinear between centres, clamp-to-edge; or nearest). */
 inline float sample_field(__global const VOXEL_T* volume, real3 c, int3 dims) {
 #if VH_NEAREST
-    /* c >= -0.5 inside the box, so truncation is floor */
-    int3 i = clamp(convert_int3(fmax(c + (real)0.5, (real3)(0))), (int3)(0), dims - 1);
-    return load_voxel(volume, i.x + (VH_INDEX_T)dims.x * (i.y + (VH_INDEX_T)dims.y * i.z));
+    return load_voxel(volume, nearest_index(c, dims));
 #else
     real3 cc = clamp(c, (real3)(0), convert_real3(dims - 1));
     int3 i0 = min(convert_int3(cc), max(dims - 2, (int3)(0)));

@@ -10,6 +10,12 @@
 #ifndef VH_TILE_H
 #define VH_TILE_H 1 /* and along b */
 #endif
+#ifndef VH_CLASS_LUT
+#define VH_CLASS_LUT 0 /* 1: nearest sampling of integer voxels; (entry, bin) of every voxel value from a table */
+#endif
+#ifndef VH_LUT_OFFSET
+#define VH_LUT_OFFSET 0 /* added to a voxel value to index the table (32768 for short) */
+#endif
 #ifndef VH_SHARED_LOCAL
 #define VH_SHARED_LOCAL 1 /* 1: work-items of a group share the local histogram (atomics); 0: one item per group */
 #endif
@@ -31,7 +37,8 @@ inline void flush_run(__local ulong* local_sum, __local uint* local_count, int b
 }
 
 /* Marches one ray and adds its runs to the local histogram. */
-inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, __global const VhView* v,
+inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
+                      __global const VhView* v,
                       const VhLaunch* launch, int a, int b, __local ulong* local_sum, __local uint* local_count,
                       __local ulong* local_extra, real fixed_scale) {
     const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
@@ -58,11 +65,16 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
     uint run_count = 0;
     real3 position = start + ((real)first + (real)0.5) * step;
     for (int k = first; k <= last; ++k, position = start + ((real)k + (real)0.5) * step) {
+#if VH_CLASS_LUT
+        const ushort2 value_class = class_lut[(int)volume[nearest_index(position, dims)] + VH_LUT_OFFSET];
+        const int entry = value_class.x, bin = value_class.y;
+#else
         const float rel = sample_field(volume, position, dims) - lo;
         const int entry = classify(rel, entry_factor, span, inverse_span, entries - 1);
         /* floor(x N) >> log2(N/B) == floor(x B) exactly when N/B is a power of two */
         const int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift
                                                : classify(rel, bin_factor, span, inverse_span, bins - 1);
+#endif
         if (bin != run_bin) {
             if (run_bin >= 0) flush_run(local_sum, local_count, run_bin, run_sum, run_count, fixed_scale);
             run_bin = bin;
@@ -121,7 +133,7 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
    1 - corrected alpha), computed in double on the host and stored in the accumulation precision.
    out_sum / out_count: V x bins; out_extra: V x VH_EXTRA_COUNT. */
 __kernel void visibility_histogram(__global const VOXEL_T* volume, __global const real2* tf,
-                                   __global const VhView* views, const VhLaunch launch,
+                                   __global const ushort2* class_lut, __global const VhView* views, const VhLaunch launch,
                                    __global ulong* out_sum, __global ulong* out_count, __global ulong* out_extra,
                                    __local ulong* local_sum, __local uint* local_count, __local ulong* local_extra) {
     const int view = get_global_id(2);
@@ -142,7 +154,7 @@ __kernel void visibility_histogram(__global const VOXEL_T* volume, __global cons
         for (int ta = 0; ta < VH_TILE_W; ++ta) {
             const int a = a0 + ta, b = b0 + tb;
             if (a < launch.width && b < launch.height)
-                march_ray(volume, tf, v, &launch, a, b, local_sum, local_count, local_extra, fixed_scale);
+                march_ray(volume, tf, class_lut, v, &launch, a, b, local_sum, local_count, local_extra, fixed_scale);
         }
     barrier(CLK_LOCAL_MEM_FENCE);
     __global ulong* view_sum = out_sum + (size_t)view * bins;

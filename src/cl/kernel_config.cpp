@@ -20,10 +20,16 @@ std::string visibility_build_options(VoxelType type, Interpolation interpolation
            " -DVH_DOUBLE=" + (double_accumulation ? "1" : "0") + " -DVH_INDEX_T=" + (wide_index ? "long" : "int");
 }
 
+bool uses_class_table(VoxelType type, Interpolation interpolation, const KernelConfig& config) {
+    return config.class_table && interpolation == Interpolation::Nearest && type != VoxelType::Float32;
+}
+
 std::string visibility_build_options(VoxelType type, Interpolation interpolation, const KernelConfig& config,
                                      bool wide_index) {
     const bool shared_local = config.group_width * config.group_height > 1;
+    const bool table = uses_class_table(type, interpolation, config);
     return visibility_build_options(type, interpolation, config.double_accumulation, wide_index) +
+           " -DVH_CLASS_LUT=" + (table ? "1" : "0") + " -DVH_LUT_OFFSET=" + (type == VoxelType::Int16 ? "32768" : "0") +
            " -DVH_TILE_W=" + std::to_string(config.tile_width) + " -DVH_TILE_H=" + std::to_string(config.tile_height) +
            " -DVH_SHARED_LOCAL=" + (shared_local ? "1" : "0");
 }

@@ -17,9 +17,14 @@ struct KernelConfig {
     int tile_height = 1;
     // Transmittance and visibility in double (when the device has cl_khr_fp64); float otherwise or when off.
     bool double_accumulation = true;
+    // Nearest sampling of integer voxels classifies through a table of (entry, bin) per voxel value.
+    bool class_table = true;
     // The most fraction bits of the 64-bit fixed-point accumulators; fewer are used when a view has many rays.
     int max_fixed_bits = 48;
 };
+
+// Whether a launch with these settings classifies through the value table (VH_CLASS_LUT).
+bool uses_class_table(VoxelType type, Interpolation interpolation, const KernelConfig& config);
 
 // OpenCL C type name holding one voxel of `type`.
 std::string opencl_voxel_type(VoxelType type);

@@ -84,12 +84,15 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
                                                     : static_cast<const void*>(pairs_float.data());
     const std::size_t pairs_bytes = pairs_double.size() * (config_.double_accumulation ? sizeof(double) : sizeof(float));
     const std::size_t nviews = views.size(), bins = static_cast<std::size_t>(settings.bins);
-    cl::Buffer tf_buffer, views_buffer, sum_buffer, count_buffer, extra_buffer;
+    const std::vector<cl_ushort> class_table = value_class_table(settings);
+    cl::Buffer tf_buffer, class_buffer, views_buffer, sum_buffer, count_buffer, extra_buffer;
     cl_call(runtime_, "clCreateBuffer(histogram inputs/outputs)", [&] {
         tf_buffer = cl::Buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, pairs_bytes,
                                const_cast<void*>(pairs));
         views_buffer = cl::Buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
                                   view_params.size() * sizeof(VhView), view_params.data());
+        class_buffer = cl::Buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                                  class_table.size() * sizeof(cl_ushort), const_cast<cl_ushort*>(class_table.data()));
         sum_buffer = cl::Buffer(runtime_.context(), CL_MEM_READ_WRITE, nviews * bins * sizeof(cl_ulong));
         count_buffer = cl::Buffer(runtime_.context(), CL_MEM_READ_WRITE, nviews * bins * sizeof(cl_ulong));
         extra_buffer = cl::Buffer(runtime_.context(), CL_MEM_READ_WRITE, nviews * VH_EXTRA_COUNT * sizeof(cl_ulong));
@@ -109,6 +112,7 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
         int arg = 0;
         kernel.setArg(arg++, volume_buffer_);
         kernel.setArg(arg++, tf_buffer);
+        kernel.setArg(arg++, class_buffer);
         kernel.setArg(arg++, views_buffer);
         kernel.setArg(arg++, sizeof(VhLaunch), &launch);
         kernel.setArg(arg++, sum_buffer);
@@ -183,6 +187,25 @@ double HistogramEngine::sample_only_ms(const HistogramSettings& settings, const 
         ms = ms_since(t0);
     });
     return ms;
+}
+
+std::vector<cl_ushort> HistogramEngine::value_class_table(const HistogramSettings& settings) const {
+    if (!uses_class_table(volume_.type, settings.interpolation, config_)) return {0, 0};  // unused placeholder
+    // (entry, bin) of every voxel value, as the reference classifies them: floor((v - lo) N / (hi - lo)) in double,
+    // which is exact for integer v (the quotient of integers is never within an ulp of an integer it is not).
+    const auto [lo, hi] = value_range(settings);
+    const int first = volume_.type == VoxelType::Int16 ? -32768 : 0;
+    const int count = volume_.type == VoxelType::UInt8 ? 256 : 65536;
+    std::vector<cl_ushort> table(2 * static_cast<std::size_t>(count));
+    auto cell = [&](double v, int cells) {
+        if (!(hi > lo)) return 0;
+        return std::clamp(static_cast<int>(std::floor((v - lo) * cells / (hi - lo))), 0, cells - 1);
+    };
+    for (int i = 0; i < count; ++i) {
+        table[2 * i] = static_cast<cl_ushort>(cell(first + i, settings.tf_entries));
+        table[2 * i + 1] = static_cast<cl_ushort>(cell(first + i, settings.bins));
+    }
+    return table;
 }
 
 int HistogramEngine::fixed_bits_for(const ViewGeometry& g) const {

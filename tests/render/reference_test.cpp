@@ -243,3 +243,30 @@ TEST(KernelInvariants, BinsThatDoNotDivideTheEntriesMatchTheReference) {
 
 }  // namespace
 }  // namespace vh
+
+namespace vh {
+namespace {
+
+TEST(KernelInvariants, ValueTableClassifiesLikeTheArithmetic) {
+    for (const char* name : {"cthead/CThead.nhdr", "neghip/neghip.nhdr"}) {
+        const Volume& volume = dataset(name);
+        HistogramSettings settings;
+        settings.ray_spacing = 3.0;
+        settings.interpolation = Interpolation::Nearest;
+        for (auto [bins, entries] : {std::pair{32, 256}, std::pair{48, 100}}) {
+            settings.bins = bins;
+            settings.tf_entries = entries;
+            KernelConfig with_table = default_kernel_config(test::runtime().info().type), without = with_table;
+            with_table.class_table = true;
+            without.class_table = false;
+            HistogramEngine a(test::runtime(), volume, with_table), b(test::runtime(), volume, without);
+            const TfTable tf = structured_tf(entries);
+            const auto ha = a.compute(tf, settings, {{25, 40}}).front(), hb = b.compute(tf, settings, {{25, 40}}).front();
+            EXPECT_EQ(ha.count, hb.count) << name << " " << bins;
+            EXPECT_EQ(ha.visibility_sum, hb.visibility_sum) << name << " " << bins;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace vh
