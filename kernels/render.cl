@@ -5,12 +5,13 @@
 
 /* grid = (width, height, samples K, entries N); dims.w unused; inv_spacing = 1/(sx, sy, sz);
    light = -d in world coordinates; shading = (ambient, diffuse, specular, shininess), used when shading_on.
-   color: N x (r, g, b, unused); alpha: N x (corrected alpha, 1 - corrected alpha).
+   color: N x (r, g, b, unused); alpha: alpha_rows x N x (corrected alpha, 1 - corrected alpha), row min(k, rows-1)
+   for slice index k.
    out: height x width x RGB floats, row 0 at the top (+v up). */
 __kernel void render_image(__global const VOXEL_T* volume, __global const float4* color, __global const real2* alpha,
                            __global const VhView* view, const int4 dims4, const float value_lo, const float value_span,
                            const int4 grid, const float4 background, const float4 inv_spacing, const float4 light,
-                           const float4 shading, const int shading_on, __global float* out) {
+                           const float4 shading, const int shading_on, const int alpha_rows, __global float* out) {
     const int a = get_global_id(0), b = get_global_id(1);
     const int width = grid.x, height = grid.y, samples = grid.z, entries = grid.w;
     if (a >= width || b >= height) return;
@@ -29,7 +30,7 @@ __kernel void render_image(__global const VOXEL_T* volume, __global const float4
             const real3 c = start + ((real)k + (real)0.5) * step;
             const float f = sample_field(volume, c, dims);
             const int entry = classify(f - value_lo, entry_factor, value_span, inverse_span, entries - 1);
-            const real2 a_pair = alpha[entry];
+            const real2 a_pair = alpha[(size_t)min(k, alpha_rows - 1) * entries + entry];
             if (a_pair.x == 0) continue;
             real3 rgb = convert_real3(color[entry].xyz);
             if (shading_on) {

@@ -4,6 +4,8 @@
 #include "cl/cl_runtime.hpp"
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
+#include "io/json_file.hpp"
+#include "search/search_report.hpp"
 #include "common/error.hpp"
 #include "image/image.hpp"
 #include "render/volume_renderer.hpp"
@@ -31,6 +33,8 @@ void run_render(const RenderOptions& o) {
     validate(settings);
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf);
+    // A TF file with an exact "table" (e.g. the depth TF of `optimize --method heuristic`) renders that table.
+    if (!o.tf.empty()) settings.opacity_table = tf_table_from_json(read_json_file(o.tf, "transfer function file"), o.tf);
     ClRuntime runtime(o.device.empty() ? std::nullopt : std::optional<std::string>(o.device));
     std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
     VolumeRenderer renderer(runtime, volume, o.precision == "double");

@@ -47,7 +47,8 @@ RgbImage cpu_render(const Volume& volume, const TransferFunction& tf, const Rend
                 const double f = sample(p);
                 const double te = hi > lo ? (f - lo) * entries / (hi - lo) : 0.0;
                 const int entry = std::clamp(static_cast<int>(std::floor(te)), 0, entries - 1);
-                const double alpha = table.alpha[entry];
+                const std::size_t row_entry = static_cast<std::size_t>(std::min(k, table.rows - 1)) * entries + entry;
+                const double alpha = table.alpha[row_entry];
                 if (alpha == 0.0) continue;
                 std::array<double, 3> rgb = table.rgb[entry];
                 if (settings.shading) {
@@ -61,7 +62,7 @@ RgbImage cpu_render(const Volume& volume, const TransferFunction& tf, const Rend
                 }
                 const double weight = transmittance * alpha;
                 for (int c = 0; c < 3; ++c) color[c] += weight * rgb[c];
-                transmittance *= table.transparency[entry];
+                transmittance *= table.transparency[row_entry];
             }
             for (int c = 0; c < 3; ++c) color[c] += transmittance * settings.background[c];
             image.set(a, g.height - 1 - b, {static_cast<float>(color[0]), static_cast<float>(color[1]),

@@ -35,15 +35,21 @@ ViewGeometry make_render_geometry(const Volume& volume, const View& view, const 
 
 RenderTable make_render_table(const TransferFunction& tf, const RenderSettings& settings, double lo, double hi) {
     const int n = settings.tf_entries;
-    const TfTable table = sample_table(tf, n, lo, hi);
+    const TfTable table = settings.opacity_table ? *settings.opacity_table : sample_table(tf, n, lo, hi);
     validate(table, "transfer function");
+    if (table.entries != n)
+        throw UsageError("the opacity table has " + std::to_string(table.entries) + " entries, --tf-entries is " +
+                         std::to_string(n));
+    if (table.row_kind == TfRows::PerView && table.rows > 1)
+        throw UsageError("a per-view opacity table renders one view at a time: it has no rows per slice");
     const std::vector<double> pairs = corrected_tf_pairs(table, settings.step);
     RenderTable out;
+    out.rows = table.row_kind == TfRows::PerSlice ? table.rows : 1;
     out.rgb.resize(n);
-    out.alpha.resize(n);
-    out.transparency.resize(n);
-    for (int i = 0; i < n; ++i) {
-        out.rgb[i] = sample_color(tf, (i + 0.5) / n, lo, hi);
+    out.alpha.resize(static_cast<std::size_t>(out.rows) * n);
+    out.transparency.resize(out.alpha.size());
+    for (int i = 0; i < n; ++i) out.rgb[i] = sample_color(tf, (i + 0.5) / n, lo, hi);
+    for (std::size_t i = 0; i < out.alpha.size(); ++i) {
         out.alpha[i] = pairs[2 * i];
         out.transparency[i] = pairs[2 * i + 1];
     }

@@ -30,6 +30,9 @@ struct RenderSettings {
     std::array<double, 3> background{0.0, 0.0, 0.0};
     bool shading = false;
     ShadingParams shading_params;
+    // An exact opacity table replacing the TF's opacity points: one row, or one row per slice index k (the depth
+    // TFs of `optimize --method heuristic`; row min(k, rows-1)). Colour still comes from the TF.
+    std::optional<TfTable> opacity_table;
 };
 
 // Throws UsageError naming the option.
@@ -38,11 +41,13 @@ void validate(const RenderSettings& settings);
 // The SPEC §2 ray grid for rendering: W = H = ceil(2r/h) by default; with `size`, W x H rays at spacing 2r/min(W,H).
 ViewGeometry make_render_geometry(const Volume& volume, const View& view, const RenderSettings& settings);
 
-// Per TF entry: the colour at the entry centre, the opacity corrected for the step (SPEC §3) and 1 - that opacity.
+// Per TF entry: the colour at the entry centre, the opacity corrected for the step (SPEC §3) and 1 - that opacity;
+// alpha and transparency have `rows` rows of N entries (row min(k, rows-1) for slice index k).
 struct RenderTable {
     std::vector<std::array<double, 3>> rgb;
     std::vector<double> alpha;
     std::vector<double> transparency;
+    int rows = 1;
 };
 RenderTable make_render_table(const TransferFunction& tf, const RenderSettings& settings, double lo, double hi);
 

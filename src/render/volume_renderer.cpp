@@ -28,10 +28,11 @@ RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings
     VhView vp = kernel_view(g, volume_, 0);
 
     std::vector<cl_float4> colors(entries);
-    std::vector<double> pairs_double(2 * static_cast<std::size_t>(entries));
-    for (int i = 0; i < entries; ++i) {
+    for (int i = 0; i < entries; ++i)
         colors[i] = {{static_cast<float>(table.rgb[i][0]), static_cast<float>(table.rgb[i][1]),
                       static_cast<float>(table.rgb[i][2]), 0.0f}};
+    std::vector<double> pairs_double(2 * table.alpha.size());
+    for (std::size_t i = 0; i < table.alpha.size(); ++i) {
         pairs_double[2 * i] = table.alpha[i];
         pairs_double[2 * i + 1] = table.transparency[i];
     }
@@ -42,12 +43,8 @@ RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings
     const std::size_t pixels = static_cast<std::size_t>(g.width) * g.height;
     const bool wide_index = volume_.voxel_count() >= (std::int64_t{1} << 31);
 
-    const std::string options = "-cl-std=CL1.2 -cl-fp32-correctly-rounded-divide-sqrt -DVOXEL_T=" +
-                                opencl_voxel_type(volume_.type) + " -DVH_NEAREST=" +
-                                (settings.interpolation == Interpolation::Nearest ? "1" : "0") +
-                                " -DVH_DOUBLE=" + (double_precision_ ? "1" : "0") +
-                                " -DVH_INDEX_T=" + (wide_index ? "long" : "int");
-    cl::Program program = runtime_.program("render.cl", options);
+    cl::Program program = runtime_.program(
+        "render.cl", visibility_build_options(volume_.type, settings.interpolation, double_precision_, wide_index));
     RgbImage image(g.width, g.height);
     const auto t0 = std::chrono::steady_clock::now();
     cl_call(runtime_, "render_image", [&] {
@@ -86,6 +83,7 @@ RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings
         kernel.setArg(arg++, light);
         kernel.setArg(arg++, shading);
         kernel.setArg(arg++, static_cast<cl_int>(settings.shading ? 1 : 0));
+        kernel.setArg(arg++, static_cast<cl_int>(table.rows));
         kernel.setArg(arg++, out_buffer);
         const cl::NDRange global(round_up(g.width, 8), round_up(g.height, 8));
         runtime_.queue().enqueueNDRangeKernel(kernel, cl::NullRange, global, cl::NDRange(8, 8));

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error.hpp"
 #include "image/image.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/cpu_render.hpp"
@@ -260,6 +261,43 @@ TEST(RenderTest, SizeFitsTheBoundingSphere) {
     const ViewGeometry v = make_view_geometry(volume, {0.0, 0.0}, 1.0, 1.0);
     EXPECT_EQ(h.width, v.width);
     EXPECT_EQ(h.ray_spacing, v.ray_spacing);
+}
+
+}  // namespace
+}  // namespace vh
+
+namespace vh {
+namespace {
+
+// A per-slice opacity table (the heuristic's depth TF): the slab's central ray sees row min(k, rows-1) at slice k,
+// so the pixel is 1 - prod_k (1 - a_k)^step over its samples, in both renderers.
+TEST(RenderTest, PerSliceOpacityTableFollowsTheSliceIndex) {
+    const Volume volume = test::constant_volume({2, 2, 60}, 5.0);
+    RenderSettings settings = single_ray_settings(volume, 1.0);
+    settings.tf_entries = 4;
+    const ViewGeometry g = make_render_geometry(volume, {0.0, 0.0}, settings);
+    TfTable table;
+    table.entries = 4;
+    table.rows = g.samples_per_ray / 2;  // later slices clamp to the last row
+    table.row_kind = TfRows::PerSlice;
+    for (int r = 0; r < table.rows; ++r)
+        for (int i = 0; i < 4; ++i) table.alpha.push_back(i == 0 ? 0.001 * r : 0.0);  // constant volume: entry 0
+    settings.opacity_table = table;
+    const TransferFunction white = constant_tf(0.0, {1.0, 1.0, 1.0});
+    double through = 1.0;
+    for (int k = 0; k < g.samples_per_ray; ++k)
+        if (g.inside_box(g.sample_position(4, 4, k))) through *= 1.0 - table.at(std::min(k, table.rows - 1), 0);
+    const double expected = 1.0 - through;
+    VolumeRenderer renderer(test::runtime(), volume);
+    const RgbImage gpu = renderer.render(white, settings, {0.0, 0.0});
+    const RgbImage cpu = cpu_render(volume, white, settings, {0.0, 0.0});
+    ASSERT_GT(expected, 0.01);
+    expect_pixel(gpu, 4, 4, {expected, expected, expected}, 2e-6, "OpenCL");
+    expect_pixel(cpu, 4, 4, {expected, expected, expected}, 2e-6, "CPU");
+    table.entries = 3;
+    table.alpha.resize(static_cast<std::size_t>(table.rows) * 3);
+    settings.opacity_table = table;
+    EXPECT_THROW(renderer.render(white, settings, {0.0, 0.0}), UsageError);
 }
 
 }  // namespace
