@@ -103,16 +103,22 @@ inline bool clip_ray(real3 start, real3 step, real3 upper, int samples, int* fir
     return true;
 }
 
-/* floor(rel * factor / span) with the rounding of one correctly rounded division, without dividing: the quotient
-   from the reciprocal is off by at most one, and the exact products decide. */
+/* floor(rel * factor / span) with the rounding of one correctly rounded division (exact for integer data). Double
+   kernels divide in double; float kernels multiply by the reciprocal, whose quotient is off by at most one, and let
+   the exact products decide. */
 inline int classify(float rel, float factor, float span, float inverse_span, int top) {
     if (!(span > 0.0f)) return 0; /* hi == lo: every sample has x = 0 */
+#if VH_DOUBLE
+    /* rel * factor is exact in double; one correctly rounded division gives the exact floor for integer data */
+    const int q = (int)clamp((double)rel * (double)factor / (double)span, 0.0, (double)top);
+    return q;
+#else
     const float scaled = rel * factor;
-    /* truncation is floor for x >= 0 (and floor() is a library call on some CPU devices); below 0 clamps to 0 */
     int q = (int)clamp(scaled * inverse_span, 0.0f, (float)top + 1.0f);
     q += (float)(q + 1) * span <= scaled ? 1 : 0;
     q -= (float)q * span > scaled ? 1 : 0;
     return clamp(q, 0, top);
+#endif
 }
 
 #endif /* VH_SAMPLING_H */
