@@ -96,7 +96,13 @@ void run_optimize(OptimizeOptions o, const Given& given) {
     std::fprintf(stderr, "vishist: %s on %s, view (%g, %g), image %dx%d, %d samples/ray, %d bins\n", o.method.c_str(),
                  volume.path.c_str(), q.view.yaw, q.view.pitch, g.width, g.height, g.samples_per_ray, q.settings.bins);
 
+    std::optional<Progress> progress;
+    q.progress = [&progress](std::uint64_t done, std::uint64_t total) {
+        if (!progress) progress.emplace("optimize: histograms", static_cast<int>(total));
+        progress->advance(static_cast<int>(std::min(done, total)));
+    };
     const SearchOutcome out = run_search(engine, q);
+    if (progress) progress->finish();
     write_tf_table_file(out.result, start_tf.data_space ? TransferFunction{} : start_tf, o.output);
     SearchReport report = make_report(q, out, engine);
     report.extra["start_tf"] = o.tf.empty() ? std::string("ramp") : o.tf;

@@ -43,8 +43,12 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
     out.increase_asked = interval_increase(out.goal, out.start_histogram, q.interval);
 
     if (q.method == SearchMethod::Genetic) {
+        const std::uint64_t expected = 1 + static_cast<std::uint64_t>(q.ga.population) * q.ga.generations;
+        std::uint64_t done = 1;
         EvaluateFn evaluate = [&](const std::vector<TfTable>& tables) {
             std::vector<ViewHistogram> hs = engine.compute_many(tables, q.settings, q.view);
+            done += hs.size();
+            if (q.progress) q.progress(done, expected);
             std::vector<std::vector<double>> ms;
             ms.reserve(hs.size());
             for (ViewHistogram& h : hs) ms.push_back(std::move(h.visibility));
@@ -80,7 +84,9 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
             candidates.push_back(depth_heuristic(q.start, q.interval, f, out.slice_counts, more));
             tables.push_back(candidates.back().table);
         }
+        const std::uint64_t expected = 1 + factors.size() + (q.heuristic_factor ? 0 : kHeuristicBisections);
         std::vector<ViewHistogram> hs = engine.compute_many(tables, q.settings, q.view);
+        if (q.progress) q.progress(1 + hs.size(), expected);
         auto add_candidate = [&](std::size_t i) {
             out.heuristic_candidates.push_back({candidates[i].factor, distance(hs[i].visibility, out.goal, q.ga.metric),
                                                 interval_increase(hs[i].visibility, out.start_histogram, q.interval)});
@@ -105,6 +111,7 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
                 const double mid = std::sqrt(lo_f * hi_f);
                 candidates.push_back(depth_heuristic(q.start, q.interval, mid, out.slice_counts, more));
                 hs.push_back(engine.compute(candidates.back().table, q.settings, {q.view}).front());
+                if (q.progress) q.progress(1 + hs.size(), expected);
                 const std::size_t i = hs.size() - 1;
                 add_candidate(i);
                 const auto& c = out.heuristic_candidates[i];

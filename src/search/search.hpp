@@ -1,5 +1,6 @@
 // One TF search run (SPEC §7) on the engine: start histogram, goal, GA or depth heuristic, result histogram.
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,8 @@ struct SearchRequest {
     HistogramSettings settings;
     GaOptions ga;                              // ga.metric is the distance of both methods
     std::optional<double> heuristic_factor;    // default: chosen to reach the increase asked
+    // Called after each batch of histogram evaluations with (evaluations so far, evaluations expected in all).
+    std::function<void(std::uint64_t, std::uint64_t)> progress;
 };
 
 // Heuristic factors tried when --factor is not given: 2^(j/2) for j in [low, high], then bisection steps.
