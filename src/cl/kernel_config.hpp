@@ -30,12 +30,11 @@ bool uses_class_table(VoxelType type, Interpolation interpolation, const KernelC
 std::string opencl_voxel_type(VoxelType type);
 
 // Build options for visibility.cl; only values that are fixed per volume and configuration go in, so PoCL's
-// on-disk program cache stays warm across runs.
-std::string visibility_build_options(VoxelType type, Interpolation interpolation, const KernelConfig& config,
-                                     bool wide_index);
-// The sampling options alone (voxel type, interpolation, precision, index width), for kernels without tiles.
-std::string visibility_build_options(VoxelType type, Interpolation interpolation, bool double_accumulation,
-                                     bool wide_index);
+// on-disk program cache stays warm across runs. 64-bit voxel indices are chosen for volumes of 2^31 voxels or more.
+std::string visibility_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);
+// The sampling options alone (voxel type, interpolation, precision, index width) of vh_sampling.h, for the kernels
+// without tiles (population, render, slice counts).
+std::string sampling_build_options(const Volume& volume, Interpolation interpolation, bool double_precision);
 
 // The configuration suited to a device type ("CPU", "GPU", ... as DeviceInfo::type).
 KernelConfig default_kernel_config(const std::string& device_type);

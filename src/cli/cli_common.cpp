@@ -56,6 +56,16 @@ HistogramSettings resolve(const SettingsOptions& o) {
     return s;
 }
 
+void add_device_option(CLI::App& cmd, std::string& device) {
+    cmd.add_option("--device", device, "OpenCL device: a substring of 'platform: name' (see `devices`)");
+}
+
+ClRuntime open_runtime(const std::string& device) {
+    ClRuntime runtime(device.empty() ? std::nullopt : std::optional<std::string>(device));
+    std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
+    return runtime;
+}
+
 TransferFunction load_tf(const std::string& path) {
     return path.empty() ? ramp_transfer_function() : read_transfer_function(path);
 }

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cl/cl_runtime.hpp"
 #include "io/volume_reader.hpp"
 #include "render/histogram_types.hpp"
 #include "tf/transfer_function.hpp"
@@ -30,6 +31,11 @@ struct SettingsOptions {
 };
 void add_settings_options(CLI::App& cmd, SettingsOptions& options);
 HistogramSettings resolve(const SettingsOptions& options);
+
+// --device: a substring of "platform: name" choosing the OpenCL device.
+void add_device_option(CLI::App& cmd, std::string& device);
+// The OpenCL runtime on `device` (empty: the default choice); prints which device runs to stderr.
+ClRuntime open_runtime(const std::string& device);
 
 // The TF file (or the ramp alpha = x when empty) sampled into a table over the volume's value range.
 TransferFunction load_tf(const std::string& path);

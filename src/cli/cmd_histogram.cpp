@@ -30,8 +30,7 @@ void run_histogram(const HistogramOptions& o) {
     const HistogramSettings settings = resolve(o.settings);
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf);
-    ClRuntime runtime(o.device.empty() ? std::nullopt : std::optional<std::string>(o.device));
-    std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
+    ClRuntime runtime = open_runtime(o.device);
     KernelConfig config = default_kernel_config(runtime.info().type);
     config.double_accumulation = o.precision == "double";
     HistogramEngine engine(runtime, volume, config);
@@ -73,7 +72,7 @@ void add_histogram_command(CLI::App& app) {
         ->check(CLI::Range(1, 100000))->capture_default_str();
     cmd->add_option("--json", options->json, "Write the histograms as JSON here (default: JSON to stdout)");
     cmd->add_option("--csv", options->csv, "Write the histograms as CSV here");
-    cmd->add_option("--device", options->device, "OpenCL device: a substring of 'platform: name' (see `devices`)");
+    add_device_option(*cmd, options->device);
     cmd->add_option("--precision", options->precision, "Accumulation precision of T and visibility on the device")
         ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
     cmd->callback([options] { run_histogram(*options); });

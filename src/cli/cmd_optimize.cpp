@@ -75,8 +75,7 @@ void run_optimize(OptimizeOptions o, const Given& given) {
     if (q.method == SearchMethod::Genetic) validate(q.ga, q.settings.tf_entries);
 
     const Volume volume = load_volume(o.volume);
-    ClRuntime runtime(o.device.empty() ? std::nullopt : std::optional<std::string>(o.device));
-    std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
+    ClRuntime runtime = open_runtime(o.device);
     KernelConfig config = default_kernel_config(runtime.info().type);
     config.double_accumulation = o.precision == "double";
     HistogramEngine engine(runtime, volume, config);
@@ -183,7 +182,7 @@ void add_optimize_command(CLI::App& app) {
     cmd->add_option("-o,--output", o->output, "Result TF JSON (with the exact table under \"table\")")->required();
     cmd->add_option("--report", o->report, "Report JSON: histograms, distances, increase, evaluations, time");
     cmd->add_option("--histograms", o->histograms, "Write PREFIX.start.json, PREFIX.goal.json, PREFIX.result.json histogram files (for plot)");
-    cmd->add_option("--device", o->device, "OpenCL device: a substring of 'platform: name' (see `devices`)");
+    add_device_option(*cmd, o->device);
     cmd->add_option("--precision", o->precision, "Accumulation precision of T and visibility on the device")
         ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
     cmd->callback([o, goal, interval, scale, add, yaw, pitch, bins, factor] {

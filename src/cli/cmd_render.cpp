@@ -35,8 +35,7 @@ void run_render(const RenderOptions& o) {
     const TransferFunction tf = load_tf(o.tf);
     // A TF file with an exact "table" (e.g. the depth TF of `optimize --method heuristic`) renders that table.
     if (!o.tf.empty()) settings.opacity_table = tf_table_from_json(read_json_file(o.tf, "transfer function file"), o.tf);
-    ClRuntime runtime(o.device.empty() ? std::nullopt : std::optional<std::string>(o.device));
-    std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
+    ClRuntime runtime = open_runtime(o.device);
     VolumeRenderer renderer(runtime, volume, o.precision == "double");
     const RgbImage image = renderer.render(tf, settings, {o.yaw, o.pitch});
     write_png(image, o.output);
@@ -72,7 +71,7 @@ void add_render_command(CLI::App& app) {
     add_render_options(*cmd, options->settings, options->interpolation, options->size, options->background);
     cmd->add_option("--range", options->range, "Value range LO HI (default: the volume's min and max)")->expected(2);
     cmd->add_option("-o,--output", options->output, "PNG file to write")->required();
-    cmd->add_option("--device", options->device, "OpenCL device: a substring of 'platform: name' (see `devices`)");
+    add_device_option(*cmd, options->device);
     cmd->add_option("--precision", options->precision, "Ray positions and compositing precision on the device")
         ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
     cmd->callback([options] { run_render(*options); });

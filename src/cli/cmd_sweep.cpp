@@ -38,8 +38,7 @@ void run_sweep(const SweepOptions& o) {
     const std::vector<View> views = view_sweep(o.views, o.pitch);
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf);
-    ClRuntime runtime(o.device.empty() ? std::nullopt : std::optional<std::string>(o.device));
-    std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
+    ClRuntime runtime = open_runtime(o.device);
     HistogramEngine engine(runtime, volume);
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
@@ -114,7 +113,7 @@ void add_sweep_command(CLI::App& app) {
         ->check(CLI::Range(200, 8000))->capture_default_str();
     cmd->add_option("-o,--output", options->output, "PNG file to write")->required();
     cmd->add_option("--json", options->json, "Also write the histograms (the `histogram --json` format) here");
-    cmd->add_option("--device", options->device, "OpenCL device: a substring of 'platform: name' (see `devices`)");
+    add_device_option(*cmd, options->device);
     cmd->callback([options] { run_sweep(*options); });
 }
 

@@ -60,9 +60,6 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
         throw UsageError("TF table has " + std::to_string(tf.entries) + " entries, settings ask for " +
                          std::to_string(settings.tf_entries));
     if (views.empty()) return {};
-    const std::int64_t wide_limit = std::int64_t{1} << 31;
-    const bool wide_index = volume_.voxel_count() >= wide_limit;
-
     // Geometry: W, H, K are the same for every view (they depend on |E| only).
     std::vector<VhView> view_params(views.size());
     ViewGeometry g0;
@@ -105,7 +102,7 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     timing_.upload_ms = ms_since(t_upload);
 
     cl::Program program = runtime_.program(
-        "visibility.cl", visibility_build_options(volume_.type, settings.interpolation, config_, wide_index));
+        "visibility.cl", visibility_build_options(volume_, settings.interpolation, config_));
     const auto t_kernel = Clock::now();
     cl_call(runtime_, "clEnqueueNDRangeKernel(visibility_histogram)", [&] {
         cl::Kernel kernel(program, "visibility_histogram");
@@ -121,10 +118,7 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
         kernel.setArg(arg++, cl::Local(padded_local_bytes(bins * sizeof(cl_ulong))));
         kernel.setArg(arg++, cl::Local(padded_local_bytes(bins * sizeof(cl_uint))));
         kernel.setArg(arg++, cl::Local(padded_local_bytes(VH_EXTRA_COUNT * sizeof(cl_ulong))));
-        const int items_a = (g0.width + config_.tile_width - 1) / config_.tile_width;
-        const int items_b = (g0.height + config_.tile_height - 1) / config_.tile_height;
-        const cl::NDRange global(round_up(items_a, config_.group_width), round_up(items_b, config_.group_height),
-                                 nviews);
+        const cl::NDRange global = tile_items(g0, nviews);
         const cl::NDRange local(config_.group_width, config_.group_height, 1);
         runtime_.queue().enqueueNDRangeKernel(kernel, cl::NullRange, global, local);
         runtime_.queue().finish();
@@ -167,21 +161,19 @@ double HistogramEngine::sample_only_ms(const HistogramSettings& settings, const 
     VhView vp = kernel_view(g, volume_, 0);
     const VhLaunch launch = launch_for(g, settings, 1.0);
     cl::Program program = runtime_.program(
-        "visibility.cl", visibility_build_options(volume_.type, settings.interpolation, config_,
-                                                  volume_.voxel_count() >= (std::int64_t{1} << 31)));
-    const int items_a = round_up((g.width + config_.tile_width - 1) / config_.tile_width, config_.group_width);
-    const int items_b = round_up((g.height + config_.tile_height - 1) / config_.tile_height, config_.group_height);
+        "visibility.cl", visibility_build_options(volume_, settings.interpolation, config_));
+    const cl::NDRange items = tile_items(g, 1);
     double ms = 0.0;
     cl_call(runtime_, "sample_only", [&] {
         cl::Buffer view_buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(VhView), &vp);
-        cl::Buffer out(runtime_.context(), CL_MEM_WRITE_ONLY, sizeof(float) * items_a * items_b);
+        cl::Buffer out(runtime_.context(), CL_MEM_WRITE_ONLY, sizeof(float) * items[0] * items[1]);
         cl::Kernel kernel(program, "sample_only");
         kernel.setArg(0, volume_buffer_);
         kernel.setArg(1, view_buffer);
         kernel.setArg(2, sizeof(VhLaunch), &launch);
         kernel.setArg(3, out);
         const auto t0 = Clock::now();
-        runtime_.queue().enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(items_a, items_b, 1),
+        runtime_.queue().enqueueNDRangeKernel(kernel, cl::NullRange, items,
                                               cl::NDRange(config_.group_width, config_.group_height, 1));
         runtime_.queue().finish();
         ms = ms_since(t0);
@@ -206,6 +198,13 @@ std::vector<cl_ushort> HistogramEngine::value_class_table(const HistogramSetting
         table[2 * i + 1] = static_cast<cl_ushort>(cell(first + i, settings.bins));
     }
     return table;
+}
+
+cl::NDRange HistogramEngine::tile_items(const ViewGeometry& g, std::size_t views) const {
+    // One work-item per tile of rays, padded to whole work-groups.
+    const int items_a = (g.width + config_.tile_width - 1) / config_.tile_width;
+    const int items_b = (g.height + config_.tile_height - 1) / config_.tile_height;
+    return cl::NDRange(round_up(items_a, config_.group_width), round_up(items_b, config_.group_height), views);
 }
 
 int HistogramEngine::fixed_bits_for(const ViewGeometry& g) const {
@@ -305,9 +304,8 @@ void HistogramEngine::build_run_cache(const HistogramSettings& settings, const V
     VhView vp = kernel_view(g, volume_, 0);
     const VhLaunch launch = launch_for(g, settings, cache->fixed_scale);
     const std::size_t rays = static_cast<std::size_t>(g.width) * g.height;
-    const bool wide_index = volume_.voxel_count() >= (std::int64_t{1} << 31);
     cl::Program program = runtime_.program(
-        "population.cl", visibility_build_options(volume_.type, settings.interpolation, true, wide_index));
+        "population.cl", sampling_build_options(volume_, settings.interpolation, true));
     const auto& ctx = runtime_.context();
     auto& q = runtime_.queue();
     cl_call(runtime_, "build_runs", [&] {
@@ -380,8 +378,7 @@ std::vector<ViewHistogram> HistogramEngine::evaluate_runs(const std::vector<TfTa
     std::vector<cl_ulong> sums(bins * lanes), opacity(lanes);
     const auto t_kernel = Clock::now();
     cl::Program program = runtime_.program(
-        "population.cl", visibility_build_options(volume_.type, settings.interpolation, true,
-                                                  volume_.voxel_count() >= (std::int64_t{1} << 31)));
+        "population.cl", sampling_build_options(volume_, settings.interpolation, true));
     cl_call(runtime_, "evaluate_population", [&] {
         const auto& ctx = runtime_.context();
         auto& q = runtime_.queue();

@@ -63,6 +63,8 @@ private:
     std::vector<ViewHistogram> evaluate_runs(const std::vector<TfTable>& tfs, const HistogramSettings& settings,
                                              const View& view, std::size_t first, std::size_t count);
     int fixed_bits_for(const ViewGeometry& geometry) const;
+    // The global NDRange of the tiled kernels for `views` views of this grid.
+    cl::NDRange tile_items(const ViewGeometry& geometry, std::size_t views) const;
     // Pairs (entry, bin) per voxel value for the VH_CLASS_LUT kernels; a two-element placeholder otherwise.
     std::vector<cl_ushort> value_class_table(const HistogramSettings& settings) const;
     VhLaunch launch_for(const ViewGeometry& geometry, const HistogramSettings& settings, double fixed_scale) const;

@@ -41,10 +41,9 @@ RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings
                                           : static_cast<const void*>(pairs_float.data());
     const std::size_t pairs_bytes = pairs_double.size() * (double_precision_ ? sizeof(double) : sizeof(float));
     const std::size_t pixels = static_cast<std::size_t>(g.width) * g.height;
-    const bool wide_index = volume_.voxel_count() >= (std::int64_t{1} << 31);
 
     cl::Program program = runtime_.program(
-        "render.cl", visibility_build_options(volume_.type, settings.interpolation, double_precision_, wide_index));
+        "render.cl", sampling_build_options(volume_, settings.interpolation, double_precision_));
     RgbImage image(g.width, g.height);
     const auto t0 = std::chrono::steady_clock::now();
     cl_call(runtime_, "render_image", [&] {

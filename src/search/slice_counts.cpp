@@ -36,14 +36,7 @@ std::vector<std::uint64_t> slice_counts(ClRuntime& runtime, const Volume& volume
     const std::size_t samples = static_cast<std::size_t>(g.samples_per_ray);
     // Local counters when K of them fit in half the local memory; global atomics otherwise.
     const bool local_counts = samples * sizeof(cl_uint) <= runtime.info().local_memory / 2;
-    const bool wide_index = volume.voxel_count() >= (std::int64_t{1} << 31);
-    // The options of visibility.cl that its sampling depends on, spelled out here so this kernel does not follow
-    // the visibility kernel's tuning options.
-    const std::string options = std::string("-cl-std=CL1.2 -cl-fp32-correctly-rounded-divide-sqrt -DVOXEL_T=") +
-                                opencl_voxel_type(volume.type) +
-                                " -DVH_NEAREST=" + (settings.interpolation == Interpolation::Nearest ? "1" : "0") +
-                                " -DVH_DOUBLE=" + (double_positions ? "1" : "0") +
-                                " -DVH_INDEX_T=" + (wide_index ? "long" : "int") +
+    const std::string options = sampling_build_options(volume, settings.interpolation, double_positions) +
                                 " -DVH_LOCAL_COUNTS=" + (local_counts ? "1" : "0");
     cl::Program program = runtime.program("slice_counts.cl", options);
     std::vector<cl_ulong> counts(samples, 0);
