@@ -41,6 +41,8 @@ public:
     const KernelConfig& config() const { return config_; }
     ClRuntime& runtime() { return runtime_; }
     const Volume& volume() const { return volume_; }
+    // The volume on the device (uploaded once), for other kernels over the same volume.
+    const cl::Buffer& volume_buffer() const { return volume_buffer_; }
     // The value range a computation with `settings` uses (cached min/max of the volume by default).
     std::pair<double, double> value_range(const HistogramSettings& settings) const;
 

@@ -61,7 +61,7 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
         out.generations = ga.generations;
         out.ga = std::move(ga);
     } else {
-        out.slice_counts = slice_counts(engine.runtime(), engine.volume(), q.settings, q.view, q.interval,
+        out.slice_counts = slice_counts(engine, q.settings, q.view, q.interval,
                                         engine.config().double_accumulation);
         // The factor: fixed when given; otherwise the grid 2^(j/2), j = -24 .. 8, in one compute_many, then the
         // candidate whose increase is nearest the asked one (|log(reached / asked)|), refined by bisection in log

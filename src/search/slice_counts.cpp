@@ -12,8 +12,10 @@
 
 namespace vh {
 
-std::vector<std::uint64_t> slice_counts(ClRuntime& runtime, const Volume& volume, const HistogramSettings& settings,
-                                        const View& view, const Interval& interval, bool double_positions) {
+std::vector<std::uint64_t> slice_counts(HistogramEngine& engine, const HistogramSettings& settings, const View& view,
+                                        const Interval& interval, bool double_positions) {
+    ClRuntime& runtime = engine.runtime();
+    const Volume& volume = engine.volume();
     validate(settings);
     validate(interval);
     const ViewGeometry g = make_view_geometry(volume, view, settings.step, settings.ray_spacing);
@@ -22,7 +24,7 @@ std::vector<std::uint64_t> slice_counts(ClRuntime& runtime, const Volume& volume
     if (!runtime.info().fp64) double_positions = false;
 
     VhView vp = kernel_view(g, volume, 0);
-    const auto [lo, hi] = value_range(volume, settings);
+    const auto [lo, hi] = engine.value_range(settings);
     VhLaunch launch{};
     for (int a = 0; a < 3; ++a) launch.dims[a] = static_cast<vh_int>(volume.dims[a]);
     launch.value_lo = static_cast<float>(lo);
@@ -41,14 +43,12 @@ std::vector<std::uint64_t> slice_counts(ClRuntime& runtime, const Volume& volume
     cl::Program program = runtime.program("slice_counts.cl", options);
     std::vector<cl_ulong> counts(samples, 0);
     cl_call(runtime, "slice_counts", [&] {
-        cl::Buffer volume_buffer(runtime.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, volume.data.size(),
-                                 const_cast<std::byte*>(volume.data.data()));
         cl::Buffer view_buffer(runtime.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(VhView), &vp);
         cl::Buffer count_buffer(runtime.context(), CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR,
                                 samples * sizeof(cl_ulong), counts.data());
         cl::Kernel kernel(program, "slice_counts");
         int arg = 0;
-        kernel.setArg(arg++, volume_buffer);
+        kernel.setArg(arg++, engine.volume_buffer());
         kernel.setArg(arg++, view_buffer);
         kernel.setArg(arg++, sizeof(VhLaunch), &launch);
         kernel.setArg(arg++, static_cast<cl_int>(bin_lo));

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cl/cl_runtime.hpp"
+#include "render/histogram_engine.hpp"
 #include "cl/kernel_config.hpp"
 #include "io/volume.hpp"
 #include "render/histogram_types.hpp"
@@ -14,8 +15,9 @@ namespace vh {
 // n[k], k = 0 .. K-1: the samples of slice k over all rays of `view` whose bin (SPEC §3) meets `interval`.
 // Sum over k equals the histogram counts C_b summed over interval_bins(settings.bins, interval).
 // `double_positions` follows KernelConfig::double_accumulation (ray positions in double, as the visibility kernel).
-std::vector<std::uint64_t> slice_counts(ClRuntime& runtime, const Volume& volume, const HistogramSettings& settings,
-                                        const View& view, const Interval& interval, bool double_positions = true);
+// Runs on the engine's device with its uploaded volume and cached value range.
+std::vector<std::uint64_t> slice_counts(HistogramEngine& engine, const HistogramSettings& settings, const View& view,
+                                        const Interval& interval, bool double_positions = true);
 
 // The same, sample by sample in double on the CPU (the oracle of the kernel's tests).
 std::vector<std::uint64_t> reference_slice_counts(const Volume& volume, const HistogramSettings& settings,

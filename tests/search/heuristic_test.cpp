@@ -80,7 +80,8 @@ TEST(SliceCountsTest, KernelMatchesTheCpuReferenceAndTheHistogramCounts) {
             s.interpolation = interpolation;
             s.ray_spacing = 0.5;
             const Interval interval{0.3, 0.6};
-            const std::vector<std::uint64_t> gpu = slice_counts(test::runtime(), volume, s, view, interval);
+            HistogramEngine engine(test::runtime(), volume);
+            const std::vector<std::uint64_t> gpu = slice_counts(engine, s, view, interval);
             const std::vector<std::uint64_t> cpu = reference_slice_counts(volume, s, view, interval);
             ASSERT_EQ(gpu.size(), cpu.size());
             std::uint64_t total = 0, cpu_total = 0, differ = 0;
