@@ -134,8 +134,8 @@ cv::Mat signature(const std::vector<double>& h) {
 }
 
 // Both solvers on the same histograms in the same run: time ratio cv::EMD / ours and the largest |difference|.
-// cv::EMD divides the optimal cost by the larger total, SPEC §5 by the flow (the smaller total): the difference
-// is taken after converting cv's value to SPEC's normalisation (times max total / min total).
+// cv::EMD divides the optimal cost by the larger total, docs/semantics.md by the flow (the smaller total): the difference
+// is taken after converting cv's value to our normalisation (times max total / min total).
 void versus_opencv(benchmark::State& state, vh::EmdSolver solver, double ratio) {
     const auto pairs = make_pairs(static_cast<int>(state.range(0)), ratio, 4, 4);
     std::vector<std::pair<cv::Mat, cv::Mat>> sigs;

@@ -1,87 +1,15 @@
-/* TF-only re-evaluation at a fixed view: a per-view cache of each ray's runs of equal (TF entry, bin) class, built
-   once by sampling, then many TFs (a GA population) evaluated over the runs in one launch, SIMD across the TFs. */
+/* TF-only re-evaluation at a fixed view: many TFs (a GA population) evaluated in one launch over the per-view run
+   cache of run_cache.cl (each ray's runs of equal (TF entry, bin) class), SIMD across the TFs. */
 #include "vh_types.h"
 
 #include "vh_sampling.h"
 
-#ifndef VH_TILE_W
-#define VH_TILE_W 8
-#endif
-#ifndef VH_TILE_H
-#define VH_TILE_H 8
-#endif
 #ifndef VH_RAYS_PER_ITEM
 #define VH_RAYS_PER_ITEM 256 /* consecutive rays one work-item evaluates */
 #endif
 #ifndef VH_LANES
 #define VH_LANES 8 /* TFs per SIMD vector; the population is padded to a multiple */
 #endif
-
-/* Class of a sample: the cell of the merged partition of [0,1] by the N entries and the B bins. class_base[e] is the
-   first class of entry e and bin_low[e] its first bin, so class = class_base[e] + bin - bin_low[e]. */
-inline uint sample_class(float rel, const VhLaunch* launch, float inverse_span, __global const int* class_base,
-                         __global const int* bin_low, __global const int* bin_high) {
-    const int entry = classify(rel, (float)launch->entries, launch->value_span, inverse_span, launch->entries - 1);
-    const int bin = clamp(classify(rel, (float)launch->bins, launch->value_span, inverse_span, launch->bins - 1),
-                          bin_low[entry], bin_high[entry]);
-    return (uint)(class_base[entry] + bin - bin_low[entry]);
-}
-
-/* Pass 1 (runs == 0): per ray, the number of runs into run_total[ray], and the TF-independent counts per bin.
-   Pass 2: the runs themselves, class << 16 | length, from run_offset[ray]. One work-item per group, a tile of rays. */
-__kernel void build_runs(__global const VOXEL_T* volume, __global const VhView* view, const VhLaunch launch,
-                         __global const int* class_base, __global const int* bin_low, __global const int* bin_high,
-                         __global const int* class_bin, __global uint* run_total, __global const ulong* run_offset,
-                         __global uint* runs, __global ulong* out_count, __local uint* local_count) {
-    const int bins = launch.bins;
-    const bool write = runs != 0;
-    if (!write)
-        for (int i = 0; i < bins; ++i) local_count[i] = 0;
-    const int3 dims = (int3)(launch.dims[0], launch.dims[1], launch.dims[2]);
-    const real3 upper = convert_real3(dims) - (real)0.5;
-    const real3 step = view_vector(view->step, view->step_lo);
-    const float span = launch.value_span, lo = launch.value_lo;
-    const float inverse_span = span > 0.0f ? 1.0f / span : 0.0f;
-    const int a0 = get_global_id(0) * VH_TILE_W, b0 = get_global_id(1) * VH_TILE_H;
-    for (int tb = 0; tb < VH_TILE_H; ++tb)
-        for (int ta = 0; ta < VH_TILE_W; ++ta) {
-            const int a = a0 + ta, b = b0 + tb;
-            if (a >= launch.width || b >= launch.height) continue;
-            const int ray = b * launch.width + a;
-            const real3 start = view_vector(view->origin, view->origin_lo) +
-                                (real)a * view_vector(view->axis_u, view->axis_u_lo) +
-                                (real)b * view_vector(view->axis_v, view->axis_v_lo);
-            int first = 0, last = -1;
-            uint count = 0;
-            if (clip_ray(start, step, upper, launch.samples, &first, &last)) {
-                __global uint* out = write ? runs + run_offset[ray] : 0;
-                uint run_class = 0xffffffffu, run_length = 0;
-                for (int k = first; k <= last; ++k) {
-                    const float rel = sample_field(volume, start + ((real)k + (real)0.5) * step, dims) - lo;
-                    const uint c = sample_class(rel, &launch, inverse_span, class_base, bin_low, bin_high);
-                    if (c != run_class || run_length == 0xffffu) {
-                        if (run_length) {
-                            if (write) out[count] = run_class << 16 | run_length;
-                            else local_count[class_bin[run_class]] += run_length;
-                            ++count;
-                        }
-                        run_class = c;
-                        run_length = 0;
-                    }
-                    ++run_length;
-                }
-                if (run_length) {
-                    if (write) out[count] = run_class << 16 | run_length;
-                    else local_count[class_bin[run_class]] += run_length;
-                    ++count;
-                }
-            }
-            if (!write) run_total[ray] = count;
-        }
-    if (!write)
-        for (int i = 0; i < bins; ++i)
-            if (local_count[i]) atom_add(&out_count[i], (ulong)local_count[i]);
-}
 
 #define LANE_VEC_(n) double##n
 #define LANE_VEC(n) LANE_VEC_(n)
@@ -105,11 +33,13 @@ typedef ULONG_VEC(VH_LANES) ulanes_t;
    by keep^n = exp(n log_keep) and shows T (1 - keep^n), exactly what n single samples give. Sums are fixed point
    per run and TF, so the result does not depend on how rays are split between work-items.
    out_sum: bins x P, out_opacity: P. */
-__kernel void evaluate_population(__global const uint* runs, __global const ulong* run_offset, const int rays,
+__kernel void evaluate_population(__global const uint* runs, __global const ulong* run_offset,
                                   __global const double* alpha, __global const double* keep,
-                                  __global const double* log_keep, __global const int* class_bin, const int lanes_total,
-                                  const int bins, const double fixed_scale, __global ulong* out_sum,
+                                  __global const double* log_keep, __global const int* class_bin,
+                                  const VhPopulationLaunch launch, __global ulong* out_sum,
                                   __global ulong* out_opacity, __local ulong* local_sum, __local ulong* local_opacity) {
+    const int rays = launch.rays, lanes_total = launch.lanes_total, bins = launch.bins;
+    const double fixed_scale = (double)launch.fixed_scale;
     const int chunks = lanes_total / VH_LANES;
     for (int i = 0; i < bins * lanes_total; ++i) local_sum[i] = 0;
     for (int i = 0; i < lanes_total; ++i) local_opacity[i] = 0;

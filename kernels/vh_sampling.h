@@ -1,4 +1,4 @@
-/* Sampling shared by the kernels (SPEC §1-3): voxel loads, trilinear/nearest fields, ray clipping, classification.
+/* Sampling shared by the kernels (docs/semantics.md): voxel loads, trilinear/nearest fields, ray clipping, classification.
    Included by the .cl files; the host inlines it when building from the embedded sources. */
 #ifndef VH_SAMPLING_H
 #define VH_SAMPLING_H
@@ -41,7 +41,7 @@ inline VH_INDEX_T nearest_index(real3 c, int3 dims) {
     return i.x + (VH_INDEX_T)dims.x * (i.y + (VH_INDEX_T)dims.y * i.z);
 }
 
-/* f at continuous voxel coordinate c (SPEC §1: trilinear between centres, clamp-to-edge; or nearest). */
+/* f at continuous voxel coordinate c (docs/semantics.md, Sampling: trilinear between centres, clamp-to-edge; or nearest). */
 inline float sample_field(__global const VOXEL_T* volume, real3 c, int3 dims) {
 #if VH_NEAREST
     return load_voxel(volume, nearest_index(c, dims));

@@ -47,6 +47,35 @@ typedef struct VhLaunch {
     vh_int bin_shift;        /* log2(N/B) when N/B is a power of two (bin = entry >> shift), else -1 */
 } VhLaunch;
 
+/* render_image (volume_renderer.cl): the ray grid and value range of VhLaunch (dims, value_lo, value_span, width,
+   height, samples, entries) and the rendering's own constants. */
+typedef struct VhRenderLaunch {
+    VhLaunch grid;
+    vh_float background[4];  /* r, g, b, unused */
+    vh_float inv_spacing[4]; /* 1/(sx, sy, sz), unused */
+    vh_float light[4];       /* -d in world coordinates, unused */
+    vh_float shading[4];     /* ambient, diffuse, specular, shininess (used when shading_on) */
+    vh_int shading_on;
+    vh_int alpha_rows;       /* rows of the opacity table: row min(k, rows-1) for slice index k */
+    vh_int pad[2];
+} VhRenderLaunch;
+
+/* slice_counts (slice_counts.cl): the ray grid of VhLaunch and the bins [bin_lo, bin_hi] a sample must lie in. */
+typedef struct VhSliceLaunch {
+    VhLaunch grid;
+    vh_int bin_lo;
+    vh_int bin_hi;
+    vh_int pad[2];
+} VhSliceLaunch;
+
+/* evaluate_population (population.cl): the run cache's rays, the padded population, the bins. */
+typedef struct VhPopulationLaunch {
+    vh_int rays;
+    vh_int lanes_total;  /* TFs of the launch padded to a multiple of VH_LANES */
+    vh_int bins;
+    vh_float fixed_scale; /* 2^s, exact in float; the kernel accumulates in double */
+} VhPopulationLaunch;
+
 #define VH_TF_SINGLE 0
 #define VH_TF_PER_SLICE 1
 #define VH_TF_PER_VIEW 2
@@ -65,6 +94,13 @@ static_assert(sizeof(VhLaunch) == 64, "VhLaunch layout must match OpenCL C");
 static_assert(offsetof(VhLaunch, value_lo) == 16 && offsetof(VhLaunch, width) == 32 &&
                   offsetof(VhLaunch, tf_row_kind) == 56,
               "VhLaunch field offsets");
+static_assert(sizeof(VhRenderLaunch) == 144 && offsetof(VhRenderLaunch, background) == 64 &&
+                  offsetof(VhRenderLaunch, shading_on) == 128,
+              "VhRenderLaunch layout must match OpenCL C");
+static_assert(sizeof(VhSliceLaunch) == 80 && offsetof(VhSliceLaunch, bin_lo) == 64,
+              "VhSliceLaunch layout must match OpenCL C");
+static_assert(sizeof(VhPopulationLaunch) == 16 && offsetof(VhPopulationLaunch, fixed_scale) == 12,
+              "VhPopulationLaunch layout must match OpenCL C");
 #endif
 
 #endif /* VH_TYPES_H */

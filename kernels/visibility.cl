@@ -1,15 +1,9 @@
-/* Visibility-histogram kernel (SPEC §1-4): one work-item marches one ray front to back; work-groups reduce into
+/* Visibility-histogram kernel (docs/semantics.md): one work-item marches one ray front to back; work-groups reduce into
    local fixed-point histograms and flush them into per-view global bins with integer atomics (order-independent). */
 #include "vh_types.h"
 
+#include "vh_rays.h"
 #include "vh_sampling.h"
-
-#ifndef VH_TILE_W
-#define VH_TILE_W 1 /* rays per work-item along a */
-#endif
-#ifndef VH_TILE_H
-#define VH_TILE_H 1 /* and along b */
-#endif
 #ifndef VH_CLASS_LUT
 #define VH_CLASS_LUT 0 /* 1: nearest sampling of integer voxels; (entry, bin) of every voxel value from a table */
 #endif
@@ -44,8 +38,7 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
     const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
     const real3 upper = convert_real3(dims) - (real)0.5;
     const real3 step = view_vector(v->step, v->step_lo);
-    const real3 start = view_vector(v->origin, v->origin_lo) + (real)a * view_vector(v->axis_u, v->axis_u_lo) +
-                        (real)b * view_vector(v->axis_v, v->axis_v_lo);
+    const real3 start = ray_start(v, a, b);
     int first = 0, last = -1;
     if (!clip_ray(start, step, upper, launch->samples, &first, &last)) return;
     const int bins = launch->bins, entries = launch->entries;
@@ -149,13 +142,8 @@ __kernel void visibility_histogram(__global const VOXEL_T* volume, __global cons
 
     const real fixed_scale = (real)launch.fixed_scale;
     __global const VhView* v = &views[view];
-    const int a0 = get_global_id(0) * VH_TILE_W, b0 = get_global_id(1) * VH_TILE_H;
-    for (int tb = 0; tb < VH_TILE_H; ++tb)
-        for (int ta = 0; ta < VH_TILE_W; ++ta) {
-            const int a = a0 + ta, b = b0 + tb;
-            if (a < launch.width && b < launch.height)
-                march_ray(volume, tf, class_lut, v, &launch, a, b, local_sum, local_count, local_extra, fixed_scale);
-        }
+    FOR_EACH_RAY_OF_TILE(a, b, launch.width, launch.height)
+        march_ray(volume, tf, class_lut, v, &launch, a, b, local_sum, local_count, local_extra, fixed_scale);
     barrier(CLK_LOCAL_MEM_FENCE);
     __global ulong* view_sum = out_sum + (size_t)view * bins;
     __global ulong* view_count = out_count + (size_t)view * bins;
@@ -176,16 +164,11 @@ __kernel void sample_only(__global const VOXEL_T* volume, __global const VhView*
     __global const VhView* v = &views[get_global_id(2)];
     const real3 step = view_vector(v->step, v->step_lo);
     float total = 0.0f;
-    const int a0 = get_global_id(0) * VH_TILE_W, b0 = get_global_id(1) * VH_TILE_H;
-    for (int tb = 0; tb < VH_TILE_H; ++tb)
-        for (int ta = 0; ta < VH_TILE_W; ++ta) {
-            const int a = a0 + ta, b = b0 + tb;
-            if (a >= launch.width || b >= launch.height) continue;
-            const real3 start = view_vector(v->origin, v->origin_lo) + (real)a * view_vector(v->axis_u, v->axis_u_lo) +
-                                (real)b * view_vector(v->axis_v, v->axis_v_lo);
-            int first = 0, last = -1;
-            if (!clip_ray(start, step, upper, launch.samples, &first, &last)) continue;
-            for (int k = first; k <= last; ++k) total += sample_field(volume, start + ((real)k + (real)0.5) * step, dims);
-        }
+    FOR_EACH_RAY_OF_TILE(a, b, launch.width, launch.height) {
+        const real3 start = ray_start(v, a, b);
+        int first = 0, last = -1;
+        if (!clip_ray(start, step, upper, launch.samples, &first, &last)) continue;
+        for (int k = first; k <= last; ++k) total += sample_field(volume, start + ((real)k + (real)0.5) * step, dims);
+    }
     out[get_global_id(0) + get_global_size(0) * (get_global_id(1) + get_global_size(1) * get_global_id(2))] = total;
 }

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "analysis/emd_line.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 namespace {
@@ -92,41 +92,36 @@ std::string format_value(double x) {
 }  // namespace
 
 void parse_metric(const std::string& text, DistanceOptions& options) {
-    if (text == "emd") options.metric = Metric::Emd;
-    else if (text == "l1") options.metric = Metric::L1;
-    else if (text == "l2") options.metric = Metric::L2;
-    else if (text == "intersection") options.metric = Metric::Intersection;
-    else if (text == "quadratic") options.metric = Metric::Quadratic;
-    else if (text == "match") options.metric = Metric::Match;
-    else if (text.rfind("lp:", 0) == 0) {
-        const std::string num = text.substr(3);
-        double p = 0.0;
-        std::size_t used = 0;
-        try {
-            p = std::stod(num, &used);
-        } catch (const std::exception&) {
-            used = 0;
+    for (const MetricInfo& m : metric_table()) {
+        if (!m.takes_p && text == m.name) {
+            options.metric = m.metric;
+            return;
         }
-        if (used == 0 || used != num.size() || !std::isfinite(p) || p < 1.0)
-            throw UsageError("--metric lp:P needs a number P >= 1, got '" + num + "'");
-        options.metric = Metric::Lp;
-        options.p = p;
-    } else {
-        throw UsageError("unknown metric '" + text + "' (emd, l1, l2, lp:P, intersection, quadratic, match)");
+        const std::string prefix = std::string(m.name) + ":";
+        if (m.takes_p && text.rfind(prefix, 0) == 0) {
+            const std::string num = text.substr(prefix.size());
+            double p = 0.0;
+            std::size_t used = 0;
+            try {
+                p = std::stod(num, &used);
+            } catch (const std::out_of_range&) {
+                used = 0;
+            } catch (const std::invalid_argument&) {
+                used = 0;
+            }
+            if (used == 0 || used != num.size() || !std::isfinite(p) || p < 1.0)
+                throw UsageError("--metric " + prefix + "P needs a number P >= 1, got '" + num + "'");
+            options.metric = m.metric;
+            options.p = p;
+            return;
+        }
     }
+    throw UsageError("unknown metric '" + text + "' (" + metric_choices(", ") + ")");
 }
 
 std::string metric_name(const DistanceOptions& options) {
-    switch (options.metric) {
-        case Metric::Emd: return "emd";
-        case Metric::L1: return "l1";
-        case Metric::L2: return "l2";
-        case Metric::Lp: return "lp:" + format_value(options.p);
-        case Metric::Intersection: return "intersection";
-        case Metric::Quadratic: return "quadratic";
-        case Metric::Match: return "match";
-    }
-    return "?";
+    const MetricInfo& m = metric_info(options.metric);
+    return m.takes_p ? std::string(m.name) + ":" + format_value(options.p) : std::string(m.name);
 }
 
 EmdSolver parse_emd_solver(const std::string& text) {
@@ -233,74 +228,126 @@ double emd(std::span<const double> a, std::span<const double> b, const DistanceO
     return emd_detailed(a, b, options).distance;
 }
 
-double distance(std::span<const double> a_in, std::span<const double> b_in, const DistanceOptions& options) {
-    if (options.metric == Metric::Emd) return emd(a_in, b_in, options);
+namespace {
+
+// The bin-by-bin and cumulative metrics on exactly scaled copies a, b (scale s): each returns the distance of the
+// unscaled histograms.
+double l1_distance(std::span<const double> a, std::span<const double> b, double s, const DistanceOptions&) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) sum += std::abs(a[i] - b[i]);
+    return sum / s;
+}
+
+double l2_distance(std::span<const double> a, std::span<const double> b, double s, const DistanceOptions&) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) sum += (a[i] - b[i]) * (a[i] - b[i]);
+    return std::sqrt(sum) / s;
+}
+
+double lp_distance(std::span<const double> a, std::span<const double> b, double s, const DistanceOptions& options) {
+    if (!(options.p >= 1.0) || !std::isfinite(options.p)) throw UsageError("lp metric needs p >= 1");
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) sum += std::pow(std::abs(a[i] - b[i]), options.p);
+    return std::pow(sum, 1.0 / options.p) / s;
+}
+
+double intersection_distance(std::span<const double> a, std::span<const double> b, double, const DistanceOptions&) {
+    double inter = 0.0, tb = 0.0, ta = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        inter += std::min(a[i], b[i]);
+        tb += b[i];
+        ta += a[i];
+    }
+    if (tb == 0.0) return ta == 0.0 ? 0.0 : 1.0;
+    return std::clamp(1.0 - inter / tb, 0.0, 1.0);
+}
+
+double quadratic_distance(std::span<const double> a, std::span<const double> b, double s, const DistanceOptions&) {
+    // z^T A z with a_ij = 1 - |i-j|/D, D = n-1, equals (1/D) sum_t (sum of z over window [t, t+D-1])^2 over
+    // all windows meeting [0, n-1]: a sum of squares, so never negative and free of cancellation.
+    const std::size_t n = a.size();
+    if (n == 0) return 0.0;
+    std::vector<double> z(n);
+    for (std::size_t i = 0; i < n; ++i) z[i] = a[i] - b[i];
+    if (n == 1) return std::abs(z[0]) / s;
+    const long D = static_cast<long>(n) - 1;
+    std::vector<double> pre(n + 1, 0.0);
+    for (std::size_t i = 0; i < n; ++i) pre[i + 1] = pre[i] + z[i];
+    double sum = 0.0;
+    for (long t = -(D - 1); t <= D; ++t) {
+        const long lo = std::max(0L, t), hi = std::min(D, t + D - 1);
+        const double w = pre[hi + 1] - pre[lo];
+        sum += w * w;
+    }
+    return std::sqrt(sum / static_cast<double>(D)) / s;
+}
+
+double match_distance(std::span<const double> a, std::span<const double> b, double s, const DistanceOptions&) {
+    double ca = 0.0, cb = 0.0, sum = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        ca += a[i];
+        cb += b[i];
+        sum += std::abs(ca - cb);
+    }
+    return sum / s;
+}
+
+// EMD scales and checks its inputs itself.
+double emd_distance(std::span<const double> a, std::span<const double> b, const DistanceOptions& options) {
+    return emd(a, b, options);
+}
+
+// Exactly scaled copies (every remaining metric is homogeneous of degree 1, intersection of degree 0), then `f`.
+template <double (*f)(std::span<const double>, std::span<const double>, double, const DistanceOptions&)>
+double on_scaled_copies(std::span<const double> a_in, std::span<const double> b_in, const DistanceOptions& options) {
     check_pair(a_in, b_in);
     const std::size_t n = a_in.size();
-    // Every remaining metric is homogeneous of degree 1 (intersection: degree 0): compute on exactly scaled copies.
     const double s = exact_scale(a_in, b_in);
     std::vector<double> a(n), b(n);
     for (std::size_t i = 0; i < n; ++i) {
         a[i] = a_in[i] * s;
         b[i] = b_in[i] * s;
     }
-    switch (options.metric) {
-        case Metric::L1: {
-            double sum = 0.0;
-            for (std::size_t i = 0; i < n; ++i) sum += std::abs(a[i] - b[i]);
-            return sum / s;
-        }
-        case Metric::L2: {
-            double sum = 0.0;
-            for (std::size_t i = 0; i < n; ++i) sum += (a[i] - b[i]) * (a[i] - b[i]);
-            return std::sqrt(sum) / s;
-        }
-        case Metric::Lp: {
-            if (!(options.p >= 1.0) || !std::isfinite(options.p)) throw UsageError("lp metric needs p >= 1");
-            double sum = 0.0;
-            for (std::size_t i = 0; i < n; ++i) sum += std::pow(std::abs(a[i] - b[i]), options.p);
-            return std::pow(sum, 1.0 / options.p) / s;
-        }
-        case Metric::Intersection: {
-            double inter = 0.0, tb = 0.0, ta = 0.0;
-            for (std::size_t i = 0; i < n; ++i) {
-                inter += std::min(a[i], b[i]);
-                tb += b[i];
-                ta += a[i];
-            }
-            if (tb == 0.0) return ta == 0.0 ? 0.0 : 1.0;
-            return std::clamp(1.0 - inter / tb, 0.0, 1.0);
-        }
-        case Metric::Quadratic: {
-            // z^T A z with a_ij = 1 - |i-j|/D, D = n-1, equals (1/D) sum_t (sum of z over window [t, t+D-1])^2 over
-            // all windows meeting [0, n-1]: a sum of squares, so never negative and free of cancellation.
-            if (n == 0) return 0.0;
-            std::vector<double> z(n);
-            for (std::size_t i = 0; i < n; ++i) z[i] = a[i] - b[i];
-            if (n == 1) return std::abs(z[0]) / s;
-            const long D = static_cast<long>(n) - 1;
-            std::vector<double> pre(n + 1, 0.0);
-            for (std::size_t i = 0; i < n; ++i) pre[i + 1] = pre[i] + z[i];
-            double sum = 0.0;
-            for (long t = -(D - 1); t <= D; ++t) {
-                const long lo = std::max(0L, t), hi = std::min(D, t + D - 1);
-                const double w = pre[hi + 1] - pre[lo];
-                sum += w * w;
-            }
-            return std::sqrt(sum / static_cast<double>(D)) / s;
-        }
-        case Metric::Match: {
-            double ca = 0.0, cb = 0.0, sum = 0.0;
-            for (std::size_t i = 0; i < n; ++i) {
-                ca += a[i];
-                cb += b[i];
-                sum += std::abs(ca - cb);
-            }
-            return sum / s;
-        }
-        case Metric::Emd: break;
+    return f(a, b, s, options);
+}
+
+// THE list of metrics: parsing, names, --help of `distance` and `optimize`, and errors all read it. A new metric
+// is one enum value (distance.hpp) and one row here with its function.
+const MetricInfo kMetrics[] = {
+    {Metric::Emd, "emd", false, "earth mover's distance in bins (partial matching when the masses differ)",
+     emd_distance},
+    {Metric::L1, "l1", false, "sum |a_i - b_i|", on_scaled_copies<l1_distance>},
+    {Metric::L2, "l2", false, "sqrt(sum (a_i - b_i)^2)", on_scaled_copies<l2_distance>},
+    {Metric::Lp, "lp", true, "(sum |a_i - b_i|^P)^(1/P), P >= 1", on_scaled_copies<lp_distance>},
+    {Metric::Intersection, "intersection", false, "1 - sum min(a_i, b_i) / sum b_i",
+     on_scaled_copies<intersection_distance>},
+    {Metric::Quadratic, "quadratic", false, "sqrt(z^T A z), z = a - b, a_ij = 1 - |i-j|/(B-1)",
+     on_scaled_copies<quadratic_distance>},
+    {Metric::Match, "match", false, "sum |A_i - B_i| of the cumulative sums", on_scaled_copies<match_distance>},
+};
+
+}  // namespace
+
+std::span<const MetricInfo> metric_table() { return kMetrics; }
+
+const MetricInfo& metric_info(Metric metric) {
+    for (const MetricInfo& m : kMetrics)
+        if (m.metric == metric) return m;
+    throw Error("internal: metric missing from the metric table");
+}
+
+std::string metric_choices(const std::string& separator) {
+    std::string out;
+    for (const MetricInfo& m : kMetrics) {
+        if (!out.empty()) out += separator;
+        out += m.name;
+        if (m.takes_p) out += ":P";
     }
-    return 0.0;
+    return out;
+}
+
+double distance(std::span<const double> a, std::span<const double> b, const DistanceOptions& options) {
+    return metric_info(options.metric).compute(a, b, options);
 }
 
 }  // namespace vh

@@ -1,4 +1,4 @@
-// Distances between histograms (SPEC §5): EMD (partial matching, exact) and the bin-by-bin / cumulative metrics.
+// Distances between histograms (docs/semantics.md, Distances): EMD (partial matching, exact) and the bin-by-bin / cumulative metrics.
 #pragma once
 #include <span>
 #include <string>
@@ -20,7 +20,22 @@ struct DistanceOptions {
     EmdInit init = EmdInit::Vogel;  // initial basis of the simplex (fewer pivots on unequal masses: docs/distances.md)
 };
 
-// "emd", "l1", "l2", "lp:P", "intersection", "quadratic", "match": sets metric (and p). Throws UsageError.
+// One row of the metric table (distance.cpp): the CLI name ("lp" is written "lp:P" when it takes P), a one-line
+// summary for help and docs, and the function.
+struct MetricInfo {
+    Metric metric;
+    const char* name;
+    bool takes_p;
+    const char* summary;
+    double (*compute)(std::span<const double> a, std::span<const double> b, const DistanceOptions& options);
+};
+// Every metric, in the order help and docs list them.
+std::span<const MetricInfo> metric_table();
+const MetricInfo& metric_info(Metric metric);
+// The names joined by `separator` ("emd, l1, l2, lp:P, ..."), for --help and messages.
+std::string metric_choices(const std::string& separator);
+
+// A name of metric_choices: sets metric (and p). Throws UsageError.
 void parse_metric(const std::string& text, DistanceOptions& options);
 std::string metric_name(const DistanceOptions& options);  // inverse of parse_metric
 EmdSolver parse_emd_solver(const std::string& text);      // "auto", "simplex", "fast"
@@ -38,7 +53,7 @@ struct EmdResult {
     TransportStats stats;   // simplex counters (zero for the fast paths)
 };
 
-// EMD with ground distance |i - j| in bins (SPEC §5). a and b must have the same number of bins.
+// EMD with ground distance |i - j| in bins (docs/semantics.md, Distances). a and b must have the same number of bins.
 EmdResult emd_detailed(std::span<const double> a, std::span<const double> b, const DistanceOptions& options = {});
 double emd(std::span<const double> a, std::span<const double> b, const DistanceOptions& options = {});
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <string>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 namespace {

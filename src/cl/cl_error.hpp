@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 

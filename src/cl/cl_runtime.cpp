@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "cl/cl_error.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh::embedded {
 const std::map<std::string, std::string>& kernel_sources();
@@ -98,26 +98,6 @@ ClRuntime::ClRuntime(const std::optional<std::string>& device_filter) {
     cl_call(*this, "clCreateCommandQueue", [&] { queue_ = cl::CommandQueue(context_, device_); });
 }
 
-namespace {
-
-// Replaces each `#include "name.h"` with that embedded file's text (recursively; headers carry include guards), so
-// the program builds without include paths wherever the binary runs.
-std::string inline_includes(std::string source, int depth) {
-    if (depth > 8) throw Error("kernel includes nest deeper than 8 levels");
-    const std::string directive = "#include \"";
-    for (std::size_t at = source.find(directive); at != std::string::npos; at = source.find(directive, at)) {
-        const std::size_t name_end = source.find('"', at + directive.size());
-        if (name_end == std::string::npos) break;
-        const std::string name = source.substr(at + directive.size(), name_end - at - directive.size());
-        const std::string text = inline_includes(kernel_source(name), depth + 1);
-        source.replace(at, name_end + 1 - at, text);
-        at += text.size();
-    }
-    return source;
-}
-
-}  // namespace
-
 std::string kernel_source(const std::string& file) {
     if (const char* dir = std::getenv("VISHIST_KERNEL_DIR"); dir && *dir) {
         const std::string path = std::string(dir) + "/" + file;
@@ -133,11 +113,27 @@ std::string kernel_source(const std::string& file) {
     return it->second;
 }
 
+std::string inline_kernel_includes(const std::string& source,
+                                   const std::function<std::string(const std::string&)>& lookup, int depth) {
+    if (depth > 8) throw Error("kernel includes nest deeper than 8 levels");
+    std::string out = source;
+    const std::string directive = "#include \"";
+    for (std::size_t at = out.find(directive); at != std::string::npos; at = out.find(directive, at)) {
+        const std::size_t name_end = out.find('"', at + directive.size());
+        if (name_end == std::string::npos) break;
+        const std::string name = out.substr(at + directive.size(), name_end - at - directive.size());
+        const std::string text = inline_kernel_includes(lookup(name), lookup, depth + 1);
+        out.replace(at, name_end + 1 - at, text);
+        at += text.size();
+    }
+    return out;
+}
+
 cl::Program ClRuntime::program(const std::string& file, const std::string& options) {
     const std::string key = file + "|" + options;
     for (const auto& [k, p] : programs_)
         if (k == key) return p;
-    const std::string source = inline_includes(kernel_source(file), 0);
+    const std::string source = inline_kernel_includes(kernel_source(file), kernel_source);
     cl::Program program;
     cl_call(*this, "clCreateProgramWithSource", [&] { program = cl::Program(context_, source); });
     try {

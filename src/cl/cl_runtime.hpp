@@ -1,5 +1,7 @@
 // The OpenCL device, context and queue vishist runs on, and program building from the embedded kernels.
 #pragma once
+#include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,16 +42,27 @@ public:
     // Each `#include "x.h"` of a kernel file is inlined. The build log is part of the error on failure.
     cl::Program program(const std::string& file, const std::string& options);
 
+    // Volumes uploaded to this device (DeviceVolume counts each upload), so tests can check "uploaded once".
+    std::uint64_t volume_uploads() const { return volume_uploads_; }
+    void count_volume_upload() { ++volume_uploads_; }
+
 private:
     cl::Device device_;
     cl::Context context_;
     cl::CommandQueue queue_;
     DeviceInfo info_;
     std::vector<std::pair<std::string, cl::Program>> programs_;
+    std::uint64_t volume_uploads_ = 0;
 };
 
 // Source of a kernel file: from $VISHIST_KERNEL_DIR when set (development), else the copy embedded at build time.
 std::string kernel_source(const std::string& file);
+
+// `source` with each `#include "name"` replaced by lookup(name), itself inlined the same way (headers carry include
+// guards, so a header included twice compiles once), so a program builds without include paths wherever the binary
+// runs. Throws Error past 8 levels of nesting (an include cycle).
+std::string inline_kernel_includes(const std::string& source,
+                                   const std::function<std::string(const std::string&)>& lookup, int depth = 0);
 
 // Wraps a cl:: call: a cl::Error becomes a ClError naming `call` and the device.
 template <typename F>

@@ -1,7 +1,19 @@
-// Build options of the kernels from the host configuration.
+// Build options and launch ranges of every kernel from the host configuration.
 #include "cl/kernel_config.hpp"
 
+#include <algorithm>
+
 namespace vh {
+
+namespace {
+
+std::size_t whole_groups(std::size_t items, std::size_t group) { return (items + group - 1) / group * group; }
+std::size_t tiles(int rays, int tile) { return (static_cast<std::size_t>(rays) + tile - 1) / tile; }
+std::string tile_options(int width, int height) {
+    return " -DVH_TILE_W=" + std::to_string(width) + " -DVH_TILE_H=" + std::to_string(height);
+}
+
+}  // namespace
 
 std::string opencl_voxel_type(VoxelType type) {
     switch (type) {
@@ -30,8 +42,71 @@ std::string visibility_build_options(const Volume& volume, Interpolation interpo
     return sampling_build_options(volume, interpolation, config.double_accumulation) +
            " -DVH_CLASS_LUT=" + (table ? "1" : "0") +
            " -DVH_LUT_OFFSET=" + (volume.type == VoxelType::Int16 ? "32768" : "0") +
-           " -DVH_TILE_W=" + std::to_string(config.tile_width) + " -DVH_TILE_H=" + std::to_string(config.tile_height) +
-           " -DVH_SHARED_LOCAL=" + (shared_local ? "1" : "0");
+           tile_options(config.tile_width, config.tile_height) + " -DVH_SHARED_LOCAL=" + (shared_local ? "1" : "0");
+}
+
+LaunchRange visibility_range(const KernelConfig& config, int width, int height, std::size_t views) {
+    LaunchRange r;
+    r.dimensions = 3;
+    r.global = {whole_groups(tiles(width, config.tile_width), config.group_width),
+                whole_groups(tiles(height, config.tile_height), config.group_height), views};
+    r.local = {static_cast<std::size_t>(config.group_width), static_cast<std::size_t>(config.group_height), 1};
+    return r;
+}
+
+std::string run_cache_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config) {
+    return sampling_build_options(volume, interpolation, true) + tile_options(config.run_tile, config.run_tile);
+}
+
+LaunchRange run_cache_range(const KernelConfig& config, int width, int height) {
+    LaunchRange r;
+    r.dimensions = 2;
+    r.global = {tiles(width, config.run_tile), tiles(height, config.run_tile), 1};
+    return r;
+}
+
+std::string population_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config) {
+    return sampling_build_options(volume, interpolation, true) +
+           " -DVH_LANES=" + std::to_string(config.population_lanes) +
+           " -DVH_MAX_CHUNKS=" + std::to_string(config.population_max_chunks) +
+           " -DVH_RAYS_PER_ITEM=" + std::to_string(config.population_rays_per_item);
+}
+
+LaunchRange population_range(const KernelConfig& config, std::uint64_t rays) {
+    LaunchRange r;
+    r.global[0] = static_cast<std::size_t>((rays + config.population_rays_per_item - 1) / config.population_rays_per_item);
+    return r;
+}
+
+std::size_t population_per_launch(const KernelConfig& config, int bins, std::size_t local_budget) {
+    const std::size_t lanes = static_cast<std::size_t>(config.population_lanes);
+    const std::size_t most = static_cast<std::size_t>(config.population_max_chunks) * lanes;
+    const std::size_t fitting = local_budget / (static_cast<std::size_t>(bins) * sizeof(std::uint64_t)) / lanes * lanes;
+    return std::max(std::min(most, fitting), lanes);
+}
+
+std::size_t population_padded(const KernelConfig& config, std::size_t count) {
+    const std::size_t lanes = static_cast<std::size_t>(config.population_lanes);
+    return (count + lanes - 1) / lanes * lanes;
+}
+
+std::string render_build_options(const Volume& volume, Interpolation interpolation, bool double_precision) {
+    return sampling_build_options(volume, interpolation, double_precision) + tile_options(1, 1);
+}
+
+std::string slice_counts_build_options(const Volume& volume, Interpolation interpolation, bool double_precision,
+                                       bool local_counts) {
+    return sampling_build_options(volume, interpolation, double_precision) + tile_options(1, 1) +
+           " -DVH_LOCAL_COUNTS=" + (local_counts ? "1" : "0");
+}
+
+LaunchRange image_range(const KernelConfig& config, int width, int height) {
+    LaunchRange r;
+    r.dimensions = 2;
+    const std::size_t group = static_cast<std::size_t>(config.image_group);
+    r.global = {whole_groups(static_cast<std::size_t>(width), group), whole_groups(static_cast<std::size_t>(height), group), 1};
+    r.local = {group, group, 1};
+    return r;
 }
 
 KernelConfig default_kernel_config(const std::string& device_type) {

@@ -1,16 +1,19 @@
-// The one host-side struct holding every tuning knob of the kernels; build options are derived from it.
+// The one host-side struct holding every tuning knob of the kernels: the -D defines and the NDRanges come from it.
 #pragma once
+#include <array>
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
-#include "io/volume.hpp"
-#include "render/histogram_types.hpp"
+#include "core/histogram_types.hpp"
+#include "core/volume.hpp"
 
 namespace vh {
 
 struct KernelConfig {
-    // Work-items per work-group along the image's a and b axes, and rays per work-item (a tile). On CPU devices one
-    // work-item per group marching a tile avoids local atomics; GPUs want many items of one ray each. The result
-    // does not depend on any of these (integer accumulation).
+    // visibility.cl: work-items per work-group along the image's a and b axes, and rays per work-item (a tile). On
+    // CPU devices one work-item per group marching a tile avoids local atomics; GPUs want many items of one ray
+    // each. The result does not depend on any of these (integer accumulation).
     int group_width = 8;
     int group_height = 8;
     int tile_width = 1;
@@ -21,6 +24,21 @@ struct KernelConfig {
     bool class_table = true;
     // The most fraction bits of the 64-bit fixed-point accumulators; fewer are used when a view has many rays.
     int max_fixed_bits = 48;
+    // run_cache.cl: a run_tile x run_tile tile of rays per work-item, one work-item per group.
+    int run_tile = 8;
+    // population.cl: TFs per SIMD vector (VH_LANES), vectors per launch (VH_MAX_CHUNKS), rays per work-item.
+    int population_lanes = 8;
+    int population_max_chunks = 16;
+    int population_rays_per_item = 256;
+    // volume_renderer.cl and slice_counts.cl: one ray per work-item, image_group x image_group work-groups.
+    int image_group = 8;
+};
+
+// Global and local sizes of one launch (dimensions 1..3; unused axes are 1).
+struct LaunchRange {
+    std::array<std::size_t, 3> global{1, 1, 1};
+    std::array<std::size_t, 3> local{1, 1, 1};
+    int dimensions = 1;
 };
 
 // Whether a launch with these settings classifies through the value table (VH_CLASS_LUT).
@@ -29,12 +47,34 @@ bool uses_class_table(VoxelType type, Interpolation interpolation, const KernelC
 // OpenCL C type name holding one voxel of `type`.
 std::string opencl_voxel_type(VoxelType type);
 
-// Build options for visibility.cl; only values that are fixed per volume and configuration go in, so PoCL's
-// on-disk program cache stays warm across runs. 64-bit voxel indices are chosen for volumes of 2^31 voxels or more.
-std::string visibility_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);
-// The sampling options alone (voxel type, interpolation, precision, index width) of vh_sampling.h, for the kernels
-// without tiles (population, render, slice counts).
+// The sampling options alone (voxel type, interpolation, precision, index width) of vh_sampling.h. Only values that
+// are fixed per volume and configuration go in, so PoCL's on-disk program cache stays warm across runs; 64-bit voxel
+// indices are chosen for volumes of 2^31 voxels or more.
 std::string sampling_build_options(const Volume& volume, Interpolation interpolation, bool double_precision);
+
+// visibility.cl: options and the range of `views` views of a width x height ray grid (a work-item per tile, padded
+// to whole work-groups).
+std::string visibility_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);
+LaunchRange visibility_range(const KernelConfig& config, int width, int height, std::size_t views);
+
+// run_cache.cl (count_runs, write_runs): a run_tile x run_tile tile per work-item, in double.
+std::string run_cache_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);
+LaunchRange run_cache_range(const KernelConfig& config, int width, int height);
+
+// population.cl (evaluate_population): lanes, chunks and rays per item; the range over `rays` rays.
+std::string population_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);
+LaunchRange population_range(const KernelConfig& config, std::uint64_t rays);
+// TFs evaluated by one population launch: at most lanes * max_chunks, as many whole vectors as `bins` x lanes
+// fixed-point sums fit in `local_budget` bytes, at least one vector.
+std::size_t population_per_launch(const KernelConfig& config, int bins, std::size_t local_budget);
+// The population padded to whole vectors.
+std::size_t population_padded(const KernelConfig& config, std::size_t count);
+
+// volume_renderer.cl and slice_counts.cl: one ray per work-item in image_group^2 work-groups.
+std::string render_build_options(const Volume& volume, Interpolation interpolation, bool double_precision);
+std::string slice_counts_build_options(const Volume& volume, Interpolation interpolation, bool double_precision,
+                                       bool local_counts);
+LaunchRange image_range(const KernelConfig& config, int width, int height);
 
 // The configuration suited to a device type ("CPU", "GPU", ... as DeviceInfo::type).
 KernelConfig default_kernel_config(const std::string& device_type);

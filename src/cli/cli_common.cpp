@@ -4,12 +4,12 @@
 #include <cstdio>
 #include <unistd.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh::cli {
 
 void add_volume_options(CLI::App& cmd, VolumeOptions& o) {
-    cmd.add_option("volume", o.path, "Volume file: .nrrd/.nhdr, .mhd/.mha, .nii/.nii.gz, or raw with --dims/--type")
+    cmd.add_option("volume", o.path, "Volume file: " + volume_suffixes(", ", "/") + ", or raw with --dims/--type")
         ->required();
     cmd.add_option("--dims", o.dims, "Raw volumes: nx ny nz")->expected(3);
     cmd.add_option("--type", o.type, "Raw volumes: voxel type (uint8, uint16, int16, float32)")->capture_default_str();
@@ -54,6 +54,16 @@ HistogramSettings resolve(const SettingsOptions& o) {
     if (!o.range.empty()) s.range = std::make_pair(o.range[0], o.range[1]);
     validate(s);
     return s;
+}
+
+void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help) {
+    cmd.add_option("--precision", precision, help)->check(CLI::IsMember({"double", "float"}))->capture_default_str();
+}
+
+KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision) {
+    KernelConfig config = default_kernel_config(runtime.info().type);
+    config.double_accumulation = precision == "double";
+    return config;
 }
 
 void add_device_option(CLI::App& cmd, std::string& device) {

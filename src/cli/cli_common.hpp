@@ -7,8 +7,9 @@
 #include <CLI/CLI.hpp>
 
 #include "cl/cl_runtime.hpp"
+#include "cl/kernel_config.hpp"
 #include "io/volume_reader.hpp"
-#include "render/histogram_types.hpp"
+#include "core/histogram_types.hpp"
 #include "tf/transfer_function.hpp"
 
 namespace vh::cli {
@@ -36,6 +37,11 @@ HistogramSettings resolve(const SettingsOptions& options);
 void add_device_option(CLI::App& cmd, std::string& device);
 // The OpenCL runtime on `device` (empty: the default choice); prints which device runs to stderr.
 ClRuntime open_runtime(const std::string& device);
+
+// --precision double|float (default double), described by `help`.
+void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help);
+// The kernel configuration suited to the runtime's device, with the accumulation precision `precision` asks for.
+KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision);
 
 // The TF file (or the ramp alpha = x when empty) sampled into a table over the volume's value range.
 TransferFunction load_tf(const std::string& path);

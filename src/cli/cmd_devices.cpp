@@ -3,7 +3,7 @@
 
 #include "cl/cl_runtime.hpp"
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh::cli {
 

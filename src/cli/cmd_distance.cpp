@@ -7,7 +7,7 @@
 
 #include "analysis/distance.hpp"
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/histogram_json.hpp"
 
 namespace vh::cli {
@@ -95,10 +95,10 @@ void run_distance(const DistanceCliOptions& o) {
 
 void add_distance_command(CLI::App& app) {
     auto o = std::make_shared<DistanceCliOptions>();
-    CLI::App* cmd = app.add_subcommand("distance", "Distance between the histograms of two histogram files (SPEC §5)");
+    CLI::App* cmd = app.add_subcommand("distance", "Distance between the histograms of two histogram files (docs/semantics.md, Distances)");
     cmd->add_option("A", o->a, "First histogram file (JSON)")->required();
     cmd->add_option("B", o->b, "Second histogram file (JSON); intersection normalises by B")->required();
-    cmd->add_option("--metric", o->metric, "emd|l1|l2|lp:P|intersection|quadratic|match")->capture_default_str();
+    cmd->add_option("--metric", o->metric, metric_choices("|"))->capture_default_str();
     cmd->add_option("--view", o->view, "View index in both files")->capture_default_str();
     cmd->add_option("--field", o->field, "visibility (M) or visibility_sum (S)")->capture_default_str();
     cmd->add_option("--solver", o->solver, "EMD solver: auto|simplex|fast")->capture_default_str();

@@ -1,9 +1,9 @@
-// `vishist goal`: a goal histogram (SPEC §6) from one view of a histogram file, scaled or shifted on an interval.
+// `vishist goal`: a goal histogram (docs/semantics.md, Goals) from one view of a histogram file, scaled or shifted on an interval.
 #include <cstdio>
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/histogram_json.hpp"
 #include "search/goal.hpp"
 
@@ -56,7 +56,7 @@ void run_goal(const GoalOptions& o, bool has_scale, bool has_add) {
 
 void add_goal_command(CLI::App& app) {
     auto options = std::make_shared<GoalOptions>();
-    CLI::App* cmd = app.add_subcommand("goal", "Make a goal histogram (SPEC §6): scale (or add to) the bins an interval meets");
+    CLI::App* cmd = app.add_subcommand("goal", "Make a goal histogram (docs/semantics.md, Goals): scale (or add to) the bins an interval meets");
     cmd->add_option("histogram", options->histogram, "Histogram JSON written by `vishist histogram`")->required();
     cmd->add_option("--interval", options->interval, "Normalised value interval X0 X1 (0 <= X0 <= X1 <= 1)")
         ->expected(2)->required();

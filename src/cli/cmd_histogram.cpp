@@ -6,7 +6,7 @@
 #include "cl/cl_runtime.hpp"
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/histogram_run.hpp"
@@ -31,8 +31,7 @@ void run_histogram(const HistogramOptions& o) {
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf);
     ClRuntime runtime = open_runtime(o.device);
-    KernelConfig config = default_kernel_config(runtime.info().type);
-    config.double_accumulation = o.precision == "double";
+    const KernelConfig config = kernel_config_for(runtime, o.precision);
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
@@ -62,7 +61,7 @@ void run_histogram(const HistogramOptions& o) {
 
 void add_histogram_command(CLI::App& app) {
     auto options = std::make_shared<HistogramOptions>();
-    CLI::App* cmd = app.add_subcommand("histogram", "Compute visibility histograms (SPEC §1-4) for one view or a sweep");
+    CLI::App* cmd = app.add_subcommand("histogram", "Compute visibility histograms (docs/semantics.md) for one view or a sweep");
     add_volume_options(*cmd, options->volume);
     cmd->add_option("--tf", options->tf, "Transfer function JSON (vishist or ParaView preset); default ramp alpha = x");
     add_settings_options(*cmd, options->settings);
@@ -73,8 +72,7 @@ void add_histogram_command(CLI::App& app) {
     cmd->add_option("--json", options->json, "Write the histograms as JSON here (default: JSON to stdout)");
     cmd->add_option("--csv", options->csv, "Write the histograms as CSV here");
     add_device_option(*cmd, options->device);
-    cmd->add_option("--precision", options->precision, "Accumulation precision of T and visibility on the device")
-        ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
+    add_precision_option(*cmd, options->precision, "Accumulation precision of T and visibility on the device");
     cmd->callback([options] { run_histogram(*options); });
 }
 

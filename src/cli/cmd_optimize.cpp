@@ -1,4 +1,4 @@
-// `vishist optimize`: search a TF whose visibility histogram is near a goal (SPEC §7), by GA or depth heuristic.
+// `vishist optimize`: search a TF whose visibility histogram is near a goal (docs/semantics.md, TF search), by GA or depth heuristic.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -6,9 +6,10 @@
 #include "cl/cl_runtime.hpp"
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
+#include "render/histogram_run.hpp"
 #include "render/view_geometry.hpp"
 #include "search/search.hpp"
 
@@ -76,8 +77,7 @@ void run_optimize(OptimizeOptions o, const Given& given) {
 
     const Volume volume = load_volume(o.volume);
     ClRuntime runtime = open_runtime(o.device);
-    KernelConfig config = default_kernel_config(runtime.info().type);
-    config.double_accumulation = o.precision == "double";
+    const KernelConfig config = kernel_config_for(runtime, o.precision);
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(q.settings);
     TransferFunction start_tf;
@@ -85,10 +85,7 @@ void run_optimize(OptimizeOptions o, const Given& given) {
         q.start = sample_table(ramp_transfer_function(), q.settings.tf_entries, lo, hi);
     } else {
         q.start = read_tf_table_file(o.tf, q.settings.tf_entries, lo, hi);
-        try {
-            start_tf = read_transfer_function(o.tf);
-        } catch (const Error&) {
-        }
+        start_tf = read_tf_colours(o.tf);
     }
     if (q.start.rows != 1) throw UsageError(o.tf + ": the start TF must be one-dimensional (its table has several rows)");
     const ViewGeometry g = make_view_geometry(volume, q.view, q.settings.step, q.settings.ray_spacing);
@@ -113,22 +110,12 @@ void run_optimize(OptimizeOptions o, const Given& given) {
         const char* names[3] = {"start", "goal", "result"};
         const std::vector<double>* hists[3] = {&out.start_histogram, &out.goal, &out.result_histogram};
         for (int i = 0; i < 3; ++i) {
-            HistogramRun run;
-            run.volume_path = volume.path;
-            run.dims = volume.dims;
-            run.spacing = volume.spacing;
-            run.voxel_type = to_string(volume.type);
-            run.range = {lo, hi};
-            run.settings = q.settings;
-            run.image_width = g.width;
-            run.image_height = g.height;
-            run.samples_per_ray = g.samples_per_ray;
-            run.device = runtime.description();
-            run.tf_source = std::string(names[i]) + " of vishist optimize --method " + o.method;
             ViewHistogram v;
             v.view = q.view;
             v.visibility = *hists[i];
-            run.views.push_back(v);
+            const HistogramRun run =
+                make_histogram_run(volume, q.settings, {lo, hi}, runtime.description(),
+                                   std::string(names[i]) + " of vishist optimize --method " + o.method, {v});
             const std::string path = o.histograms + "." + names[i] + ".json";
             write_histogram_json(run, path);
             std::fprintf(stderr, "vishist: wrote %s\n", path.c_str());
@@ -147,7 +134,7 @@ void run_optimize(OptimizeOptions o, const Given& given) {
 
 void add_optimize_command(CLI::App& app) {
     auto o = std::make_shared<OptimizeOptions>();
-    CLI::App* cmd = app.add_subcommand("optimize", "Search a TF whose visibility histogram is near a goal (SPEC §7)");
+    CLI::App* cmd = app.add_subcommand("optimize", "Search a TF whose visibility histogram is near a goal (docs/semantics.md, TF search)");
     add_volume_options(*cmd, o->volume);
     cmd->add_option("--tf", o->tf, "Starting TF JSON (default: the ramp alpha = x)");
     CLI::Option* goal = cmd->add_option("--goal", o->goal, "Goal file written by `vishist goal`");
@@ -164,7 +151,7 @@ void add_optimize_command(CLI::App& app) {
     cmd->add_option("--p-c", o->ga.p_c, "GA crossover probability")->capture_default_str();
     cmd->add_option("--p-m", o->ga.p_m, "GA mutation probability per gene")->capture_default_str();
     cmd->add_option("--crossover", o->crossover, "GA crossover: one-point or two-point")->capture_default_str();
-    cmd->add_option("--metric", o->metric, "Distance: emd, l1, l2, lp:P, intersection, quadratic, match")
+    cmd->add_option("--metric", o->metric, "Distance: " + metric_choices(", "))
         ->capture_default_str();
     cmd->add_option("--random-share", o->ga.random_share, "GA: share of fully random tables in the first generation")
         ->capture_default_str();
@@ -183,8 +170,7 @@ void add_optimize_command(CLI::App& app) {
     cmd->add_option("--report", o->report, "Report JSON: histograms, distances, increase, evaluations, time");
     cmd->add_option("--histograms", o->histograms, "Write PREFIX.start.json, PREFIX.goal.json, PREFIX.result.json histogram files (for plot)");
     add_device_option(*cmd, o->device);
-    cmd->add_option("--precision", o->precision, "Accumulation precision of T and visibility on the device")
-        ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
+    add_precision_option(*cmd, o->precision, "Accumulation precision of T and visibility on the device");
     cmd->callback([o, goal, interval, scale, add, yaw, pitch, bins, factor] {
         const Given given{scale->count() > 0, add->count() > 0, interval->count() > 0, goal->count() > 0,
                           yaw->count() > 0,   pitch->count() > 0, bins->count() > 0,   factor->count() > 0};

@@ -5,7 +5,7 @@
 
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "image/charts.hpp"
 #include "io/histogram_json.hpp"
 

@@ -1,12 +1,12 @@
-// `vishist render`: one emission-absorption volume rendering (orthographic, SPEC §2 rays) written as PNG.
+// `vishist render`: one emission-absorption volume rendering (orthographic rays, docs/semantics.md) written as PNG.
 #include <cstdio>
 
 #include "cl/cl_runtime.hpp"
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "io/json_file.hpp"
-#include "search/search_report.hpp"
-#include "common/error.hpp"
+#include "tf/tf_table_file.hpp"
+#include "core/error.hpp"
 #include "image/image.hpp"
 #include "render/volume_renderer.hpp"
 
@@ -72,8 +72,7 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--range", options->range, "Value range LO HI (default: the volume's min and max)")->expected(2);
     cmd->add_option("-o,--output", options->output, "PNG file to write")->required();
     add_device_option(*cmd, options->device);
-    cmd->add_option("--precision", options->precision, "Ray positions and compositing precision on the device")
-        ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
+    add_precision_option(*cmd, options->precision, "Ray positions and compositing precision on the device");
     cmd->callback([options] { run_render(*options); });
 }
 

@@ -6,7 +6,7 @@
 #include "cl/cl_runtime.hpp"
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "image/ring_figure.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
@@ -24,7 +24,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 struct SweepOptions {
     VolumeOptions volume;
     SettingsOptions settings;
-    std::string tf, output, json, device;
+    std::string tf, output, json, device, precision = "double";
     int views = 72;
     double pitch = 0.0, yaw = 0.0;
     int figure_size = 1000;
@@ -39,7 +39,9 @@ void run_sweep(const SweepOptions& o) {
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf);
     ClRuntime runtime = open_runtime(o.device);
-    HistogramEngine engine(runtime, volume);
+    // One upload of the volume serves the histograms and the centre rendering.
+    const std::shared_ptr<const DeviceVolume> device_volume = upload_volume(runtime, volume);
+    HistogramEngine engine(device_volume, kernel_config_for(runtime, o.precision));
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
 
@@ -67,7 +69,7 @@ void run_sweep(const SweepOptions& o) {
     if (o.background.size() != 3) throw UsageError("--background needs R,G,B");
     for (int c = 0; c < 3; ++c) render.background[c] = o.background[c];
     const auto t_render = Clock::now();
-    VolumeRenderer renderer(runtime, volume);
+    VolumeRenderer renderer(device_volume, o.precision == "double");
     const RgbImage center = renderer.render(tf, render, {o.yaw, o.pitch});
     const double render_ms = ms_since(t_render);
     const auto t_figure = Clock::now();
@@ -114,6 +116,8 @@ void add_sweep_command(CLI::App& app) {
     cmd->add_option("-o,--output", options->output, "PNG file to write")->required();
     cmd->add_option("--json", options->json, "Also write the histograms (the `histogram --json` format) here");
     add_device_option(*cmd, options->device);
+    add_precision_option(*cmd, options->precision,
+                         "Accumulation precision of T and visibility on the device, and of the centre rendering");
     cmd->callback([options] { run_sweep(*options); });
 }
 

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"vishist: visibility histograms for direct volume rendering, computed with OpenCL"};

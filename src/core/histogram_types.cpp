@@ -1,9 +1,9 @@
 // Validation and small helpers for histogram settings and results.
-#include "render/histogram_types.hpp"
+#include "core/histogram_types.hpp"
 
 #include <cmath>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 

@@ -1,4 +1,4 @@
-// Settings of a visibility-histogram computation and the per-view result (SPEC §2-4).
+// Settings of a visibility-histogram computation and the per-view result (docs/semantics.md).
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -30,7 +30,7 @@ struct View {
     double pitch = 0.0;  // degrees
 };
 
-// The SPEC §2 sweep: V yaws i*360/V at one pitch.
+// The view sweep (docs/semantics.md, Geometry): V yaws i*360/V at one pitch.
 std::vector<View> view_sweep(int views, double pitch);
 
 struct ViewHistogram {

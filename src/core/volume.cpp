@@ -1,12 +1,12 @@
 // Voxel type helpers, value access and validation of a loaded Volume.
-#include "io/volume.hpp"
+#include "core/volume.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 

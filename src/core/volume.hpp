@@ -29,7 +29,7 @@ struct Volume {
         return value_at(i + dims[0] * (j + dims[1] * k));
     }
     double value_at(std::int64_t linear_index) const;
-    // Minimum and maximum voxel value (the default value range of SPEC §1).
+    // Minimum and maximum voxel value (the default value range, docs/semantics.md).
     std::pair<double, double> min_max() const;
 };
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "image/color_map.hpp"
 
 namespace vh {

@@ -10,7 +10,7 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "image/color_map.hpp"
 
 namespace vh {

@@ -3,7 +3,7 @@
 
 #include <fstream>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 

@@ -2,10 +2,10 @@
 #include "io/metaimage_reader.hpp"
 
 #include <cmath>
-#include <map>
 #include <optional>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
+#include "io/header_fields.hpp"
 #include "io/reader_util.hpp"
 #include "io/volume_reader.hpp"
 
@@ -17,12 +17,7 @@ namespace {
 
 constexpr std::size_t kMaxHeaderBytes = std::size_t{1} << 20;
 
-bool parse_bool(const Source& src, const std::string& key, const std::string& value) {
-    const std::string v = lower(value);
-    if (v == "true" || v == "1" || v == "yes") return true;
-    if (v == "false" || v == "0" || v == "no") return false;
-    src.fail("field '" + key + "' must be True or False, not '" + value + "'");
-}
+std::string meta_key(const std::string& key) { return lower(key); }  // MetaImage keys ignore case
 
 }  // namespace
 
@@ -31,7 +26,7 @@ Volume read_metaimage(const std::string& path) {
     const std::string prefix = read_prefix(header, kMaxHeaderBytes);
 
     // Lines up to and including ElementDataFile (which ends the header).
-    std::map<std::string, std::pair<std::string, std::string>> fields;  // lower key -> (key, value)
+    HeaderFields fields(header, meta_key);
     std::size_t pos = 0, data_offset = 0;
     bool saw_data_file = false;
     int line_no = 0;
@@ -42,29 +37,18 @@ Volume read_metaimage(const std::string& path) {
         pos = std::min(prefix.size(), nl + 1);
         ++line_no;
         if (line.empty() || line[0] == '#') continue;
-        const std::size_t eq = line.find('=');
-        if (eq == std::string::npos) {
+        const auto kv = split_field_line(line, '=');
+        if (!kv) {
             if (line_no == 1) header.fail("not a MetaImage file (expected 'Key = Value' lines)");
             header.fail("line " + std::to_string(line_no) + " is not a 'Key = Value' line: '" + line.substr(0, 80) + "'");
         }
-        const std::string key = trim(line.substr(0, eq));
-        const std::string lk = lower(key);
-        fields[lk] = {key, trim(line.substr(eq + 1))};
-        if (lk == "elementdatafile") {
+        fields.set(kv->first, kv->second);
+        if (meta_key(kv->first) == "elementdatafile") {
             saw_data_file = true;
             data_offset = pos;
         }
     }
-    const auto field = [&](const std::string& key) -> std::optional<std::string> {
-        const auto it = fields.find(lower(key));
-        if (it == fields.end()) return std::nullopt;
-        return it->second.second;
-    };
-    const auto required = [&](const std::string& key) {
-        auto v = field(key);
-        if (!v) header.fail("missing required field '" + key + "'");
-        return *v;
-    };
+    const auto field = [&](const std::string& key) { return fields.get(key); };
     if (!saw_data_file) {
         if (fields.empty()) header.fail("not a MetaImage file (no 'Key = Value' lines)");
         header.fail("missing required field 'ElementDataFile'");
@@ -74,21 +58,11 @@ Volume read_metaimage(const std::string& path) {
         header.fail("ObjectType is '" + *ot + "', only Image is supported");
 
     // NDims, DimSize
-    const std::string ndims_text = required("NDims");
-    const auto ndims = parse_int(ndims_text);
-    if (!ndims) header.fail("field 'NDims' is not a number: '" + ndims_text + "'");
-    const std::string dim_text = required("DimSize");
-    const auto dim_tokens = split_ws(dim_text);
-    if (static_cast<std::int64_t>(dim_tokens.size()) != *ndims)
-        header.fail("field 'DimSize' has " + std::to_string(dim_tokens.size()) + " values, NDims is " + ndims_text);
-    std::vector<std::int64_t> sizes;
-    for (const auto& t : dim_tokens) {
-        const auto v = parse_int(t);
-        if (!v) header.fail("field 'DimSize' holds '" + t + "', not a whole number");
-        if (*v <= 0) header.fail("field 'DimSize' holds " + t + " (sizes must be positive)");
-        sizes.push_back(*v);
-    }
-    if (!(*ndims == 3 || (*ndims == 4 && sizes[3] == 1)))
+    const std::string ndims_text = fields.required("NDims");
+    const std::int64_t ndims = fields.required_int("NDims");
+    const std::string dim_text = fields.required("DimSize");
+    const std::vector<std::int64_t> sizes = fields.positive_sizes("DimSize", ndims, "NDims is " + ndims_text);
+    if (!(ndims == 3 || (ndims == 4 && sizes[3] == 1)))
         header.fail("only 3D scalar volumes are supported (NDims: " + ndims_text + ", DimSize: " + dim_text + ")");
     const std::array<std::int64_t, 3> dims{sizes[0], sizes[1], sizes[2]};
 
@@ -112,37 +86,25 @@ Volume read_metaimage(const std::string& path) {
     }
 
     // type, channels, byte order, compression
-    const std::string type_name = required("ElementType");
+    const std::string type_name = fields.required("ElementType");
     VoxelType type;
     try {
         type = parse_voxel_type(type_name);
     } catch (const UsageError&) {
         header.fail("unsupported ElementType '" + type_name + "' (supported: MET_UCHAR, MET_USHORT, MET_SHORT, MET_FLOAT)");
     }
-    if (const auto ch = field("ElementNumberOfChannels")) {
-        const auto v = parse_int(*ch);
-        if (!v || *v < 1) header.fail("field 'ElementNumberOfChannels' must be a positive number, not '" + *ch + "'");
-        if (*v > 1) header.fail("multi-channel data (ElementNumberOfChannels = " + *ch + ") is not supported");
-    }
-    if (const auto bd = field("BinaryData"); bd && !parse_bool(header, "BinaryData", *bd))
-        header.fail("ASCII data (BinaryData = False) is not supported");
+    if (const auto channels = fields.optional_int("ElementNumberOfChannels", 1); channels && *channels > 1)
+        header.fail("multi-channel data (ElementNumberOfChannels = " + *field("ElementNumberOfChannels") +
+                    ") is not supported");
+    if (fields.optional_bool("BinaryData") == false) header.fail("ASCII data (BinaryData = False) is not supported");
     bool big_endian = false;
-    if (const auto msb = field("BinaryDataByteOrderMSB")) big_endian = parse_bool(header, "BinaryDataByteOrderMSB", *msb);
-    else if (const auto emsb = field("ElementByteOrderMSB")) big_endian = parse_bool(header, "ElementByteOrderMSB", *emsb);
-    bool compressed = false;
-    if (const auto cd = field("CompressedData")) compressed = parse_bool(header, "CompressedData", *cd);
+    if (const auto msb = fields.optional_bool("BinaryDataByteOrderMSB")) big_endian = *msb;
+    else if (const auto emsb = fields.optional_bool("ElementByteOrderMSB")) big_endian = *emsb;
+    const bool compressed = fields.optional_bool("CompressedData").value_or(false);
     std::optional<std::uint64_t> compressed_size;
-    if (const auto cs = field("CompressedDataSize"); cs && compressed) {
-        const auto v = parse_int(*cs);
-        if (!v || *v < 0) header.fail("field 'CompressedDataSize' must be a non-negative number, not '" + *cs + "'");
-        compressed_size = static_cast<std::uint64_t>(*v);
-    }
-    std::optional<std::int64_t> header_size;
-    if (const auto hs = field("HeaderSize")) {
-        const auto v = parse_int(*hs);
-        if (!v || *v < -1) header.fail("field 'HeaderSize' must be -1 or a non-negative number, not '" + *hs + "'");
-        header_size = *v;
-    }
+    if (compressed)
+        if (const auto cs = fields.optional_int("CompressedDataSize", 0)) compressed_size = static_cast<std::uint64_t>(*cs);
+    const std::optional<std::int64_t> header_size = fields.optional_int("HeaderSize", -1);
     if (compressed && header_size == -1) header.fail("'HeaderSize = -1' cannot be used with compressed data");
 
     // data location: LOCAL (this file, after the header) or a file relative to the header.

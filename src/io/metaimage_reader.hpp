@@ -2,7 +2,7 @@
 #pragma once
 #include <string>
 
-#include "io/volume.hpp"
+#include "core/volume.hpp"
 
 namespace vh {
 

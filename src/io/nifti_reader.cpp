@@ -5,7 +5,7 @@
 #include <cstring>
 #include <optional>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/byte_order.hpp"
 #include "io/gzip.hpp"
 #include "io/reader_util.hpp"

@@ -2,10 +2,10 @@
 #include "io/nrrd_reader.hpp"
 
 #include <cmath>
-#include <map>
 #include <optional>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
+#include "io/header_fields.hpp"
 #include "io/reader_util.hpp"
 #include "io/volume_reader.hpp"
 
@@ -90,29 +90,20 @@ Volume read_nrrd(const std::string& path) {
     bool terminated = false;
     const std::vector<std::string> lines = header_lines(prefix, data_offset, terminated);
 
-    std::map<std::string, std::string> fields;
+    HeaderFields fields(header, canonical_key);
     for (std::size_t n = 1; n < lines.size(); ++n) {
         const std::string& line = lines[n];
         if (line.empty() || line[0] == '#') continue;
+        const auto kv = split_field_line(line, ':');
+        if (!kv) header.fail("line " + std::to_string(n + 1) + " is not a 'field: value' line: '" + line + "'");
         const std::size_t colon = line.find(':');
-        if (colon == std::string::npos)
-            header.fail("line " + std::to_string(n + 1) + " is not a 'field: value' line: '" + line + "'");
         if (colon + 1 < line.size() && line[colon + 1] == '=') continue;  // key:=value pairs are ignored
-        fields[canonical_key(line.substr(0, colon))] = trim(line.substr(colon + 1));
+        fields.set(kv->first, kv->second);
     }
-    const auto field = [&](const std::string& key) -> std::optional<std::string> {
-        const auto it = fields.find(key);
-        if (it == fields.end()) return std::nullopt;
-        return it->second;
-    };
-    const auto required = [&](const std::string& key) {
-        auto v = field(key);
-        if (!v) header.fail("missing required field '" + key + "'");
-        return *v;
-    };
+    const auto field = [&](const std::string& key) { return fields.get(key); };
 
     // type
-    const std::string type_name = required("type");
+    const std::string type_name = fields.required("type");
     VoxelType type;
     try {
         type = parse_voxel_type(type_name);
@@ -121,26 +112,15 @@ Volume read_nrrd(const std::string& path) {
     }
 
     // dimension and sizes
-    const std::string dim_text = required("dimension");
-    const auto dimension = parse_int(dim_text);
-    if (!dimension) header.fail("field 'dimension' is not a number: '" + dim_text + "'");
-    const std::string sizes_text = required("sizes");
-    const auto size_tokens = split_ws(sizes_text);
-    if (static_cast<std::int64_t>(size_tokens.size()) != *dimension)
-        header.fail("field 'sizes' has " + std::to_string(size_tokens.size()) + " values, dimension is " +
-                    std::to_string(*dimension));
-    std::vector<std::int64_t> sizes;
-    for (const auto& t : size_tokens) {
-        const auto v = parse_int(t);
-        if (!v) header.fail("field 'sizes' holds '" + t + "', not a whole number");
-        if (*v <= 0) header.fail("field 'sizes' holds " + t + " (sizes must be positive)");
-        sizes.push_back(*v);
-    }
+    const std::int64_t dimension = fields.required_int("dimension");
+    const std::string dim_text = fields.required("dimension"), sizes_text = fields.required("sizes");
+    const std::vector<std::int64_t> sizes =
+        fields.positive_sizes("sizes", dimension, "dimension is " + std::to_string(dimension));
     // The three spatial axes: dimension 3, or 4 with a first (or last) axis of size 1.
     std::array<std::size_t, 3> axes{0, 1, 2};
-    if (*dimension == 4 && sizes[0] == 1) axes = {1, 2, 3};
-    else if (*dimension == 4 && sizes[3] == 1) axes = {0, 1, 2};
-    else if (*dimension != 3)
+    if (dimension == 4 && sizes[0] == 1) axes = {1, 2, 3};
+    else if (dimension == 4 && sizes[3] == 1) axes = {0, 1, 2};
+    else if (dimension != 3)
         header.fail("only 3D scalar volumes are supported (dimension: " + dim_text + ", sizes: " + sizes_text + ")");
     const std::array<std::int64_t, 3> dims{sizes[axes[0]], sizes[axes[1]], sizes[axes[2]]};
 
@@ -148,16 +128,16 @@ Volume read_nrrd(const std::string& path) {
     std::array<double, 3> spacing{1.0, 1.0, 1.0};
     if (const auto dirs = field("space directions")) {
         const auto norms = parse_space_directions(header, *dirs);
-        if (static_cast<std::int64_t>(norms.size()) != *dimension)
+        if (static_cast<std::int64_t>(norms.size()) != dimension)
             header.fail("field 'space directions' has " + std::to_string(norms.size()) + " entries, dimension is " +
-                        std::to_string(*dimension));
+                        std::to_string(dimension));
         for (int a = 0; a < 3; ++a)
             if (norms[axes[a]]) spacing[a] = *norms[axes[a]];
     } else if (const auto sp = field("spacings")) {
         const auto tokens = split_ws(*sp);
-        if (static_cast<std::int64_t>(tokens.size()) != *dimension)
+        if (static_cast<std::int64_t>(tokens.size()) != dimension)
             header.fail("field 'spacings' has " + std::to_string(tokens.size()) + " values, dimension is " +
-                        std::to_string(*dimension));
+                        std::to_string(dimension));
         for (int a = 0; a < 3; ++a) {
             const auto v = parse_double(tokens[axes[a]]);
             if (!v) header.fail("field 'spacings' holds '" + tokens[axes[a]] + "', not a number");
@@ -170,7 +150,7 @@ Volume read_nrrd(const std::string& path) {
                         " (must be a positive number)");
 
     // encoding and endianness
-    const std::string encoding = lower(required("encoding"));
+    const std::string encoding = lower(fields.required("encoding"));
     bool gzip = false;
     if (encoding == "gzip" || encoding == "gz") gzip = true;
     else if (encoding != "raw")
@@ -185,17 +165,8 @@ Volume read_nrrd(const std::string& path) {
     }
 
     // skips
-    std::int64_t byte_skip = 0, line_skip = 0;
-    if (const auto bs = field("byte skip")) {
-        const auto v = parse_int(*bs);
-        if (!v || *v < -1) header.fail("field 'byte skip' must be -1 or a non-negative number, not '" + *bs + "'");
-        byte_skip = *v;
-    }
-    if (const auto ls = field("line skip")) {
-        const auto v = parse_int(*ls);
-        if (!v || *v < 0) header.fail("field 'line skip' must be a non-negative number, not '" + *ls + "'");
-        line_skip = *v;
-    }
+    const std::int64_t byte_skip = fields.optional_int("byte skip", -1).value_or(0);
+    const std::int64_t line_skip = fields.optional_int("line skip", 0).value_or(0);
     if (byte_skip == -1 && gzip) header.fail("'byte skip: -1' is only allowed with raw encoding");
 
     // data location

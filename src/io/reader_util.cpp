@@ -12,7 +12,7 @@
 #include <limits>
 #include <system_error>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/byte_order.hpp"
 #include "io/volume_reader.hpp"
 

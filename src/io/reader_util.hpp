@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "io/gzip.hpp"
-#include "io/volume.hpp"
+#include "core/volume.hpp"
 
 namespace vh::io_detail {
 

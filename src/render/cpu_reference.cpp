@@ -1,11 +1,11 @@
-// Double-precision, sample-by-sample implementation of the visibility histogram (SPEC §1-4).
+// Double-precision, sample-by-sample implementation of the visibility histogram (docs/semantics.md).
 #include "render/cpu_reference.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <thread>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "render/view_geometry.hpp"
 
 namespace vh {
@@ -49,6 +49,17 @@ double corrected_opacity(double alpha, double step_ratio) {
     if (alpha <= 0.0) return 0.0;
     if (alpha >= 1.0) return 1.0;
     return -std::expm1(step_ratio * std::log1p(-alpha));
+}
+
+std::vector<double> corrected_tf_pairs(const TfTable& tf, double step_ratio) {
+    std::vector<double> pairs(tf.alpha.size() * 2);
+    for (std::size_t i = 0; i < tf.alpha.size(); ++i) {
+        const double a = corrected_opacity(tf.alpha[i], step_ratio);
+        pairs[2 * i] = a;
+        // 1 - a, exactly (1-alpha)^ratio: computed directly so it keeps its relative precision near a = 1.
+        pairs[2 * i + 1] = tf.alpha[i] >= 1.0 ? 0.0 : std::exp(step_ratio * std::log1p(-tf.alpha[i]));
+    }
+    return pairs;
 }
 
 std::pair<double, double> value_range(const Volume& volume, const HistogramSettings& settings) {

@@ -5,7 +5,7 @@
 
 namespace vh {
 
-// Front-to-back emission-absorption compositing over the SPEC §2 samples: C = Σ T_k ã_k c_k + T_final · background.
+// Front-to-back emission-absorption compositing over the samples: C = Σ T_k ã_k c_k + T_final · background.
 // Row 0 of the image is the top (+v up), column 0 the left (-u).
 RgbImage cpu_render(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings, const View& view,
                     int threads = 2);

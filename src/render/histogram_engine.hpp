@@ -1,4 +1,4 @@
-// The OpenCL visibility-histogram engine: uploads a volume once, then computes histograms for TFs and views.
+// The OpenCL visibility-histogram engine: computes histograms for TFs and views over one device volume.
 #pragma once
 #include <memory>
 #include <optional>
@@ -6,13 +6,19 @@
 
 #include "cl/cl_runtime.hpp"
 #include "cl/kernel_config.hpp"
-#include "io/volume.hpp"
-#include "render/histogram_types.hpp"
+#include "core/histogram_types.hpp"
+#include "core/tf_table.hpp"
+#include "core/volume.hpp"
+#include "render/cpu_reference.hpp"
+#include "render/device_volume.hpp"
+#include "render/run_cache.hpp"
 #include "render/view_geometry.hpp"
 #include "tf/transfer_function.hpp"
 #include "vh_types.h"
 
 namespace vh {
+
+struct VisibilitySums;
 
 struct EngineTiming {
     double upload_ms = 0.0;
@@ -23,8 +29,10 @@ struct EngineTiming {
 
 class HistogramEngine {
 public:
-    // Without a config, the one suited to the device type (default_kernel_config).
+    // Uploads `volume` itself. Without a config, the one suited to the device type (default_kernel_config).
     HistogramEngine(ClRuntime& runtime, const Volume& volume, std::optional<KernelConfig> config = std::nullopt);
+    // Shares a volume already on the device (with a renderer, slice counts, other engines).
+    explicit HistogramEngine(std::shared_ptr<const DeviceVolume> volume, std::optional<KernelConfig> config = std::nullopt);
 
     // All views in one launch. A per-view TF (TfRows::PerView) takes row min(i, rows-1) for view i.
     std::vector<ViewHistogram> compute(const TfTable& tf, const HistogramSettings& settings,
@@ -39,49 +47,38 @@ public:
 
     const EngineTiming& last_timing() const { return timing_; }
     const KernelConfig& config() const { return config_; }
-    ClRuntime& runtime() { return runtime_; }
-    const Volume& volume() const { return volume_; }
+    ClRuntime& runtime() const { return device_volume_->runtime(); }
+    const Volume& volume() const { return device_volume_->volume(); }
     // The volume on the device (uploaded once), for other kernels over the same volume.
-    const cl::Buffer& volume_buffer() const { return volume_buffer_; }
+    const std::shared_ptr<const DeviceVolume>& device_volume() const { return device_volume_; }
     // The value range a computation with `settings` uses (cached min/max of the volume by default).
     std::pair<double, double> value_range(const HistogramSettings& settings) const;
 
     // Benchmark ceiling: the same rays and sampling with no histogram (kernel `sample_only`); milliseconds.
     double sample_only_ms(const HistogramSettings& settings, const View& view);
 
+    using RunCacheInfo = vh::RunCacheInfo;
     // The per-view run cache of compute_many: how it was built (for benches and docs).
-    struct RunCacheInfo {
-        std::uint64_t rays = 0, runs = 0, samples = 0;
-        int classes = 0;
-        double build_ms = 0.0;
-    };
     std::optional<RunCacheInfo> run_cache_info() const;
     // Whether compute_many can use the run cache for these settings/TFs (else it loops over compute).
     bool run_cache_applies(const std::vector<TfTable>& tfs, const HistogramSettings& settings) const;
+    // The run cache of `view` for `settings`, built when the last one does not match (for kernels over the cache).
+    const RunCache& run_cache(const HistogramSettings& settings, const View& view);
 
 private:
-    struct RunCache;
-    void build_run_cache(const HistogramSettings& settings, const View& view);
-    std::vector<ViewHistogram> evaluate_runs(const std::vector<TfTable>& tfs, const HistogramSettings& settings,
-                                             const View& view, std::size_t first, std::size_t count);
-    int fixed_bits_for(const ViewGeometry& geometry) const;
-    // The global NDRange of the tiled kernels for `views` views of this grid.
-    cl::NDRange tile_items(const ViewGeometry& geometry, std::size_t views) const;
-    // Pairs (entry, bin) per voxel value for the VH_CLASS_LUT kernels; a two-element placeholder otherwise.
-    std::vector<cl_ushort> value_class_table(const HistogramSettings& settings) const;
-    VhLaunch launch_for(const ViewGeometry& geometry, const HistogramSettings& settings, double fixed_scale) const;
+    // The steps of compute.
+    void check_inputs(const TfTable& tf, const HistogramSettings& settings) const;
+    std::vector<ViewHistogram> histograms_from_sums(const VisibilitySums& sums, const std::vector<View>& views,
+                                                    const HistogramSettings& settings, double fixed_scale);
+    // One population launch of compute_many.
+    std::vector<ViewHistogram> evaluate_runs(const std::vector<TfTable>& tfs, const View& view, std::size_t first,
+                                             std::size_t count);
 
-    ClRuntime& runtime_;
-    const Volume& volume_;
+    std::shared_ptr<const DeviceVolume> device_volume_;
     KernelConfig config_;
-    cl::Buffer volume_buffer_;
-    std::pair<double, double> min_max_;
     EngineTiming timing_;
     std::uint64_t evaluations_ = 0;
-    std::shared_ptr<RunCache> run_cache_;
+    std::shared_ptr<const RunCache> run_cache_;
 };
-
-// The (corrected alpha, 1 - corrected alpha) pairs the kernel reads, in double (rounded to float for float runs).
-std::vector<double> corrected_tf_pairs(const TfTable& tf, double step_ratio);
 
 }  // namespace vh

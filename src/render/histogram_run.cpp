@@ -1,4 +1,4 @@
-// Fills the histogram-file metadata from a volume, settings and the SPEC §2 ray grid.
+// Fills the histogram-file metadata from a volume, settings and the ray grid.
 #include "render/histogram_run.hpp"
 
 #include "render/view_geometry.hpp"

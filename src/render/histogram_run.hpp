@@ -4,8 +4,8 @@
 #include <utility>
 #include <vector>
 
-#include "io/histogram_json.hpp"
-#include "io/volume.hpp"
+#include "core/histogram_run.hpp"
+#include "core/volume.hpp"
 
 namespace vh {
 

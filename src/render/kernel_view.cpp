@@ -1,6 +1,10 @@
 // World-space ray grids to the voxel-space VhView the kernels read.
 #include "render/kernel_view.hpp"
 
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
 namespace vh {
 
 namespace {
@@ -35,6 +39,35 @@ VhView kernel_view(const ViewGeometry& g, const Volume& volume, int view_index) 
     split(to_voxel_vector(g.step * g.direction, volume), view.step, view.step_lo);
     view.view_index = view_index;
     return view;
+}
+
+VhLaunch sampling_launch(const Volume& volume, const ViewGeometry& g, const HistogramSettings& settings,
+                         std::pair<double, double> range, double fixed_scale) {
+    const auto [lo, hi] = range;
+    VhLaunch launch{};
+    for (int a = 0; a < 3; ++a) launch.dims[a] = static_cast<vh_int>(volume.dims[a]);
+    launch.value_lo = static_cast<float>(lo);
+    launch.value_span = static_cast<float>(hi - lo);
+    launch.ert = static_cast<float>(settings.ert);
+    launch.fixed_scale = static_cast<float>(fixed_scale);
+    launch.width = g.width;
+    launch.height = g.height;
+    launch.samples = g.samples_per_ray;
+    launch.bins = settings.bins;
+    launch.entries = settings.tf_entries;
+    launch.tf_rows = 1;
+    launch.tf_row_kind = VH_TF_SINGLE;
+    launch.bin_shift = -1;
+    if (settings.tf_entries % settings.bins == 0) {
+        const int ratio = settings.tf_entries / settings.bins;
+        if ((ratio & (ratio - 1)) == 0) launch.bin_shift = std::countr_zero(static_cast<unsigned>(ratio));
+    }
+    return launch;
+}
+
+int fixed_bits_for(const ViewGeometry& g, int max_bits) {
+    const double rays = static_cast<double>(g.width) * g.height;
+    return std::min(max_bits, 62 - static_cast<int>(std::ceil(std::log2(rays + 1.0))) - 1);
 }
 
 }  // namespace vh

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "common/error.hpp"
-#include "render/histogram_engine.hpp"
+#include "core/error.hpp"
+#include "render/cpu_reference.hpp"
 
 namespace vh {
 

@@ -5,8 +5,8 @@
 #include <utility>
 #include <vector>
 
-#include "io/volume.hpp"
-#include "render/histogram_types.hpp"
+#include "core/volume.hpp"
+#include "core/histogram_types.hpp"
 #include "render/view_geometry.hpp"
 #include "tf/transfer_function.hpp"
 
@@ -38,10 +38,10 @@ struct RenderSettings {
 // Throws UsageError naming the option.
 void validate(const RenderSettings& settings);
 
-// The SPEC §2 ray grid for rendering: W = H = ceil(2r/h) by default; with `size`, W x H rays at spacing 2r/min(W,H).
+// The ray grid for rendering (docs/semantics.md, Geometry): W = H = ceil(2r/h) by default; with `size`, W x H rays at spacing 2r/min(W,H).
 ViewGeometry make_render_geometry(const Volume& volume, const View& view, const RenderSettings& settings);
 
-// Per TF entry: the colour at the entry centre, the opacity corrected for the step (SPEC §3) and 1 - that opacity;
+// Per TF entry: the colour at the entry centre, the opacity corrected for the step (docs/semantics.md, Opacity correction) and 1 - that opacity;
 // alpha and transparency have `rows` rows of N entries (row min(k, rows-1) for slice index k).
 struct RenderTable {
     std::vector<std::array<double, 3>> rgb;

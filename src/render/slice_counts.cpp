@@ -1,10 +1,10 @@
 // Per-slice in-interval sample counts: kernels/slice_counts.cl (one work-item per ray) and its CPU reference.
-#include "search/slice_counts.hpp"
+#include "render/slice_counts.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "cl/cl_error.hpp"
+#include "cl/kernel_launch.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/view_geometry.hpp"
 #include "render/kernel_view.hpp"
@@ -12,56 +12,39 @@
 
 namespace vh {
 
-std::vector<std::uint64_t> slice_counts(HistogramEngine& engine, const HistogramSettings& settings, const View& view,
-                                        const Interval& interval, bool double_positions) {
-    ClRuntime& runtime = engine.runtime();
-    const Volume& volume = engine.volume();
+std::vector<std::uint64_t> slice_counts(const DeviceVolume& device_volume, const KernelConfig& config,
+                                        const HistogramSettings& settings, const View& view, const Interval& interval,
+                                        bool double_positions) {
+    ClRuntime& runtime = device_volume.runtime();
+    const Volume& volume = device_volume.volume();
     validate(settings);
     validate(interval);
     const ViewGeometry g = make_view_geometry(volume, view, settings.step, settings.ray_spacing);
     const std::vector<int> bins = interval_bins(settings.bins, interval);
-    const int bin_lo = bins.front(), bin_hi = bins.back();
     if (!runtime.info().fp64) double_positions = false;
 
-    VhView vp = kernel_view(g, volume, 0);
-    const auto [lo, hi] = engine.value_range(settings);
-    VhLaunch launch{};
-    for (int a = 0; a < 3; ++a) launch.dims[a] = static_cast<vh_int>(volume.dims[a]);
-    launch.value_lo = static_cast<float>(lo);
-    launch.value_span = static_cast<float>(hi - lo);
-    launch.width = g.width;
-    launch.height = g.height;
-    launch.samples = g.samples_per_ray;
-    launch.bins = settings.bins;
-    launch.entries = settings.tf_entries;
+    VhSliceLaunch launch{};
+    launch.grid = sampling_launch(volume, g, settings, device_volume.value_range(settings.range), 0.0);
+    launch.bin_lo = bins.front();
+    launch.bin_hi = bins.back();
 
     const std::size_t samples = static_cast<std::size_t>(g.samples_per_ray);
     // Local counters when K of them fit in half the local memory; global atomics otherwise.
     const bool local_counts = samples * sizeof(cl_uint) <= runtime.info().local_memory / 2;
-    const std::string options = sampling_build_options(volume, settings.interpolation, double_positions) +
-                                " -DVH_LOCAL_COUNTS=" + (local_counts ? "1" : "0");
-    cl::Program program = runtime.program("slice_counts.cl", options);
-    std::vector<cl_ulong> counts(samples, 0);
-    cl_call(runtime, "slice_counts", [&] {
-        cl::Buffer view_buffer(runtime.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(VhView), &vp);
-        cl::Buffer count_buffer(runtime.context(), CL_MEM_READ_WRITE | CL_MEM_COPY_HOST_PTR,
-                                samples * sizeof(cl_ulong), counts.data());
-        cl::Kernel kernel(program, "slice_counts");
-        int arg = 0;
-        kernel.setArg(arg++, engine.volume_buffer());
-        kernel.setArg(arg++, view_buffer);
-        kernel.setArg(arg++, sizeof(VhLaunch), &launch);
-        kernel.setArg(arg++, static_cast<cl_int>(bin_lo));
-        kernel.setArg(arg++, static_cast<cl_int>(bin_hi));
-        kernel.setArg(arg++, count_buffer);
-        kernel.setArg(arg++, cl::Local(local_counts ? samples * sizeof(cl_uint) : sizeof(cl_uint)));
-        const int group = 8;
-        runtime.queue().enqueueNDRangeKernel(kernel, cl::NullRange,
-                                             cl::NDRange(round_up(g.width, group), round_up(g.height, group)),
-                                             cl::NDRange(group, group));
-        runtime.queue().enqueueReadBuffer(count_buffer, CL_TRUE, 0, samples * sizeof(cl_ulong), counts.data());
-    });
-    return std::vector<std::uint64_t>(counts.begin(), counts.end());
+    const cl::Program program = runtime.program(
+        "slice_counts.cl", slice_counts_build_options(volume, settings.interpolation, double_positions, local_counts));
+    const cl::Buffer view_buffer = input_value(runtime, kernel_view(g, volume, 0), "view");
+    const cl::Buffer count_buffer = zeroed_buffer(runtime, samples * sizeof(cl_ulong), "slice counts");
+    KernelLaunch(runtime, program, "slice_counts")
+        .args(device_volume.buffer(), view_buffer, launch, count_buffer,
+              LocalMemory{local_counts ? samples * sizeof(cl_uint) : sizeof(cl_uint)})
+        .run(image_range(config, g.width, g.height));
+    return read_buffer<std::uint64_t>(runtime, count_buffer, samples, "slice counts");
+}
+
+std::vector<std::uint64_t> slice_counts(HistogramEngine& engine, const HistogramSettings& settings, const View& view,
+                                        const Interval& interval, bool double_positions) {
+    return slice_counts(*engine.device_volume(), engine.config(), settings, view, interval, double_positions);
 }
 
 std::vector<std::uint64_t> reference_slice_counts(const Volume& volume, const HistogramSettings& settings,

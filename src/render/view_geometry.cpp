@@ -1,18 +1,18 @@
-// Builds the SPEC §2 orthographic ray grid for one view.
+// Builds the orthographic ray grid for one view.
 #include "render/view_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 
 namespace {
 
 // sin and cos of an angle in degrees, exact at multiples of 90 degrees so that axis views sample exactly the
-// positions the SPEC names (otherwise cos(90°) = 6e-17 moves nearest-neighbour ties differently per implementation).
+// positions the definition names (otherwise cos(90°) = 6e-17 moves nearest-neighbour ties differently per implementation).
 std::pair<double, double> sin_cos_degrees(double degrees) {
     double reduced = std::fmod(degrees, 360.0);
     if (reduced < 0) reduced += 360.0;

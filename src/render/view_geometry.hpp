@@ -1,12 +1,12 @@
-// Orthographic view geometry of SPEC §2: ray grid, ray origins, sample spacing, computed in double on the host.
+// Orthographic view geometry of docs/semantics.md, Geometry: ray grid, ray origins, sample spacing, computed in double on the host.
 #pragma once
 #include <array>
 #include <cstdint>
 
 #include <glm/glm.hpp>
 
-#include "io/volume.hpp"
-#include "render/histogram_types.hpp"
+#include "core/volume.hpp"
+#include "core/histogram_types.hpp"
 
 namespace vh {
 

@@ -1,31 +1,38 @@
-// Host side of the render kernel: ray grid in double, colour/opacity tables, one launch per image.
+// Host side of kernels/volume_renderer.cl: ray grid in double, colour/opacity tables, one launch per image.
 #include "render/volume_renderer.hpp"
 
-#include <chrono>
-
-#include "cl/kernel_config.hpp"
+#include "cl/kernel_launch.hpp"
 #include "render/kernel_view.hpp"
 #include "vh_types.h"
 
 namespace vh {
 
-VolumeRenderer::VolumeRenderer(ClRuntime& runtime, const Volume& volume, bool double_precision)
-    : runtime_(runtime), volume_(volume), double_precision_(double_precision && runtime.info().fp64),
-      min_max_(volume.min_max()) {
-    cl_call(runtime_, "clCreateBuffer(volume)", [&] {
-        volume_buffer_ = cl::Buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, volume_.data.size(),
-                                    const_cast<std::byte*>(volume_.data.data()));
-    });
+namespace {
+
+void copy4(float out[4], double x, double y, double z, double w) {
+    out[0] = static_cast<float>(x);
+    out[1] = static_cast<float>(y);
+    out[2] = static_cast<float>(z);
+    out[3] = static_cast<float>(w);
 }
+
+}  // namespace
+
+VolumeRenderer::VolumeRenderer(ClRuntime& runtime, const Volume& volume, bool double_precision)
+    : VolumeRenderer(upload_volume(runtime, volume), double_precision) {}
+
+VolumeRenderer::VolumeRenderer(std::shared_ptr<const DeviceVolume> volume, bool double_precision)
+    : volume_(std::move(volume)), double_precision_(double_precision && volume_->runtime().info().fp64),
+      config_(default_kernel_config(volume_->runtime().info().type)) {}
 
 RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings& settings, const View& view) {
     validate(settings);
-    const ViewGeometry g = make_render_geometry(volume_, view, settings);
-    const auto [lo, hi] = settings.range ? *settings.range : min_max_;
+    ClRuntime& runtime = volume_->runtime();
+    const Volume& vol = volume_->volume();
+    const ViewGeometry g = make_render_geometry(vol, view, settings);
+    const auto [lo, hi] = volume_->value_range(settings.range);
     const RenderTable table = make_render_table(tf, settings, lo, hi);
     const int entries = settings.tf_entries;
-
-    VhView vp = kernel_view(g, volume_, 0);
 
     std::vector<cl_float4> colors(entries);
     for (int i = 0; i < entries; ++i)
@@ -37,58 +44,36 @@ RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings
         pairs_double[2 * i + 1] = table.transparency[i];
     }
     const std::vector<float> pairs_float(pairs_double.begin(), pairs_double.end());
-    const void* pairs = double_precision_ ? static_cast<const void*>(pairs_double.data())
-                                          : static_cast<const void*>(pairs_float.data());
-    const std::size_t pairs_bytes = pairs_double.size() * (double_precision_ ? sizeof(double) : sizeof(float));
     const std::size_t pixels = static_cast<std::size_t>(g.width) * g.height;
 
-    cl::Program program = runtime_.program(
-        "render.cl", sampling_build_options(volume_, settings.interpolation, double_precision_));
+    VhRenderLaunch launch{};
+    for (int a = 0; a < 3; ++a) launch.grid.dims[a] = static_cast<vh_int>(vol.dims[a]);
+    launch.grid.value_lo = static_cast<float>(lo);
+    launch.grid.value_span = static_cast<float>(hi - lo);
+    launch.grid.width = g.width;
+    launch.grid.height = g.height;
+    launch.grid.samples = g.samples_per_ray;
+    launch.grid.entries = entries;
+    copy4(launch.background, settings.background[0], settings.background[1], settings.background[2], 0.0);
+    copy4(launch.inv_spacing, 1.0 / vol.spacing[0], 1.0 / vol.spacing[1], 1.0 / vol.spacing[2], 0.0);
+    copy4(launch.light, -g.direction.x, -g.direction.y, -g.direction.z, 0.0);
+    const ShadingParams& sp = settings.shading_params;
+    copy4(launch.shading, sp.ambient, sp.diffuse, sp.specular, sp.shininess);
+    launch.shading_on = settings.shading ? 1 : 0;
+    launch.alpha_rows = table.rows;
+
+    const cl::Program program =
+        runtime.program("volume_renderer.cl", render_build_options(vol, settings.interpolation, double_precision_));
+    const cl::Buffer color_buffer = input_buffer(runtime, colors, "render colours");
+    const cl::Buffer alpha_buffer = double_precision_ ? input_buffer(runtime, pairs_double, "render opacities")
+                                                      : input_buffer(runtime, pairs_float, "render opacities");
+    const cl::Buffer view_buffer = input_value(runtime, kernel_view(g, vol, 0), "view");
+    const cl::Buffer out_buffer = output_buffer(runtime, pixels * 3 * sizeof(float), "image");
     RgbImage image(g.width, g.height);
-    const auto t0 = std::chrono::steady_clock::now();
-    cl_call(runtime_, "render_image", [&] {
-        cl::Buffer color_buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-                                colors.size() * sizeof(cl_float4), colors.data());
-        cl::Buffer alpha_buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, pairs_bytes,
-                                const_cast<void*>(pairs));
-        cl::Buffer view_buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, sizeof(VhView), &vp);
-        cl::Buffer out_buffer(runtime_.context(), CL_MEM_WRITE_ONLY, pixels * 3 * sizeof(float));
-        cl::Kernel kernel(program, "render_image");
-        const cl_int4 dims{{static_cast<cl_int>(volume_.dims[0]), static_cast<cl_int>(volume_.dims[1]),
-                            static_cast<cl_int>(volume_.dims[2]), 0}};
-        const cl_int4 grid{{g.width, g.height, g.samples_per_ray, entries}};
-        const cl_float4 background{{static_cast<float>(settings.background[0]),
-                                    static_cast<float>(settings.background[1]),
-                                    static_cast<float>(settings.background[2]), 0.0f}};
-        const cl_float4 inv_spacing{{static_cast<float>(1.0 / volume_.spacing[0]),
-                                     static_cast<float>(1.0 / volume_.spacing[1]),
-                                     static_cast<float>(1.0 / volume_.spacing[2]), 0.0f}};
-        const cl_float4 light{{static_cast<float>(-g.direction.x), static_cast<float>(-g.direction.y),
-                               static_cast<float>(-g.direction.z), 0.0f}};
-        const ShadingParams& sp = settings.shading_params;
-        const cl_float4 shading{{static_cast<float>(sp.ambient), static_cast<float>(sp.diffuse),
-                                 static_cast<float>(sp.specular), static_cast<float>(sp.shininess)}};
-        int arg = 0;
-        kernel.setArg(arg++, volume_buffer_);
-        kernel.setArg(arg++, color_buffer);
-        kernel.setArg(arg++, alpha_buffer);
-        kernel.setArg(arg++, view_buffer);
-        kernel.setArg(arg++, dims);
-        kernel.setArg(arg++, static_cast<cl_float>(lo));
-        kernel.setArg(arg++, static_cast<cl_float>(hi - lo));
-        kernel.setArg(arg++, grid);
-        kernel.setArg(arg++, background);
-        kernel.setArg(arg++, inv_spacing);
-        kernel.setArg(arg++, light);
-        kernel.setArg(arg++, shading);
-        kernel.setArg(arg++, static_cast<cl_int>(settings.shading ? 1 : 0));
-        kernel.setArg(arg++, static_cast<cl_int>(table.rows));
-        kernel.setArg(arg++, out_buffer);
-        const cl::NDRange global(round_up(g.width, 8), round_up(g.height, 8));
-        runtime_.queue().enqueueNDRangeKernel(kernel, cl::NullRange, global, cl::NDRange(8, 8));
-        runtime_.queue().enqueueReadBuffer(out_buffer, CL_TRUE, 0, pixels * 3 * sizeof(float), image.data().data());
-    });
-    kernel_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    kernel_ms_ = KernelLaunch(runtime, program, "render_image")
+                     .args(volume_->buffer(), color_buffer, alpha_buffer, view_buffer, launch, out_buffer)
+                     .run(image_range(config_, g.width, g.height));
+    read_buffer(runtime, out_buffer, image.data().data(), pixels * 3 * sizeof(float), "image");
     return image;
 }
 

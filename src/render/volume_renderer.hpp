@@ -1,26 +1,32 @@
-// The OpenCL volume renderer (kernels/render.cl): uploads the volume once, renders any number of images.
+// The OpenCL volume renderer, host side of kernels/volume_renderer.cl: renders any number of images of one device
+// volume.
 #pragma once
+#include <memory>
+
 #include "cl/cl_runtime.hpp"
+#include "cl/kernel_config.hpp"
 #include "image/image.hpp"
+#include "render/device_volume.hpp"
 #include "render/render_settings.hpp"
 
 namespace vh {
 
 class VolumeRenderer {
 public:
-    // `double_positions` uses double ray positions and compositing when the device has fp64 (as the histograms do).
+    // `double_precision` uses double ray positions and compositing when the device has fp64 (as the histograms do).
+    // This one uploads `volume` itself.
     VolumeRenderer(ClRuntime& runtime, const Volume& volume, bool double_precision = true);
+    // Shares a volume already on the device (e.g. HistogramEngine::device_volume()).
+    explicit VolumeRenderer(std::shared_ptr<const DeviceVolume> volume, bool double_precision = true);
 
     // Same image as cpu_render (to float rounding): rows from the top, +v up.
     RgbImage render(const TransferFunction& tf, const RenderSettings& settings, const View& view);
     double last_kernel_ms() const { return kernel_ms_; }
 
 private:
-    ClRuntime& runtime_;
-    const Volume& volume_;
+    std::shared_ptr<const DeviceVolume> volume_;
     bool double_precision_;
-    cl::Buffer volume_buffer_;
-    std::pair<double, double> min_max_;
+    KernelConfig config_;
     double kernel_ms_ = 0.0;
 };
 

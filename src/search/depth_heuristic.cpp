@@ -1,10 +1,10 @@
-// Depth heuristic (SPEC §7): per-slice weights from the in-interval sample counts, and the 2D TF they give.
+// Depth heuristic (docs/semantics.md, TF search): per-slice weights from the in-interval sample counts, and the 2D TF they give.
 #include "search/depth_heuristic.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 

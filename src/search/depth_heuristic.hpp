@@ -1,4 +1,4 @@
-// The depth heuristic of SPEC §7: raise the interval's opacities, make the others depth-dependent (entry x slice).
+// The depth heuristic (docs/semantics.md, TF search): raise the interval's opacities, make the others depth-dependent (entry x slice).
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -1,4 +1,4 @@
-// The genetic algorithm of SPEC §7 with a seeded, library-independent RNG (search/random.hpp).
+// The genetic algorithm (docs/semantics.md, TF search) with a seeded, library-independent RNG (search/random.hpp).
 #include "search/genetic.hpp"
 
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <limits>
 #include <numeric>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "search/random.hpp"
 
 namespace vh {
@@ -80,18 +80,11 @@ std::size_t roulette(SearchRng& rng, const std::vector<double>& weights, std::pt
     return last;  // rounding at the top end
 }
 
-}  // namespace
-
-GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, const Interval& interval,
-                     double increase_asked, const GaOptions& options, const EvaluateFn& evaluate) {
-    validate(start, "start transfer function");
-    if (start.rows != 1) throw UsageError("the genetic search starts from a one-row (1D) TF");
-    validate(options, start.entries);
-    validate(interval);
+// The first generation: random tables, the start itself, then copies of the start with each of `intervals` equal
+// parts scaled by one random factor (docs/search.md, "Initial population").
+std::vector<std::vector<double>> initial_population(const TfTable& start, const Interval& interval,
+                                                    double increase_asked, const GaOptions& options, SearchRng& rng) {
     const int n = start.entries, pop = options.population;
-    SearchRng rng(options.seed);
-
-    // Initial population.
     const bool more = !(increase_asked < 1.0);  // NaN / undefined counts as "more"
     const double inside_high = std::max(2.0, std::min(16.0, 2.0 * (std::isfinite(increase_asked) ? increase_asked : 1.0)));
     const int random_members = static_cast<int>(std::floor(options.random_share * pop));
@@ -118,91 +111,134 @@ GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, cons
         }
         genomes.push_back(std::move(g));
     }
+    return genomes;
+}
 
+// Histograms and distances to the goal of every genome (one call of `evaluate` for the whole generation).
+std::vector<Scored> score_population(std::vector<std::vector<double>>& genes, int entries,
+                                     const std::vector<double>& goal, const GaOptions& options,
+                                     const EvaluateFn& evaluate, std::uint64_t& evaluations) {
+    std::vector<TfTable> tables(genes.size());
+    for (std::size_t i = 0; i < genes.size(); ++i) {
+        tables[i].entries = entries;
+        tables[i].alpha = genes[i];
+    }
+    std::vector<std::vector<double>> hists = evaluate(tables);
+    if (hists.size() != genes.size()) throw Error("internal: evaluation returned the wrong number of histograms");
+    evaluations += genes.size();
+    std::vector<Scored> scored(genes.size());
+    for (std::size_t i = 0; i < genes.size(); ++i) {
+        scored[i].distance = distance(hists[i], goal, options.metric);
+        scored[i].genes = std::move(genes[i]);
+        scored[i].histogram = std::move(hists[i]);
+    }
+    return scored;
+}
+
+// Member indices fittest first; ties keep the population order (stable), so the order is fully determined.
+std::vector<std::size_t> fittest_first(const std::vector<Scored>& current) {
+    std::vector<std::size_t> order(current.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return fitness(current[a].distance) > fitness(current[b].distance); });
+    return order;
+}
+
+GaGeneration generation_stats(const std::vector<Scored>& current, const std::vector<std::size_t>& order) {
+    GaGeneration stats;
+    stats.best = current[order.front()].distance;
+    double sum = 0.0;
+    int finite = 0;
+    for (const Scored& s : current)
+        if (std::isfinite(s.distance)) {
+            sum += s.distance;
+            ++finite;
+        }
+    stats.mean = finite ? sum / finite : std::numeric_limits<double>::infinity();
+    return stats;
+}
+
+GaMember to_member(const Scored& s, int entries) {
+    GaMember m;
+    m.table.entries = entries;
+    m.table.alpha = s.genes;
+    m.histogram = s.histogram;
+    m.distance = s.distance;
+    return m;
+}
+
+// With probability p_c, swaps genes [cut, N) (one-point) or [c1, c2) (two-point) between the two parents' copies.
+void cross_over(std::vector<double>& a, std::vector<double>& b, const GaOptions& options, SearchRng& rng) {
+    if (!rng.chance(options.p_c)) return;
+    const int n = static_cast<int>(a.size());
+    if (options.crossover == Crossover::OnePoint) {
+        const int cut = rng.between(1, n - 1);  // genes [cut, N) swap
+        std::swap_ranges(a.begin() + cut, a.end(), b.begin() + cut);
+    } else {
+        int c1 = rng.between(1, n - 1), c2 = rng.between(1, n - 1);
+        if (c1 > c2) std::swap(c1, c2);  // genes [c1, c2) swap; c1 == c2 swaps nothing
+        std::swap_ranges(a.begin() + c1, a.begin() + c2, b.begin() + c1);
+    }
+}
+
+// Each gene becomes a uniform random opacity with probability p_m.
+void mutate(std::vector<double>& genes, double p_m, SearchRng& rng) {
+    for (double& gene : genes)
+        if (rng.chance(p_m)) gene = rng.uniform();
+}
+
+// The next generation: the elite unchanged, then children of roulette-selected pairs among the P - U fittest
+// (roulette by fitness; normalising the weights would not change the draw), crossed over and mutated.
+std::vector<std::vector<double>> next_generation(const std::vector<Scored>& current,
+                                                 const std::vector<std::size_t>& order, const GaOptions& options,
+                                                 SearchRng& rng) {
+    const int pop = options.population;
+    const std::size_t kept = static_cast<std::size_t>(pop - options.excluded);
+    std::vector<double> weights(kept);
+    for (std::size_t i = 0; i < kept; ++i) weights[i] = fitness(current[order[i]].distance);
+    std::vector<std::vector<double>> children;
+    children.reserve(pop);
+    for (int e = 0; e < options.elite; ++e) children.push_back(current[order[static_cast<std::size_t>(e)]].genes);
+    while (static_cast<int>(children.size()) < pop) {
+        const std::size_t first = roulette(rng, weights, -1);
+        const std::size_t second = roulette(rng, weights, static_cast<std::ptrdiff_t>(first));
+        std::vector<double> a = current[order[first]].genes, b = current[order[second]].genes;
+        cross_over(a, b, options, rng);
+        for (std::vector<double>* child : {&a, &b}) {
+            mutate(*child, options.p_m, rng);
+            if (static_cast<int>(children.size()) < pop) children.push_back(std::move(*child));
+        }
+    }
+    return children;
+}
+
+}  // namespace
+
+GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, const Interval& interval,
+                     double increase_asked, const GaOptions& options, const EvaluateFn& evaluate) {
+    validate(start, "start transfer function");
+    if (start.rows != 1) throw UsageError("the genetic search starts from a one-row (1D) TF");
+    validate(options, start.entries);
+    validate(interval);
+    const int n = start.entries;
+    SearchRng rng(options.seed);
     GaResult result;
-    auto score = [&](std::vector<std::vector<double>>& genes) {
-        std::vector<TfTable> tables(genes.size());
-        for (std::size_t i = 0; i < genes.size(); ++i) {
-            tables[i].entries = n;
-            tables[i].alpha = genes[i];
-        }
-        std::vector<std::vector<double>> hists = evaluate(tables);
-        if (hists.size() != genes.size()) throw Error("internal: evaluation returned the wrong number of histograms");
-        result.evaluations += genes.size();
-        std::vector<Scored> scored(genes.size());
-        for (std::size_t i = 0; i < genes.size(); ++i) {
-            scored[i].distance = distance(hists[i], goal, options.metric);
-            scored[i].genes = std::move(genes[i]);
-            scored[i].histogram = std::move(hists[i]);
-        }
-        return scored;
-    };
-    auto to_member = [n](const Scored& s) {
-        GaMember m;
-        m.table.entries = n;
-        m.table.alpha = s.genes;
-        m.histogram = s.histogram;
-        m.distance = s.distance;
-        return m;
-    };
-
-    std::vector<Scored> current = score(genomes);
-    bool have_best = false;
+    std::vector<std::vector<double>> genomes = initial_population(start, interval, increase_asked, options, rng);
+    std::vector<Scored> current = score_population(genomes, n, goal, options, evaluate, result.evaluations);
     for (int gen = 0;; ++gen) {
-        // Fittest first; ties keep the population order (stable), so the order is fully determined.
-        std::vector<std::size_t> order(current.size());
-        std::iota(order.begin(), order.end(), 0);
-        std::stable_sort(order.begin(), order.end(),
-                         [&](std::size_t a, std::size_t b) { return fitness(current[a].distance) > fitness(current[b].distance); });
-        GaGeneration stats;
-        stats.best = current[order.front()].distance;
-        double sum = 0.0;
-        int finite = 0;
-        for (const Scored& s : current)
-            if (std::isfinite(s.distance)) {
-                sum += s.distance;
-                ++finite;
-            }
-        stats.mean = finite ? sum / finite : std::numeric_limits<double>::infinity();
-        result.generations.push_back(stats);
-        if (!have_best || fitness(current[order.front()].distance) > fitness(result.best_ever.distance)) {
-            result.best_ever = to_member(current[order.front()]);
+        const std::vector<std::size_t> order = fittest_first(current);
+        result.generations.push_back(generation_stats(current, order));
+        const Scored& fittest = current[order.front()];
+        if (gen == 0 || fitness(fittest.distance) > fitness(result.best_ever.distance)) {
+            result.best_ever = to_member(fittest, n);
             result.best_ever_generation = gen;
-            have_best = true;
         }
         if (gen + 1 == options.generations) {
-            result.result = to_member(current[order.front()]);
+            result.result = to_member(fittest, n);
             break;
         }
-
-        // Selection on the P - U fittest, roulette by normalised fitness (normalising does not change the draw).
-        const std::size_t kept = static_cast<std::size_t>(pop - options.excluded);
-        std::vector<double> weights(kept);
-        for (std::size_t i = 0; i < kept; ++i) weights[i] = fitness(current[order[i]].distance);
-        std::vector<std::vector<double>> children;
-        children.reserve(pop);
-        for (int e = 0; e < options.elite; ++e) children.push_back(current[order[static_cast<std::size_t>(e)]].genes);
-        while (static_cast<int>(children.size()) < pop) {
-            const std::size_t first = roulette(rng, weights, -1);
-            const std::size_t second = roulette(rng, weights, static_cast<std::ptrdiff_t>(first));
-            std::vector<double> a = current[order[first]].genes, b = current[order[second]].genes;
-            if (rng.chance(options.p_c)) {
-                if (options.crossover == Crossover::OnePoint) {
-                    const int cut = rng.between(1, n - 1);  // genes [cut, N) swap
-                    std::swap_ranges(a.begin() + cut, a.end(), b.begin() + cut);
-                } else {
-                    int c1 = rng.between(1, n - 1), c2 = rng.between(1, n - 1);
-                    if (c1 > c2) std::swap(c1, c2);  // genes [c1, c2) swap; c1 == c2 swaps nothing
-                    std::swap_ranges(a.begin() + c1, a.begin() + c2, b.begin() + c1);
-                }
-            }
-            for (std::vector<double>* child : {&a, &b}) {
-                for (double& gene : *child)
-                    if (rng.chance(options.p_m)) gene = rng.uniform();
-                if (static_cast<int>(children.size()) < pop) children.push_back(std::move(*child));
-            }
-        }
-        current = score(children);
+        std::vector<std::vector<double>> children = next_generation(current, order, options, rng);
+        current = score_population(children, n, goal, options, evaluate, result.evaluations);
     }
     return result;
 }

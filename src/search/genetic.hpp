@@ -1,4 +1,4 @@
-// The genetic TF search of SPEC §7: genome = TF table, fitness 1/D, roulette selection, crossover, mutation.
+// The genetic TF search (docs/semantics.md, TF search): genome = TF table, fitness 1/D, roulette selection, crossover, mutation.
 #pragma once
 #include <cstdint>
 #include <functional>
@@ -30,7 +30,7 @@ struct GaOptions {
     // Factor ranges of the scaled copies (docs/search.md): inside the goal interval [1, max(2, min(16, 2F))]
     // when the goal asks for more (F = asked increase), [0, 1] when it asks for less; elsewhere [0, 2].
     double outside_low = 0.0, outside_high = 2.0;
-    // Members copied unchanged into the next generation. SPEC §7 names none; one keeps the best so far in every
+    // Members copied unchanged into the next generation. The definition names none; one keeps the best so far in every
     // generation, so the result (the last generation's fittest) is the best ever found (docs/search.md).
     int elite = 1;
     bool include_start = true;  // the first scaled copy is the start itself (all factors 1)
@@ -53,7 +53,7 @@ struct GaMember {
 };
 
 struct GaResult {
-    GaMember result;     // fittest member of the last generation (the SPEC's result)
+    GaMember result;     // fittest member of the last generation (the defined result)
     GaMember best_ever;  // fittest member seen in any generation
     int best_ever_generation = 0;
     std::vector<GaGeneration> generations;

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "render/view_geometry.hpp"
-#include "search/slice_counts.hpp"
+#include "render/slice_counts.hpp"
 
 namespace vh {
 

@@ -1,4 +1,4 @@
-// One TF search run (SPEC §7) on the engine: start histogram, goal, GA or depth heuristic, result histogram.
+// One TF search run (docs/semantics.md, TF search) on the engine: start histogram, goal, GA or depth heuristic, result histogram.
 #pragma once
 #include <functional>
 #include <optional>

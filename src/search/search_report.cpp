@@ -1,12 +1,10 @@
-// TF-table files and the search report JSON.
+// The search report JSON.
 #include "search/search_report.hpp"
 
 #include <cmath>
 #include <fstream>
 
-#include "common/error.hpp"
-#include "io/json_file.hpp"
-#include "io/histogram_json.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 
@@ -14,92 +12,11 @@ using nlohmann::json;
 
 namespace {
 
-const char* rows_name(TfRows kind) {
-    switch (kind) {
-        case TfRows::Single: return "single";
-        case TfRows::PerSlice: return "slice";
-        case TfRows::PerView: return "view";
-    }
-    return "single";
-}
-
 // +inf and NaN as JSON null (JSON has no infinity).
 json number(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json optional_number(const std::optional<double>& v) { return v ? number(*v) : json(nullptr); }
 
 }  // namespace
-
-json tf_table_json(const TfTable& table, const TransferFunction& colors) {
-    validate(table, "TF table");
-    json doc;
-    doc["space"] = "normalized";
-    const int row = table.row_kind == TfRows::Single ? 0 : table.rows - 1;
-    doc["opacity"] = json::array();
-    for (int i = 0; i < table.entries; ++i) doc["opacity"].push_back({(i + 0.5) / table.entries, table.at(row, i)});
-    if (!colors.color.empty()) {
-        // Colours are copied as they are; data-space x would not match "normalized", so such TFs are not allowed.
-        if (colors.data_space) throw UsageError("colours of a data-space TF cannot be copied into a table TF");
-        doc["color"] = json::array();
-        for (const auto& p : colors.color) doc["color"].push_back({p.x, p.rgb[0], p.rgb[1], p.rgb[2]});
-    }
-    json rows = json::array();
-    for (int r = 0; r < table.rows; ++r) {
-        json values = json::array();
-        for (int i = 0; i < table.entries; ++i) values.push_back(table.at(r, i));
-        rows.push_back(std::move(values));
-    }
-    doc["table"] = {{"entries", table.entries}, {"rows", table.rows}, {"rows_are", rows_name(table.row_kind)},
-                    {"alpha", std::move(rows)}};
-    return doc;
-}
-
-void write_tf_table_file(const TfTable& table, const TransferFunction& colors, const std::string& path) {
-    write_text_atomically(path, tf_table_json(table, colors).dump(1) + "\n");
-}
-
-std::optional<TfTable> tf_table_from_json(const json& doc, const std::string& what) {
-    if (!doc.is_object() || !doc.contains("table")) return std::nullopt;
-    TfTable t;
-    try {
-        const json& j = doc.at("table");
-        t.entries = j.at("entries").get<int>();
-        t.rows = j.at("rows").get<int>();
-        const std::string kind = j.value("rows_are", std::string("single"));
-        if (kind == "single") t.row_kind = TfRows::Single;
-        else if (kind == "slice") t.row_kind = TfRows::PerSlice;
-        else if (kind == "view") t.row_kind = TfRows::PerView;
-        else throw InputError(what, "\"table\".\"rows_are\" must be single, slice or view (got \"" + kind + "\")");
-        const json& alpha = j.at("alpha");
-        if (t.entries < 1 || t.rows < 1 || !alpha.is_array() || alpha.size() != static_cast<std::size_t>(t.rows))
-            throw InputError(what, "\"table\" must hold \"rows\" lists of \"entries\" opacities");
-        if (t.row_kind == TfRows::Single && t.rows != 1) throw InputError(what, "a \"single\" table has one row");
-        for (const json& row : alpha) {
-            if (!row.is_array() || row.size() != static_cast<std::size_t>(t.entries))
-                throw InputError(what, "a \"table\" row does not hold \"entries\" opacities");
-            for (const json& v : row) {
-                if (!v.is_number()) throw InputError(what, "\"table\" holds a value that is not a number");
-                t.alpha.push_back(v.get<double>());
-            }
-        }
-        validate(t, what);
-    } catch (const json::exception& e) {
-        throw InputError(what, std::string("malformed \"table\": ") + e.what());
-    } catch (const UsageError& e) {
-        throw InputError(what, e.what());
-    }
-    return t;
-}
-
-TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi) {
-    json doc = read_json_file(path, "transfer function file");
-    if (auto table = tf_table_from_json(doc, path)) {
-        if (table->entries != entries)
-            throw UsageError(path + ": its table has " + std::to_string(table->entries) +
-                             " entries but --tf-entries is " + std::to_string(entries));
-        return *table;
-    }
-    return sample_table(read_transfer_function(path), entries, lo, hi);
-}
 
 json to_json(const SearchReport& r) {
     json doc;

@@ -8,9 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/json_file.hpp"
-#include "io/histogram_json.hpp"
+#include "core/atomic_file.hpp"
 
 namespace vh {
 

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "core/tf_table.hpp"
+
 namespace vh {
 
 struct OpacityPoint {
@@ -15,25 +17,12 @@ struct ColorPoint {
     std::array<double, 3> rgb{1.0, 1.0, 1.0};
 };
 
-// A 1D TF as control points (SPEC §3). Colour is optional and only used for rendering.
+// A 1D TF as control points (docs/semantics.md, Classification). Colour is optional and only used for rendering.
 struct TransferFunction {
     std::vector<OpacityPoint> opacity;
     std::vector<ColorPoint> color;
     bool data_space = false;  // x given in data values rather than normalised [0,1]
     std::string source;       // file path or a description such as "ramp"
-};
-
-// Which index selects the row of a 2D table (SPEC §3).
-enum class TfRows { Single, PerSlice, PerView };
-
-// N opacities per row, `rows` rows, row-major: alpha[row * entries + i].
-struct TfTable {
-    int entries = 0;
-    int rows = 1;
-    TfRows row_kind = TfRows::Single;
-    std::vector<double> alpha;  // double so that 1 - alpha stays exact near alpha = 1
-
-    double at(int row, int entry) const { return alpha[static_cast<std::size_t>(row) * entries + entry]; }
 };
 
 // The default TF: a ramp alpha = x.
@@ -47,7 +36,7 @@ void write_transfer_function(const TransferFunction& tf, const std::string& path
 // Checks the rules above without a file; `what` names the TF in the message.
 void validate(const TransferFunction& tf, const std::string& what);
 
-// Samples the control points at entry centres x = (i + 1/2)/N (SPEC §3); lo/hi convert data-space x.
+// Samples the control points at entry centres x = (i + 1/2)/N (docs/semantics.md, Classification); lo/hi convert data-space x.
 TfTable sample_table(const TransferFunction& tf, int entries, double lo, double hi);
 // Linear interpolation of the colour points at normalised x (white when there are none).
 std::array<double, 3> sample_color(const TransferFunction& tf, double x, double lo, double hi);

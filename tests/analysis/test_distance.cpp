@@ -12,7 +12,7 @@
 #include "analysis/distance.hpp"
 #include "analysis/emd_line.hpp"
 #include "analysis/transport_simplex.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 namespace {

@@ -2,7 +2,7 @@
 // and PNG writing is atomic.
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "image/charts.hpp"
 #include "image/color_map.hpp"
 #include "support/test_support.hpp"

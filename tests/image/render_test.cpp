@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "image/image.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/cpu_render.hpp"

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/byte_order.hpp"
-#include "io/volume.hpp"
+#include "core/volume.hpp"
 #include "io/volume_reader.hpp"
 #include "support/test_support.hpp"
 

@@ -1,4 +1,4 @@
-// SPEC §8 closed forms on the OpenCL kernel: slab and two-layer scenes at the extremes of opacity, length and step.
+// The closed forms of docs/semantics.md on the OpenCL kernel: slab and two-layer scenes at extreme opacity, length, step.
 #include <cmath>
 #include <cstdio>
 #include <vector>

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "render/histogram_engine.hpp"
 #include "search/genetic.hpp"
 #include "search/search.hpp"

@@ -1,10 +1,10 @@
-// Goal histograms (SPEC §6): which bins an interval meets, scale/add, increases, the goal file, bad input.
+// Goal histograms (docs/semantics.md, Goals): which bins an interval meets, scale/add, increases, the goal file, bad input.
 #include <cmath>
 #include <fstream>
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "search/goal.hpp"
 #include "support/test_support.hpp"
 

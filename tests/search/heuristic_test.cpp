@@ -3,13 +3,13 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/view_geometry.hpp"
 #include "search/depth_heuristic.hpp"
 #include "search/search.hpp"
-#include "search/slice_counts.hpp"
+#include "render/slice_counts.hpp"
 #include "search/search_scene.hpp"
 #include "support/cl_fixture.hpp"
 

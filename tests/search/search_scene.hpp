@@ -1,7 +1,7 @@
 // The layered test scene of the search tests: three slabs along z whose values are 0, 0.5 and 1 of the range.
 #pragma once
-#include "io/volume.hpp"
-#include "render/histogram_types.hpp"
+#include "core/volume.hpp"
+#include "core/histogram_types.hpp"
 #include "search/goal.hpp"
 #include "support/test_support.hpp"
 #include "tf/transfer_function.hpp"

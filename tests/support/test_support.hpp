@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-#include "io/volume.hpp"
+#include "core/volume.hpp"
 
 namespace vh::test {
 

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "support/test_support.hpp"
 #include "tf/transfer_function.hpp"
 

@@ -1,0 +1,79 @@
+// Kernel launches and device buffers with errors naming the kernel (or buffer) and the device.
+#include "cl/kernel_launch.hpp"
+
+#include <chrono>
+
+namespace vh {
+
+namespace {
+
+cl::NDRange nd_range(const std::array<std::size_t, 3>& size, int dimensions) {
+    if (dimensions == 1) return cl::NDRange(size[0]);
+    if (dimensions == 2) return cl::NDRange(size[0], size[1]);
+    return cl::NDRange(size[0], size[1], size[2]);
+}
+
+}  // namespace
+
+KernelLaunch::KernelLaunch(ClRuntime& runtime, const cl::Program& program, std::string name)
+    : runtime_(runtime), name_(std::move(name)) {
+    cl_call(runtime_, ("clCreateKernel(" + name_ + ")").c_str(), [&] { kernel_ = cl::Kernel(program, name_.c_str()); });
+}
+
+void KernelLaunch::set(cl_uint index, const cl::Buffer& buffer) {
+    const std::string call = "clSetKernelArg(" + name_ + ", " + std::to_string(index) + ")";
+    cl_call(runtime_, call.c_str(), [&] { kernel_.setArg(index, buffer); });
+}
+
+void KernelLaunch::set(cl_uint index, const LocalMemory& local) {
+    const std::string call = "clSetKernelArg(" + name_ + ", " + std::to_string(index) + ")";
+    cl_call(runtime_, call.c_str(), [&] { kernel_.setArg(index, cl::Local(local.bytes)); });
+}
+
+void KernelLaunch::set_bytes(cl_uint index, std::size_t size, const void* value) {
+    const std::string call = "clSetKernelArg(" + name_ + ", " + std::to_string(index) + ")";
+    cl_call(runtime_, call.c_str(), [&] { kernel_.setArg(index, size, value); });
+}
+
+double KernelLaunch::run(const LaunchRange& range) {
+    const std::string call = "clEnqueueNDRangeKernel(" + name_ + ")";
+    const auto t0 = std::chrono::steady_clock::now();
+    cl_call(runtime_, call.c_str(), [&] {
+        runtime_.queue().enqueueNDRangeKernel(kernel_, cl::NullRange, nd_range(range.global, range.dimensions),
+                                              nd_range(range.local, range.dimensions));
+        runtime_.queue().finish();
+    });
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+cl::Buffer input_buffer(ClRuntime& runtime, const void* data, std::size_t bytes, const char* what) {
+    cl::Buffer buffer;
+    const std::string call = std::string("clCreateBuffer(") + what + ")";
+    cl_call(runtime, call.c_str(), [&] {
+        buffer = bytes ? cl::Buffer(runtime.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, bytes, const_cast<void*>(data))
+                       : cl::Buffer(runtime.context(), CL_MEM_READ_ONLY, 1);
+    });
+    return buffer;
+}
+
+cl::Buffer zeroed_buffer(ClRuntime& runtime, std::size_t bytes, const char* what) {
+    cl::Buffer buffer = output_buffer(runtime, bytes, what);
+    const std::string call = std::string("clEnqueueFillBuffer(") + what + ")";
+    if (bytes) cl_call(runtime, call.c_str(), [&] { runtime.queue().enqueueFillBuffer(buffer, cl_uchar{0}, 0, bytes); });
+    return buffer;
+}
+
+cl::Buffer output_buffer(ClRuntime& runtime, std::size_t bytes, const char* what) {
+    cl::Buffer buffer;
+    const std::string call = std::string("clCreateBuffer(") + what + ")";
+    cl_call(runtime, call.c_str(), [&] { buffer = cl::Buffer(runtime.context(), CL_MEM_READ_WRITE, bytes ? bytes : 1); });
+    return buffer;
+}
+
+void read_buffer(ClRuntime& runtime, const cl::Buffer& buffer, void* out, std::size_t bytes, const char* what) {
+    const std::string call = std::string("clEnqueueReadBuffer(") + what + ")";
+    cl_call(runtime, call.c_str(), [&] { runtime.queue().enqueueReadBuffer(buffer, CL_TRUE, 0, bytes, out); });
+}
+
+}  // namespace vh
+

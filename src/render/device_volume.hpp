@@ -1,0 +1,43 @@
+// The volume on the OpenCL device: uploaded once, its value range scanned once, shared by every kernel over it.
+#pragma once
+#include <memory>
+#include <optional>
+#include <utility>
+
+#include "cl/cl_runtime.hpp"
+#include "core/volume.hpp"
+
+namespace vh {
+
+// The one owner of a volume's device copy. Consumers (HistogramEngine, VolumeRenderer, slice_counts, and any new
+// kernel over the same volume) hold a shared_ptr to it instead of uploading their own. The host Volume and the
+// runtime must outlive it.
+class DeviceVolume {
+public:
+    DeviceVolume(ClRuntime& runtime, const Volume& volume);
+    DeviceVolume(const DeviceVolume&) = delete;
+    DeviceVolume& operator=(const DeviceVolume&) = delete;
+
+    ClRuntime& runtime() const { return runtime_; }
+    const Volume& volume() const { return volume_; }
+    const cl::Buffer& buffer() const { return buffer_; }
+    // Minimum and maximum voxel value (the default value range).
+    std::pair<double, double> min_max() const { return min_max_; }
+    // `range` when given, else min_max().
+    std::pair<double, double> value_range(const std::optional<std::pair<double, double>>& range) const {
+        return range ? *range : min_max_;
+    }
+    double upload_ms() const { return upload_ms_; }
+
+private:
+    ClRuntime& runtime_;
+    const Volume& volume_;
+    std::pair<double, double> min_max_;
+    cl::Buffer buffer_;
+    double upload_ms_ = 0.0;
+};
+
+// A shared device copy of `volume` on `runtime` (the usual way to make one).
+std::shared_ptr<const DeviceVolume> upload_volume(ClRuntime& runtime, const Volume& volume);
+
+}  // namespace vh

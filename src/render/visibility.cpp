@@ -1,0 +1,86 @@
+// The visibility_histogram and sample_only launches of kernels/visibility.cl.
+#include "render/visibility.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "cl/kernel_launch.hpp"
+
+namespace vh {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+
+}  // namespace
+
+VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const KernelConfig& config,
+                                        Interpolation interpolation, const VisibilityInputs& in) {
+    ClRuntime& runtime = volume.runtime();
+    const std::size_t views = in.views.size(), bins = static_cast<std::size_t>(in.launch.bins);
+    VisibilitySums out;
+    const auto t_upload = Clock::now();
+    const std::vector<float> pairs_float(in.tf_pairs.begin(), in.tf_pairs.end());
+    const cl::Buffer tf = config.double_accumulation ? input_buffer(runtime, in.tf_pairs, "tf pairs")
+                                                     : input_buffer(runtime, pairs_float, "tf pairs");
+    const cl::Buffer view_buffer = input_buffer(runtime, in.views, "views");
+    const cl::Buffer class_buffer = input_buffer(runtime, in.class_table, "class table");
+    const cl::Buffer sums = zeroed_buffer(runtime, views * bins * sizeof(cl_ulong), "visibility sums");
+    const cl::Buffer counts = zeroed_buffer(runtime, views * bins * sizeof(cl_ulong), "sample counts");
+    const cl::Buffer extras = zeroed_buffer(runtime, views * VH_EXTRA_COUNT * sizeof(cl_ulong), "ray extras");
+    out.upload_ms = ms_since(t_upload);
+
+    const cl::Program program =
+        runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, config));
+    const auto t_kernel = Clock::now();
+    KernelLaunch(runtime, program, "visibility_histogram")
+        .args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras,
+              LocalMemory{page_padded(bins * sizeof(cl_ulong))},
+              LocalMemory{page_padded(bins * sizeof(cl_uint))},
+              LocalMemory{page_padded(VH_EXTRA_COUNT * sizeof(cl_ulong))})
+        .run(visibility_range(config, in.launch.width, in.launch.height, views));
+    out.kernel_ms = ms_since(t_kernel);
+
+    const auto t_read = Clock::now();
+    out.sums = read_buffer<std::uint64_t>(runtime, sums, views * bins, "visibility sums");
+    out.counts = read_buffer<std::uint64_t>(runtime, counts, views * bins, "sample counts");
+    out.extras = read_buffer<std::uint64_t>(runtime, extras, views * VH_EXTRA_COUNT, "ray extras");
+    out.readback_ms = ms_since(t_read);
+    return out;
+}
+
+double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,
+                       const VhView& view, const VhLaunch& launch) {
+    ClRuntime& runtime = volume.runtime();
+    const cl::Program program =
+        runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, config));
+    const LaunchRange range = visibility_range(config, launch.width, launch.height, 1);
+    const cl::Buffer view_buffer = input_value(runtime, view, "view");
+    const cl::Buffer out = output_buffer(runtime, sizeof(float) * range.global[0] * range.global[1], "sample sums");
+    return KernelLaunch(runtime, program, "sample_only").args(volume.buffer(), view_buffer, launch, out).run(range);
+}
+
+std::vector<std::uint16_t> value_class_table(const Volume& volume, const HistogramSettings& settings,
+                                             std::pair<double, double> range, const KernelConfig& config) {
+    if (!uses_class_table(volume.type, settings.interpolation, config)) return {0, 0};  // unused placeholder
+    // (entry, bin) of every voxel value, as the reference classifies them: floor((v - lo) N / (hi - lo)) in double,
+    // which is exact for integer v (the quotient of integers is never within an ulp of an integer it is not).
+    const auto [lo, hi] = range;
+    const int first = volume.type == VoxelType::Int16 ? -32768 : 0;
+    const int count = volume.type == VoxelType::UInt8 ? 256 : 65536;
+    std::vector<std::uint16_t> table(2 * static_cast<std::size_t>(count));
+    auto cell = [&](double v, int cells) {
+        if (!(hi > lo)) return 0;
+        return std::clamp(static_cast<int>(std::floor((v - lo) * cells / (hi - lo))), 0, cells - 1);
+    };
+    for (int i = 0; i < count; ++i) {
+        table[2 * i] = static_cast<std::uint16_t>(cell(first + i, settings.tf_entries));
+        table[2 * i + 1] = static_cast<std::uint16_t>(cell(first + i, settings.bins));
+    }
+    return table;
+}
+
+}  // namespace vh

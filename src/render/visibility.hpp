@@ -1,0 +1,39 @@
+// Host side of kernels/visibility.cl: one visibility_histogram launch over many views, and sample_only.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "cl/kernel_config.hpp"
+#include "core/histogram_types.hpp"
+#include "render/device_volume.hpp"
+#include "vh_types.h"
+
+namespace vh {
+
+// What one launch reads beside the volume.
+struct VisibilityInputs {
+    std::vector<VhView> views;
+    VhLaunch launch{};
+    std::vector<double> tf_pairs;             // corrected_tf_pairs of the table (all rows)
+    std::vector<std::uint16_t> class_table;   // value_class_table
+};
+
+// What it writes, fixed point (scale launch.fixed_scale): views x bins sums and counts, views x VH_EXTRA_COUNT.
+struct VisibilitySums {
+    std::vector<std::uint64_t> sums, counts, extras;
+    double upload_ms = 0.0, kernel_ms = 0.0, readback_ms = 0.0;
+};
+
+VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const KernelConfig& config,
+                                        Interpolation interpolation, const VisibilityInputs& inputs);
+
+// The same rays and sampling with no histogram (a benchmark ceiling); milliseconds of the kernel.
+double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,
+                       const VhView& view, const VhLaunch& launch);
+
+// Pairs (entry, bin) per voxel value for the VH_CLASS_LUT kernels, classified as the reference does; a two-element
+// placeholder when the launch does not use the table.
+std::vector<std::uint16_t> value_class_table(const Volume& volume, const HistogramSettings& settings,
+                                             std::pair<double, double> range, const KernelConfig& config);
+
+}  // namespace vh

@@ -1,0 +1,29 @@
+// TF files holding an exact opacity table (1D or 2D) under a "table" key beside the control points.
+#pragma once
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tf/transfer_function.hpp"
+
+namespace vh {
+
+// Writes a TF JSON readable by read_transfer_function: "opacity" holds control points at the entry centres of
+// one row (row 0 of a 1D table, the last = deepest row of a per-slice table), "color" is copied from `colors`,
+// and "table" holds the exact table: {"entries": N, "rows": R, "rows_are": "single"|"slice"|"view",
+// "alpha": [[row 0], [row 1], ...]} (docs/search.md).
+nlohmann::json tf_table_json(const TfTable& table, const TransferFunction& colors);
+void write_tf_table_file(const TfTable& table, const TransferFunction& colors, const std::string& path);
+
+// The table of a TF file: its "table" when it has one (entries must equal `entries`), else the control points
+// sampled at `entries` entries over [lo, hi]. Throws InputError / UsageError naming the file.
+TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi);
+// The same from parsed JSON (nullopt when it has no "table").
+std::optional<TfTable> tf_table_from_json(const nlohmann::json& doc, const std::string& what);
+
+// The colour points of a TF file, to copy into a result table file: read_transfer_function of the file when it has
+// colours ("color" or ParaView "RGBPoints"), else a TF without colours (a table-only file).
+TransferFunction read_tf_colours(const std::string& path);
+
+}  // namespace vh
