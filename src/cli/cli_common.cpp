@@ -43,8 +43,8 @@ void add_settings_options(CLI::App& cmd, SettingsOptions& o) {
         ->check(CLI::Range(1e-4, 1e4))->capture_default_str();
     cmd.add_option("--ert", s.ert, "Early ray termination: stop a ray once T < ERT (0 = off)")
         ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-    cmd.add_option("--interpolation", o.interpolation, "Sampling: trilinear or nearest")
-        ->check(CLI::IsMember({"trilinear", "nearest"}))->capture_default_str();
+    cmd.add_option("--interpolation", o.interpolation, "Sampling: " + interpolation_choices())
+        ->check(CLI::IsMember(interpolation_names()))->capture_default_str();
     cmd.add_option("--range", o.range, "Value range LO HI (default: the volume's min and max)")->expected(2);
 }
 

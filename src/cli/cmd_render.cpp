@@ -50,8 +50,8 @@ void add_render_options(CLI::App& cmd, RenderSettings& s, std::string& interpola
     cmd.add_option("--ray-spacing", s.ray_spacing, "Ray spacing, in units of the smallest voxel spacing (without --size)")
         ->check(CLI::PositiveNumber)->capture_default_str();
     cmd.add_option("--tf-entries", s.tf_entries, "TF table entries N")->check(CLI::Range(1, 65536))->capture_default_str();
-    cmd.add_option("--interpolation", interpolation, "Sampling: trilinear or nearest")
-        ->check(CLI::IsMember({"trilinear", "nearest"}))->capture_default_str();
+    cmd.add_option("--interpolation", interpolation, "Sampling: " + interpolation_choices())
+        ->check(CLI::IsMember(interpolation_names()))->capture_default_str();
     cmd.add_option("--size", size, "Image W H; the bounding sphere fits the smaller side (default: one pixel per ray)")
         ->expected(2)->check(CLI::Range(1, 16384));
     cmd.add_option("--background", background, "Background colour R,G,B in [0,1]")

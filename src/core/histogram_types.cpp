@@ -7,14 +7,41 @@
 
 namespace vh {
 
+namespace {
+
+struct InterpolationName {
+    Interpolation mode;
+    const char* name;
+};
+constexpr InterpolationName kInterpolations[] = {{Interpolation::Trilinear, "trilinear"},
+                                                 {Interpolation::Nearest, "nearest"}};
+
+}  // namespace
+
 std::string to_string(Interpolation interpolation) {
-    return interpolation == Interpolation::Nearest ? "nearest" : "trilinear";
+    for (const InterpolationName& m : kInterpolations)
+        if (m.mode == interpolation) return m.name;
+    return kInterpolations[0].name;
 }
 
 Interpolation parse_interpolation(const std::string& name) {
-    if (name == "trilinear") return Interpolation::Trilinear;
-    if (name == "nearest") return Interpolation::Nearest;
-    throw UsageError("--interpolation must be trilinear or nearest, not '" + name + "'");
+    for (const InterpolationName& m : kInterpolations)
+        if (name == m.name) return m.mode;
+    throw UsageError("--interpolation must be " + interpolation_choices() + ", not '" + name + "'");
+}
+
+std::vector<std::string> interpolation_names() {
+    std::vector<std::string> out;
+    for (const InterpolationName& m : kInterpolations) out.push_back(m.name);
+    return out;
+}
+
+std::string interpolation_choices() {
+    const std::vector<std::string> names = interpolation_names();
+    std::string out;
+    for (std::size_t i = 0; i < names.size(); ++i)
+        out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+    return out;
 }
 
 void validate(const HistogramSettings& s) {

@@ -8,9 +8,16 @@
 
 namespace vh {
 
+// Sampling modes (docs/semantics.md, Sampling). The names live in one table (histogram_types.cpp) that parsing,
+// names, --help and its checks read; a new mode is one value here, one row there, and its sampling in
+// kernels/vh_sampling.h, cl/kernel_config.cpp (its -D define) and render/cpu_reference.cpp.
 enum class Interpolation { Trilinear, Nearest };
 std::string to_string(Interpolation interpolation);
 Interpolation parse_interpolation(const std::string& name);
+// Every mode's name, in table order ("trilinear", "nearest").
+std::vector<std::string> interpolation_names();
+// The names for help text: "trilinear or nearest".
+std::string interpolation_choices();
 
 struct HistogramSettings {
     int bins = 32;
