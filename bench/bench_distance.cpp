@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "analysis/distance.hpp"
+#include "analysis/emd_hat.hpp"
 
 #ifdef VISHIST_HAVE_OPENCV
 #include <opencv2/core.hpp>
@@ -85,6 +86,33 @@ void BM_FastPartialManyInputs(benchmark::State& state) {
     report(state);
 }
 
+// EMD-hat on the pairs of BM_FastPartial (run side by side with it): the value (slope trick + penalty) and the
+// value with its gradient (slope trick + the potential greedy's dual potential).
+void BM_EmdHatValue(benchmark::State& state) {
+    const auto pairs = make_pairs(static_cast<int>(state.range(0)), 1.3, 16, 2);
+    vh::DistanceOptions o;
+    o.metric = vh::Metric::EmdHat;
+    std::size_t k = 0;
+    for (auto _ : state) {
+        const Pair& p = pairs[k++ % pairs.size()];
+        benchmark::DoNotOptimize(vh::emd_hat(p.a, p.b, o));
+    }
+    report(state);
+}
+
+void BM_EmdHatWithGradient(benchmark::State& state) {
+    const auto pairs = make_pairs(static_cast<int>(state.range(0)), 1.3, 16, 2);
+    vh::DistanceOptions o;
+    o.metric = vh::Metric::EmdHat;
+    std::size_t k = 0;
+    for (auto _ : state) {
+        const Pair& p = pairs[k++ % pairs.size()];
+        const vh::EmdHatResult r = vh::emd_hat_detailed(p.a, p.b, o);
+        benchmark::DoNotOptimize(r.grad_a.data());
+    }
+    report(state);
+}
+
 void simplex_bench(benchmark::State& state, vh::EmdInit init, double ratio) {
     const auto pairs = make_pairs(static_cast<int>(state.range(0)), ratio, 8, 3);
     vh::DistanceOptions o;
@@ -112,6 +140,8 @@ void BM_SimplexVogelEqual(benchmark::State& s) { simplex_bench(s, vh::EmdInit::V
 BENCHMARK(BM_FastEqualMass)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096);
 BENCHMARK(BM_FastPartial)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096);
 BENCHMARK(BM_FastPartialManyInputs)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096);
+BENCHMARK(BM_EmdHatValue)->Arg(256)->Arg(4096);
+BENCHMARK(BM_EmdHatWithGradient)->Arg(256)->Arg(4096);
 BENCHMARK(BM_SimplexNorthWestPartial)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimplexVogelPartial)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SimplexNorthWestEqual)->Arg(32)->Arg(256)->Arg(1024)->Arg(4096)->Unit(benchmark::kMicrosecond);

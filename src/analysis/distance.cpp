@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "analysis/emd_hat.hpp"
 #include "analysis/emd_line.hpp"
 #include "common/error.hpp"
 
@@ -93,6 +94,24 @@ std::string format_value(double x) {
 
 void parse_metric(const std::string& text, DistanceOptions& options) {
     if (text == "emd") options.metric = Metric::Emd;
+    else if (text == "emd-hat") {
+        options.metric = Metric::EmdHat;
+        options.alpha = 1.0;
+    } else if (text.rfind("emd-hat:", 0) == 0) {
+        const std::string num = text.substr(8);
+        double alpha = 0.0;
+        std::size_t used = 0;
+        try {
+            alpha = std::stod(num, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used == 0 || used != num.size() || !std::isfinite(alpha) || alpha < 0.5)
+            throw UsageError("--metric emd-hat:ALPHA needs a number ALPHA >= 0.5 (a metric from 0.5 on), got '" + num +
+                             "'");
+        options.metric = Metric::EmdHat;
+        options.alpha = alpha;
+    }
     else if (text == "l1") options.metric = Metric::L1;
     else if (text == "l2") options.metric = Metric::L2;
     else if (text == "intersection") options.metric = Metric::Intersection;
@@ -112,7 +131,8 @@ void parse_metric(const std::string& text, DistanceOptions& options) {
         options.metric = Metric::Lp;
         options.p = p;
     } else {
-        throw UsageError("unknown metric '" + text + "' (emd, l1, l2, lp:P, intersection, quadratic, match)");
+        throw UsageError("unknown metric '" + text +
+                         "' (emd, emd-hat, emd-hat:ALPHA, l1, l2, lp:P, intersection, quadratic, match)");
     }
 }
 
@@ -125,6 +145,7 @@ std::string metric_name(const DistanceOptions& options) {
         case Metric::Intersection: return "intersection";
         case Metric::Quadratic: return "quadratic";
         case Metric::Match: return "match";
+        case Metric::EmdHat: return options.alpha == 1.0 ? "emd-hat" : "emd-hat:" + format_value(options.alpha);
     }
     return "?";
 }
@@ -235,6 +256,7 @@ double emd(std::span<const double> a, std::span<const double> b, const DistanceO
 
 double distance(std::span<const double> a_in, std::span<const double> b_in, const DistanceOptions& options) {
     if (options.metric == Metric::Emd) return emd(a_in, b_in, options);
+    if (options.metric == Metric::EmdHat) return emd_hat(a_in, b_in, options);
     check_pair(a_in, b_in);
     const std::size_t n = a_in.size();
     // Every remaining metric is homogeneous of degree 1 (intersection: degree 0): compute on exactly scaled copies.
@@ -298,7 +320,8 @@ double distance(std::span<const double> a_in, std::span<const double> b_in, cons
             }
             return sum / s;
         }
-        case Metric::Emd: break;
+        case Metric::Emd:
+        case Metric::EmdHat: break;
     }
     return 0.0;
 }

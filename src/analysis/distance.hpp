@@ -7,7 +7,7 @@
 
 namespace vh {
 
-enum class Metric { Emd, L1, L2, Lp, Intersection, Quadratic, Match };
+enum class Metric { Emd, L1, L2, Lp, Intersection, Quadratic, Match, EmdHat };
 
 // Which EMD algorithm: Auto picks an exact fast path (CDF for equal mass, line partial matching otherwise);
 // Simplex forces the general transportation simplex; Fast forces the fast path.
@@ -16,11 +16,13 @@ enum class EmdSolver { Auto, Simplex, Fast };
 struct DistanceOptions {
     Metric metric = Metric::Emd;
     double p = 2.0;  // exponent of Metric::Lp (>= 1)
+    double alpha = 1.0;  // mass penalty of Metric::EmdHat (>= 0.5: a metric; analysis/emd_hat.hpp)
     EmdSolver solver = EmdSolver::Auto;
     EmdInit init = EmdInit::Vogel;  // initial basis of the simplex (fewer pivots on unequal masses: docs/distances.md)
 };
 
-// "emd", "l1", "l2", "lp:P", "intersection", "quadratic", "match": sets metric (and p). Throws UsageError.
+// "emd", "emd-hat", "emd-hat:ALPHA", "l1", "l2", "lp:P", "intersection", "quadratic", "match": sets metric (and p,
+// alpha). Throws UsageError.
 void parse_metric(const std::string& text, DistanceOptions& options);
 std::string metric_name(const DistanceOptions& options);  // inverse of parse_metric
 EmdSolver parse_emd_solver(const std::string& text);      // "auto", "simplex", "fast"
@@ -45,6 +47,7 @@ double emd(std::span<const double> a, std::span<const double> b, const DistanceO
 // The metric of options.metric. Intersection is 1 - sum min(a_i, b_i) / sum b_i: b (the second operand, the
 // goal/model histogram) normalises; 0 when both are empty, 1 when only b is. Quadratic form uses
 // a_ij = 1 - |i-j| / (B-1) (A = all ones when B = 1). Match is sum |A^_i - B^_i| of the cumulative sums.
+// EmdHat is Pele & Werman's mass-aware EMD (analysis/emd_hat.hpp).
 double distance(std::span<const double> a, std::span<const double> b, const DistanceOptions& options = {});
 
 }  // namespace vh

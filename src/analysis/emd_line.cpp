@@ -104,9 +104,14 @@ struct PairingHeap {
 // |T_k| < E exactly when P_{<k} < Q_{<k}, and |T_k| orders like C_k = P_{<k} - Q_{<k}; these comparisons use
 // prefix sums of p and q separately so a tiny p next to a huge q is still ordered correctly. The value is then
 // evaluated as sum (p_i - q_i) phi_i, with no cancellation against the (possibly huge) T_k.
-double line_transport_cost_partial_potential(std::span<const double> p, std::span<const double> q, double P, double Q) {
+// `phi_out` (when not null, n values) receives the optimal phi; EMD-hat's gradient is built from it (emd_hat.cpp).
+namespace {
+double potential_greedy(std::span<const double> p, std::span<const double> q, double P, double Q, double* phi_out) {
     const std::size_t n = std::min(p.size(), q.size());
-    if (n <= 1) return 0.0;
+    if (n <= 1) {
+        if (phi_out && n == 1) phi_out[0] = 0.0;
+        return 0.0;
+    }
     if (P > Q) {
         std::swap(p, q);
         std::swap(P, Q);
@@ -148,6 +153,11 @@ double line_transport_cost_partial_potential(std::span<const double> p, std::spa
         }
     }
     double phi = static_cast<double>(phi0);
+    if (phi_out) {
+        double h = phi;
+        phi_out[0] = h;
+        for (std::size_t i = 1; i < n; ++i) phi_out[i] = h += delta[i];
+    }
     double v0 = (p[0] - q[0]) * phi, v1 = 0.0;
     std::size_t k = 1;
     for (; k + 1 < n; k += 2) {
@@ -162,6 +172,16 @@ double line_transport_cost_partial_potential(std::span<const double> p, std::spa
     }
     const double v = v0 + v1;
     return v > 0 ? v : 0.0;
+}
+}  // namespace
+
+double line_transport_cost_partial_potential(std::span<const double> p, std::span<const double> q, double P, double Q) {
+    return potential_greedy(p, q, P, Q, nullptr);
+}
+
+double line_transport_potential_partial(std::span<const double> p, std::span<const double> q, double P, double Q,
+                                        std::span<double> phi) {
+    return potential_greedy(p, q, P, Q, phi.size() >= std::min(p.size(), q.size()) ? phi.data() : nullptr);
 }
 
 namespace {

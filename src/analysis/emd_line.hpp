@@ -18,5 +18,10 @@ double line_transport_cost_partial(std::span<const double> p, std::span<const do
 // The dual potential greedy alone (pairing heap, O(n log n); comparisons on separate prefix sums of p and q and a
 // cancellation-free value, so a tiny histogram against a huge one keeps full relative accuracy). For tests.
 double line_transport_cost_partial_potential(std::span<const double> p, std::span<const double> q, double P, double Q);
+// The same, also writing the optimal dual potential phi (integer-valued, phi >= 0, |phi_{i+1} - phi_i| <= 1, one
+// value per bin, phi.size() >= n) with cost = sum_i (p_i - q_i) phi_i, where p is the lighter histogram (the two are
+// swapped internally when P > Q). EMD-hat's gradient is built from it (analysis/emd_hat.hpp).
+double line_transport_potential_partial(std::span<const double> p, std::span<const double> q, double P, double Q,
+                                        std::span<double> phi);
 
 }  // namespace vh

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/distance.hpp"
+#include "analysis/emd_hat.hpp"
 #include "cli/commands.hpp"
 #include "common/error.hpp"
 #include "io/histogram_json.hpp"
@@ -62,10 +63,16 @@ void run_distance(const DistanceCliOptions& o) {
     }
     double d = 0.0;
     std::string solver = "-";
+    nlohmann::json gradient;  // emd-hat only: d distance / d a_i and / d b_j
     if (options.metric == Metric::Emd) {
         const EmdResult r = emd_detailed(a, b, options);
         d = r.distance;
         solver = r.method;
+    } else if (options.metric == Metric::EmdHat) {
+        const EmdHatResult r = emd_hat_detailed(a, b, options);
+        d = r.value;
+        solver = r.method;
+        gradient = nlohmann::json{{"a", r.grad_a}, {"b", r.grad_b}};
     } else {
         d = distance(a, b, options);
     }
@@ -87,6 +94,7 @@ void run_distance(const DistanceCliOptions& o) {
         j["a"] = o.a;
         j["b"] = o.b;
         j["bins"] = a.size();
+        if (!gradient.is_null()) j["gradient"] = gradient;
         write_text_atomically(o.json, j.dump(2) + "\n");
     }
 }
@@ -98,7 +106,8 @@ void add_distance_command(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("distance", "Distance between the histograms of two histogram files (SPEC §5)");
     cmd->add_option("A", o->a, "First histogram file (JSON)")->required();
     cmd->add_option("B", o->b, "Second histogram file (JSON); intersection normalises by B")->required();
-    cmd->add_option("--metric", o->metric, "emd|l1|l2|lp:P|intersection|quadratic|match")->capture_default_str();
+    cmd->add_option("--metric", o->metric, "emd|emd-hat|emd-hat:ALPHA|l1|l2|lp:P|intersection|quadratic|match "
+                   "(docs/distances.md)")->capture_default_str();
     cmd->add_option("--view", o->view, "View index in both files")->capture_default_str();
     cmd->add_option("--field", o->field, "visibility (M) or visibility_sum (S)")->capture_default_str();
     cmd->add_option("--solver", o->solver, "EMD solver: auto|simplex|fast")->capture_default_str();

@@ -24,7 +24,7 @@ struct OptimizeOptions {
     double scale = 1.0, add = 0.0;
     double yaw = 0.0, pitch = 0.0;
     GaOptions ga;
-    std::string crossover = "one-point", metric = "emd";
+    std::string crossover = "one-point", metric = "emd-hat";
     double factor = 0.0;
     std::vector<double> outside;
     std::string output, report, histograms, device;
@@ -164,7 +164,8 @@ void add_optimize_command(CLI::App& app) {
     cmd->add_option("--p-c", o->ga.p_c, "GA crossover probability")->capture_default_str();
     cmd->add_option("--p-m", o->ga.p_m, "GA mutation probability per gene")->capture_default_str();
     cmd->add_option("--crossover", o->crossover, "GA crossover: one-point or two-point")->capture_default_str();
-    cmd->add_option("--metric", o->metric, "Distance: emd, l1, l2, lp:P, intersection, quadratic, match")
+    cmd->add_option("--metric", o->metric, "Distance: emd-hat, emd-hat:ALPHA, emd, l1, l2, lp:P, intersection, quadratic, match "
+                   "(docs/distances.md)")
         ->capture_default_str();
     cmd->add_option("--random-share", o->ga.random_share, "GA: share of fully random tables in the first generation")
         ->capture_default_str();

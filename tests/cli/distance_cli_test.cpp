@@ -234,5 +234,23 @@ TEST_F(DistanceCli, BadOptionsFail) {
     expect_error(quote(A), {"B"});  // the second file is required
 }
 
+TEST_F(DistanceCli, EmdHatByClosedFormWithGradientInJson) {
+    // 1 unit at bin 2 into {bin 0: 5, bin 3: 0.5}: transport 1.5 (as for emd, not divided by the flow 1), plus
+    // alpha (B-1) |1 - 5.5| = 13.5 with alpha = 1, 6.75 with alpha = 0.5.
+    const std::string A = write_hist("a.json", {{0, 0, 1, 0}}), B = write_hist("b.json", {{5, 0, 0, 0.5}});
+    const std::string out = path("hat.json");
+    EXPECT_NEAR(value_of(quote(A) + " " + quote(B) + " --metric emd-hat --json " + quote(out), "emd-hat"), 15.0, 1e-12);
+    EXPECT_NEAR(value_of(quote(B) + " " + quote(A) + " --metric emd-hat --solver simplex", "emd-hat"), 15.0, 1e-12);
+    EXPECT_NEAR(value_of(quote(A) + " " + quote(B) + " --metric emd-hat:0.5", "emd-hat:0.5"), 8.25, 1e-12);
+    const nlohmann::json j = nlohmann::json::parse(slurp(out));
+    EXPECT_EQ(j.at("metric"), "emd-hat");
+    EXPECT_EQ(j.at("solver"), "line-partial");
+    // Dual certificate: sum a grad_a + sum b grad_b is the value.
+    const Hist ga = j.at("gradient").at("a").get<Hist>(), gb = j.at("gradient").at("b").get<Hist>();
+    ASSERT_EQ(ga.size(), 4u);
+    EXPECT_NEAR(1 * ga[2] + 5 * gb[0] + 0.5 * gb[3], 15.0, 1e-12);
+    expect_error(quote(A) + " " + quote(B) + " --metric emd-hat:0.2", {"emd-hat:ALPHA", "0.5"});
+}
+
 }  // namespace
 }  // namespace vh
