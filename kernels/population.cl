@@ -105,16 +105,15 @@ typedef ULONG_VEC(VH_LANES) ulanes_t;
    by keep^n = exp(n log_keep) and shows T (1 - keep^n), exactly what n single samples give. Sums are fixed point
    per run and TF, so the result does not depend on how rays are split between work-items.
    out_sum: bins x P, out_opacity: P. */
-__kernel void evaluate_population(__global const uint* runs, __global const ulong* run_offset, const int rays,
-                                  __global const double* alpha, __global const double* keep,
-                                  __global const double* log_keep, __global const int* class_bin, const int lanes_total,
-                                  const int bins, const double fixed_scale, __global ulong* out_sum,
-                                  __global ulong* out_opacity, __local ulong* local_sum, __local ulong* local_opacity) {
+/* Rays ray0 .. ray1-1 of one work-item (the body of both kernels below). */
+inline void population_rays(__global const uint* runs, __global const ulong* run_offset, const int ray0, const int ray1,
+                            __global const double* alpha, __global const double* keep, __global const double* log_keep,
+                            __global const int* class_bin, const int lanes_total, const int bins,
+                            const double fixed_scale, __global ulong* out_sum, __global ulong* out_opacity,
+                            __local ulong* local_sum, __local ulong* local_opacity) {
     const int chunks = lanes_total / VH_LANES;
     for (int i = 0; i < bins * lanes_total; ++i) local_sum[i] = 0;
     for (int i = 0; i < lanes_total; ++i) local_opacity[i] = 0;
-    const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
-    const int ray1 = min(rays, ray0 + VH_RAYS_PER_ITEM);
     lanes_t transmittance[VH_MAX_CHUNKS];
     for (int ray = ray0; ray < ray1; ++ray) {
         const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
@@ -156,4 +155,37 @@ __kernel void evaluate_population(__global const uint* runs, __global const ulon
         if (local_sum[i]) atom_add(&out_sum[i], local_sum[i]);
     for (int i = 0; i < lanes_total; ++i)
         if (local_opacity[i]) atom_add(&out_opacity[i], local_opacity[i]);
+}
+
+__kernel void evaluate_population(__global const uint* runs, __global const ulong* run_offset, const int rays,
+                                  __global const double* alpha, __global const double* keep,
+                                  __global const double* log_keep, __global const int* class_bin, const int lanes_total,
+                                  const int bins, const double fixed_scale, __global ulong* out_sum,
+                                  __global ulong* out_opacity, __local ulong* local_sum, __local ulong* local_opacity) {
+    const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
+    const int ray1 = min(rays, ray0 + VH_RAYS_PER_ITEM);
+    population_rays(runs, run_offset, ray0, ray1, alpha, keep, log_keep, class_bin, lanes_total, bins, fixed_scale,
+                    out_sum, out_opacity, local_sum, local_opacity);
+}
+
+/* The same over V views' run caches at once (a multi-view goal): the runs and offsets of the views concatenated,
+   view v owning rays view_first_ray[v] .. view_first_ray[v+1]-1 and work-items view_first_item[v] ..
+   view_first_item[v+1]-1 (so no work-item mixes views), with its own fixed-point scale. out_sum: V x bins x P,
+   out_opacity: V x P. Per view the sums are those of evaluate_population on that view alone (fixed point). */
+__kernel void evaluate_population_views(__global const uint* runs, __global const ulong* run_offset,
+                                        __global const int* view_first_ray, __global const int* view_first_item,
+                                        const int views, __global const double* view_fixed_scale,
+                                        __global const double* alpha, __global const double* keep,
+                                        __global const double* log_keep, __global const int* class_bin,
+                                        const int lanes_total, const int bins, __global ulong* out_sum,
+                                        __global ulong* out_opacity, __local ulong* local_sum,
+                                        __local ulong* local_opacity) {
+    const int item = get_global_id(0);
+    int v = 0;
+    while (v + 1 < views && item >= view_first_item[v + 1]) ++v;
+    const int ray0 = view_first_ray[v] + (item - view_first_item[v]) * VH_RAYS_PER_ITEM;
+    const int ray1 = min(view_first_ray[v + 1], ray0 + VH_RAYS_PER_ITEM);
+    population_rays(runs, run_offset, ray0, ray1, alpha, keep, log_keep, class_bin, lanes_total, bins,
+                    view_fixed_scale[v], out_sum + (size_t)v * bins * lanes_total, out_opacity + (size_t)v * lanes_total,
+                    local_sum, local_opacity);
 }

@@ -29,6 +29,7 @@ struct OptimizeOptions {
     std::vector<double> outside;
     std::string output, report, histograms, device;
     std::string precision = "double";
+    std::string aggregate = "mean";
 };
 
 struct Given {
@@ -45,6 +46,7 @@ void run_optimize(OptimizeOptions o, const Given& given) {
         q.ga.outside_high = o.outside[1];
     }
     parse_metric(o.metric, q.ga.metric);
+    q.aggregate = parse_aggregate(o.aggregate);
     if (given.factor) {
         if (q.method != SearchMethod::Heuristic) throw UsageError("--factor belongs to --method heuristic");
         q.heuristic_factor = o.factor;
@@ -60,13 +62,23 @@ void run_optimize(OptimizeOptions o, const Given& given) {
         q.goal = goal.goal;
         q.interval = goal.interval;
         q.amount = goal.amount;
+        if (goal.views.size() > 1) {
+            // A multi-view goal: its views are searched together (docs/search.md).
+            if (given.yaw || given.pitch)
+                throw UsageError("--goal " + o.goal + " holds " + std::to_string(goal.views.size()) +
+                                 " views; leave out --yaw/--pitch");
+            for (const GoalView& v : goal.views) {
+                q.views.push_back(v.view);
+                q.view_goals.push_back(v.goal);
+            }
+        }
         if (!given.yaw) o.yaw = goal.view.yaw;
         if (!given.pitch) o.pitch = goal.view.pitch;
     } else {
         if (!given.interval) throw UsageError("give --goal FILE, or --interval X0 X1 with --scale F (or --add D)");
         if (given.scale == given.add) throw UsageError("with --interval give exactly one of --scale F and --add D");
         q.interval = {o.interval[0], o.interval[1]};
-        q.amount = given.scale ? GoalAmount{GoalKind::Scale, o.scale} : GoalAmount{GoalKind::Add, o.add};
+        q.amount = given.scale ? GoalAmount{GoalKind::Scale, o.scale, {}} : GoalAmount{GoalKind::Add, o.add, {}};
         validate(q.interval);
         validate(q.amount);
     }
@@ -92,8 +104,13 @@ void run_optimize(OptimizeOptions o, const Given& given) {
     }
     if (q.start.rows != 1) throw UsageError(o.tf + ": the start TF must be one-dimensional (its table has several rows)");
     const ViewGeometry g = make_view_geometry(volume, q.view, q.settings.step, q.settings.ray_spacing);
-    std::fprintf(stderr, "vishist: %s on %s, view (%g, %g), image %dx%d, %d samples/ray, %d bins\n", o.method.c_str(),
-                 volume.path.c_str(), q.view.yaw, q.view.pitch, g.width, g.height, g.samples_per_ray, q.settings.bins);
+    if (q.views.size() > 1)
+        std::fprintf(stderr, "vishist: %s on %s, %zu views (%s of their distances), %d bins\n", o.method.c_str(),
+                     volume.path.c_str(), q.views.size(), to_string(q.aggregate).c_str(), q.settings.bins);
+    else
+        std::fprintf(stderr, "vishist: %s on %s, view (%g, %g), image %dx%d, %d samples/ray, %d bins\n",
+                     o.method.c_str(), volume.path.c_str(), q.view.yaw, q.view.pitch, g.width, g.height,
+                     g.samples_per_ray, q.settings.bins);
 
     std::optional<Progress> progress;
     q.progress = [&progress](std::uint64_t done, std::uint64_t total) {
@@ -125,10 +142,21 @@ void run_optimize(OptimizeOptions o, const Given& given) {
             run.samples_per_ray = g.samples_per_ray;
             run.device = runtime.description();
             run.tf_source = std::string(names[i]) + " of vishist optimize --method " + o.method;
-            ViewHistogram v;
-            v.view = q.view;
-            v.visibility = *hists[i];
-            run.views.push_back(v);
+            if (out.views.empty()) {
+                ViewHistogram v;
+                v.view = q.view;
+                v.visibility = *hists[i];
+                run.views.push_back(v);
+            } else {
+                const std::vector<std::vector<double>>* per_view[3] = {&out.view_start, &out.view_goal,
+                                                                       &out.view_result};
+                for (std::size_t k = 0; k < out.views.size(); ++k) {
+                    ViewHistogram v;
+                    v.view = out.views[k];
+                    v.visibility = (*per_view[i])[k];
+                    run.views.push_back(v);
+                }
+            }
             const std::string path = o.histograms + "." + names[i] + ".json";
             write_histogram_json(run, path);
             std::fprintf(stderr, "vishist: wrote %s\n", path.c_str());
@@ -184,6 +212,9 @@ void add_optimize_command(CLI::App& app) {
     cmd->add_option("--report", o->report, "Report JSON: histograms, distances, increase, evaluations, time");
     cmd->add_option("--histograms", o->histograms, "Write PREFIX.start.json, PREFIX.goal.json, PREFIX.result.json histogram files (for plot)");
     add_device_option(*cmd, o->device);
+    cmd->add_option("--aggregate", o->aggregate,
+                    "With a multi-view --goal: minimise the mean or the max of the views' distances")
+        ->check(CLI::IsMember({"mean", "max"}))->capture_default_str();
     cmd->add_option("--precision", o->precision, "Accumulation precision of T and visibility on the device")
         ->check(CLI::IsMember({"double", "float"}))->capture_default_str();
     cmd->callback([o, goal, interval, scale, add, yaw, pitch, bins, factor] {

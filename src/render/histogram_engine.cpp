@@ -450,4 +450,170 @@ std::vector<ViewHistogram> HistogramEngine::compute_many(const std::vector<TfTab
     return out;
 }
 
+// Several views' run caches in one set of buffers: runs and offsets concatenated view after view.
+struct HistogramEngine::MultiViewCache {
+    std::vector<View> views;
+    HistogramSettings settings;
+    std::pair<double, double> range;
+    std::vector<std::shared_ptr<RunCache>> caches;  // one per view (counts, classes, fixed scale)
+    std::vector<cl_int> first_ray, first_item;        // V + 1 each
+    std::vector<double> fixed_scale;                 // V
+    cl::Buffer runs, offsets, first_ray_buffer, first_item_buffer, fixed_scale_buffer;
+
+    bool matches(const HistogramSettings& s, const std::vector<View>& v, std::pair<double, double> r) const {
+        if (v.size() != views.size() || caches.empty()) return false;
+        for (std::size_t i = 0; i < v.size(); ++i)
+            if (!caches[i]->matches(s, v[i], r)) return false;
+        return true;
+    }
+};
+
+void HistogramEngine::build_multi_view_cache(const HistogramSettings& settings, const std::vector<View>& views) {
+    auto mv = std::make_shared<MultiViewCache>();
+    mv->views = views;
+    mv->settings = settings;
+    mv->range = value_range(settings);
+    std::uint64_t total_runs = 0, total_rays = 0;
+    for (const View& v : views) {
+        build_run_cache(settings, v);
+        mv->caches.push_back(run_cache_);
+        total_runs += run_cache_->info.runs;
+        total_rays += run_cache_->info.rays;
+    }
+    if (total_runs * sizeof(cl_uint) > kMaxRunBytes)
+        throw Error("the run caches of these " + std::to_string(views.size()) + " views would need " +
+                    std::to_string(total_runs * 4 >> 20) + " MiB");
+    if (total_rays >= (std::uint64_t{1} << 31)) throw Error("too many rays over the views for one launch");
+    const auto& ctx = runtime_.context();
+    auto& q = runtime_.queue();
+    cl_call(runtime_, "concatenate run caches", [&] {
+        std::vector<cl_ulong> offsets(total_rays + 1, 0);
+        mv->runs = cl::Buffer(ctx, CL_MEM_READ_ONLY, std::max<std::uint64_t>(1, total_runs) * sizeof(cl_uint));
+        std::uint64_t run_base = 0, ray_base = 0;
+        int item_base = 0;
+        for (const auto& c : mv->caches) {
+            const std::uint64_t rays = c->info.rays;
+            std::vector<cl_ulong> own(rays + 1);
+            q.enqueueReadBuffer(c->offsets, CL_TRUE, 0, own.size() * sizeof(cl_ulong), own.data());
+            for (std::uint64_t r = 0; r <= rays; ++r) offsets[ray_base + r] = run_base + own[r];
+            if (c->info.runs > 0)
+                q.enqueueCopyBuffer(c->runs, mv->runs, 0, run_base * sizeof(cl_uint), c->info.runs * sizeof(cl_uint));
+            mv->first_ray.push_back(static_cast<cl_int>(ray_base));
+            mv->first_item.push_back(item_base);
+            mv->fixed_scale.push_back(c->fixed_scale);
+            run_base += c->info.runs;
+            ray_base += rays;
+            item_base += static_cast<int>((rays + kRaysPerItem - 1) / kRaysPerItem);
+        }
+        mv->first_ray.push_back(static_cast<cl_int>(ray_base));
+        mv->first_item.push_back(item_base);
+        mv->offsets = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, offsets.size() * sizeof(cl_ulong),
+                                 offsets.data());
+        mv->first_ray_buffer = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                                          mv->first_ray.size() * sizeof(cl_int), mv->first_ray.data());
+        mv->first_item_buffer = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                                           mv->first_item.size() * sizeof(cl_int), mv->first_item.data());
+        mv->fixed_scale_buffer = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                                            mv->fixed_scale.size() * sizeof(double), mv->fixed_scale.data());
+        q.finish();
+    });
+    multi_view_cache_ = std::move(mv);
+}
+
+std::vector<std::vector<ViewHistogram>> HistogramEngine::compute_many_views(const std::vector<TfTable>& tfs,
+                                                                            const HistogramSettings& settings,
+                                                                            const std::vector<View>& views) {
+    validate(settings);
+    for (const TfTable& tf : tfs) validate(tf, "transfer function");
+    if (views.empty()) throw UsageError("compute_many_views needs at least one view");
+    std::vector<std::vector<ViewHistogram>> out(tfs.size());
+    if (!run_cache_applies(tfs, settings)) {
+        for (std::size_t t = 0; t < tfs.size(); ++t) out[t] = compute(tfs[t], settings, views);  // one launch per TF
+        return out;
+    }
+    if (!multi_view_cache_ || !multi_view_cache_->matches(settings, views, value_range(settings)))
+        build_multi_view_cache(settings, views);
+    const MultiViewCache& mv = *multi_view_cache_;
+    const RunCache& first = *mv.caches.front();
+    const std::size_t nviews = views.size();
+    const std::size_t classes = static_cast<std::size_t>(first.classes), bins = static_cast<std::size_t>(settings.bins);
+    const std::size_t local_budget = runtime_.info().local_memory / 2;
+    std::size_t per_launch =
+        std::min(kMaxChunks * kLanes, local_budget / (bins * sizeof(cl_ulong)) / kLanes * kLanes);
+    per_launch = std::max(per_launch, kLanes);
+    cl::Program program = runtime_.program("population.cl", sampling_build_options(volume_, settings.interpolation, true));
+    for (std::size_t start = 0; start < tfs.size(); start += per_launch) {
+        const std::size_t count = std::min(per_launch, tfs.size() - start);
+        const std::size_t lanes = (count + kLanes - 1) / kLanes * kLanes;
+        // The same tables as evaluate_runs (classes do not depend on the view).
+        std::vector<double> alpha(classes * lanes, 0.0), keep(classes * lanes, 1.0), log_keep(classes * lanes, 0.0);
+        for (std::size_t p = 0; p < count; ++p) {
+            const TfTable& tf = tfs[start + p];
+            for (std::size_t c = 0; c < classes; ++c) {
+                const double a = tf.alpha[first.class_entry[c]];
+                const double log_through = a >= 1.0 ? -INFINITY : settings.step * std::log1p(-a);
+                alpha[c * lanes + p] = corrected_opacity(a, settings.step);
+                keep[c * lanes + p] = std::exp(log_through);
+                log_keep[c * lanes + p] = log_through;
+            }
+        }
+        std::vector<cl_ulong> sums(nviews * bins * lanes), opacity(nviews * lanes);
+        const auto t_kernel = Clock::now();
+        cl_call(runtime_, "evaluate_population_views", [&] {
+            const auto& ctx = runtime_.context();
+            auto& q = runtime_.queue();
+            auto table = [&](std::vector<double>& v) {
+                return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(double), v.data());
+            };
+            cl::Buffer alpha_buffer = table(alpha), keep_buffer = table(keep), log_buffer = table(log_keep);
+            cl::Buffer sum_buffer(ctx, CL_MEM_READ_WRITE, sums.size() * sizeof(cl_ulong));
+            cl::Buffer opacity_buffer(ctx, CL_MEM_READ_WRITE, opacity.size() * sizeof(cl_ulong));
+            q.enqueueFillBuffer(sum_buffer, cl_ulong{0}, 0, sums.size() * sizeof(cl_ulong));
+            q.enqueueFillBuffer(opacity_buffer, cl_ulong{0}, 0, opacity.size() * sizeof(cl_ulong));
+            cl::Kernel kernel(program, "evaluate_population_views");
+            int arg = 0;
+            kernel.setArg(arg++, mv.runs);
+            kernel.setArg(arg++, mv.offsets);
+            kernel.setArg(arg++, mv.first_ray_buffer);
+            kernel.setArg(arg++, mv.first_item_buffer);
+            kernel.setArg(arg++, static_cast<cl_int>(nviews));
+            kernel.setArg(arg++, mv.fixed_scale_buffer);
+            kernel.setArg(arg++, alpha_buffer);
+            kernel.setArg(arg++, keep_buffer);
+            kernel.setArg(arg++, log_buffer);
+            kernel.setArg(arg++, first.class_bin_buffer);
+            kernel.setArg(arg++, static_cast<cl_int>(lanes));
+            kernel.setArg(arg++, static_cast<cl_int>(bins));
+            kernel.setArg(arg++, sum_buffer);
+            kernel.setArg(arg++, opacity_buffer);
+            kernel.setArg(arg++, cl::Local(padded_local_bytes(bins * lanes * sizeof(cl_ulong))));
+            kernel.setArg(arg++, cl::Local(padded_local_bytes(lanes * sizeof(cl_ulong))));
+            const std::size_t items = static_cast<std::size_t>(mv.first_item.back());
+            if (items > 0) q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(items), cl::NDRange(1));
+            q.enqueueReadBuffer(sum_buffer, CL_FALSE, 0, sums.size() * sizeof(cl_ulong), sums.data());
+            q.enqueueReadBuffer(opacity_buffer, CL_TRUE, 0, opacity.size() * sizeof(cl_ulong), opacity.data());
+        });
+        timing_.kernel_ms = ms_since(t_kernel);
+        timing_.samples = 0;
+        for (std::size_t v = 0; v < nviews; ++v) {
+            const RunCache& c = *mv.caches[v];
+            timing_.samples += c.info.samples * count;
+            for (std::size_t p = 0; p < count; ++p) {
+                ViewHistogram h;
+                h.view = views[v];
+                h.count = c.counts;
+                h.visibility_sum.resize(bins);
+                const cl_ulong* s = sums.data() + v * bins * lanes;
+                for (std::size_t b = 0; b < bins; ++b)
+                    h.visibility_sum[b] = static_cast<double>(s[b * lanes + p]) / c.fixed_scale;
+                h.ray_opacity_sum = static_cast<double>(opacity[v * lanes + p]) / c.fixed_scale;
+                finish_means(h);
+                out[start + p].push_back(std::move(h));
+            }
+        }
+        evaluations_ += count * nviews;
+    }
+    return out;
+}
+
 }  // namespace vh

@@ -34,6 +34,12 @@ public:
     // TF; the engine may share the TF-independent work (geometry, counts) between them.
     std::vector<ViewHistogram> compute_many(const std::vector<TfTable>& tfs, const HistogramSettings& settings,
                                             const View& view);
+    // Many TFs on several views (a multi-view goal): result[t][v] equals compute_many(tfs, settings, views[v])[t]
+    // bit for bit; all views' run caches are evaluated in one launch per batch of TFs (kernel
+    // evaluate_population_views). Counts tfs.size() * views.size() evaluations.
+    std::vector<std::vector<ViewHistogram>> compute_many_views(const std::vector<TfTable>& tfs,
+                                                               const HistogramSettings& settings,
+                                                               const std::vector<View>& views);
     // Number of histogram evaluations since construction (for search reports).
     std::uint64_t evaluations() const { return evaluations_; }
 
@@ -79,6 +85,9 @@ private:
     EngineTiming timing_;
     std::uint64_t evaluations_ = 0;
     std::shared_ptr<RunCache> run_cache_;
+    struct MultiViewCache;  // the run caches of several views, concatenated (compute_many_views)
+    std::shared_ptr<MultiViewCache> multi_view_cache_;
+    void build_multi_view_cache(const HistogramSettings& settings, const std::vector<View>& views);
 };
 
 // The (corrected alpha, 1 - corrected alpha) pairs the kernel reads, in double (rounded to float for float runs).

@@ -83,7 +83,8 @@ std::size_t roulette(SearchRng& rng, const std::vector<double>& weights, std::pt
 }  // namespace
 
 GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, const Interval& interval,
-                     double increase_asked, const GaOptions& options, const EvaluateFn& evaluate) {
+                     double increase_asked, const GaOptions& options, const EvaluateFn& evaluate,
+                     const ScoreFn& score_fn) {
     validate(start, "start transfer function");
     if (start.rows != 1) throw UsageError("the genetic search starts from a one-row (1D) TF");
     validate(options, start.entries);
@@ -131,7 +132,7 @@ GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, cons
         result.evaluations += genes.size();
         std::vector<Scored> scored(genes.size());
         for (std::size_t i = 0; i < genes.size(); ++i) {
-            scored[i].distance = distance(hists[i], goal, options.metric);
+            scored[i].distance = score_fn ? score_fn(hists[i]) : distance(hists[i], goal, options.metric);
             scored[i].genes = std::move(genes[i]);
             scored[i].histogram = std::move(hists[i]);
         }

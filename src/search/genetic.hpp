@@ -65,7 +65,11 @@ double fitness(double distance);
 
 // `increase_asked`: the goal's interval mass over the start's (>1 more, <1 less); chooses the factor ranges.
 // The start table must be one row (TfRows::Single).
+// `score`, when given, replaces distance(histogram, goal, options.metric) (e.g. the mean over the views of a
+// multi-view goal, whose histograms are the views' concatenated: search/multi_view.hpp).
+using ScoreFn = std::function<double(const std::vector<double>& histogram)>;
 GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, const Interval& interval,
-                     double increase_asked, const GaOptions& options, const EvaluateFn& evaluate);
+                     double increase_asked, const GaOptions& options, const EvaluateFn& evaluate,
+                     const ScoreFn& score = {});
 
 }  // namespace vh

@@ -21,6 +21,7 @@ std::string to_string(SearchMethod method) { return method == SearchMethod::Gene
 
 
 SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
+    if (q.views.size() >= 2) return run_search_multi_view(engine, q);
     const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t evaluations0 = engine.evaluations();
     validate(q.settings);
@@ -177,6 +178,17 @@ SearchReport make_report(const SearchRequest& q, const SearchOutcome& o, const H
                                                                        q.interval).value_or(NAN)}};
         if (!std::isfinite(r.extra["best_ever"]["increase_reached"].get<double>()))
             r.extra["best_ever"]["increase_reached"] = nullptr;
+    }
+    if (!o.views.empty()) {
+        // A multi-view run: start/goal/result above are view 0's; every view's histograms and distances here.
+        nlohmann::json views = nlohmann::json::array();
+        for (std::size_t v = 0; v < o.views.size(); ++v)
+            views.push_back({{"yaw", o.views[v].yaw}, {"pitch", o.views[v].pitch},
+                             {"start_distance", number(o.view_start_distance[v])},
+                             {"result_distance", number(o.view_result_distance[v])}, {"start", o.view_start[v]},
+                             {"goal", o.view_goal[v]}, {"result", o.view_result[v]}});
+        r.extra["views"] = views;
+        r.extra["aggregate"] = to_string(q.aggregate);
     }
     if (o.heuristic) {
         nlohmann::json tried = nlohmann::json::array();

@@ -9,6 +9,7 @@
 #include "search/depth_heuristic.hpp"
 #include "search/genetic.hpp"
 #include "search/goal.hpp"
+#include "search/multi_view.hpp"
 #include "search/search_report.hpp"
 
 namespace vh {
@@ -27,6 +28,11 @@ struct SearchRequest {
     HistogramSettings settings;
     GaOptions ga;                              // ga.metric is the distance of both methods
     std::optional<double> heuristic_factor;    // default: chosen to reach the increase asked
+    // A goal over several views (search/multi_view.hpp): with 2 or more views here, `view` and `goal` are unused,
+    // every method minimises the aggregate of the per-view distances, all views evaluated in one launch.
+    std::vector<View> views;
+    std::vector<std::vector<double>> view_goals;  // given goals of those views (else made from their starts)
+    Aggregate aggregate = Aggregate::Mean;
     // Called after each batch of histogram evaluations with (evaluations so far, evaluations expected in all).
     std::function<void(std::uint64_t, std::uint64_t)> progress;
 };
@@ -52,9 +58,16 @@ struct SearchOutcome {
     std::optional<HeuristicResult> heuristic;
     std::vector<std::uint64_t> slice_counts;  // heuristic only
     std::vector<HeuristicCandidate> heuristic_candidates;
+    // Multi-view runs: each view's histograms and distances (start_histogram, goal and result_histogram are then
+    // view 0's; start_distance and result_distance the aggregates; increases pooled over the views).
+    std::vector<View> views;
+    std::vector<std::vector<double>> view_start, view_goal, view_result;
+    std::vector<double> view_start_distance, view_result_distance;
 };
 
 SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& request);
+// The multi-view search (run_search calls it when request.views has 2 or more views): search_multi_view.cpp.
+SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest& request);
 
 // The report of a run: method, seed, settings, histograms, distances, increases, evaluations, time, generations,
 // plus method details (GA options and best-ever member, or heuristic factor and slice weights).

@@ -1,0 +1,167 @@
+// The TF search for a goal over several views: GA or depth heuristic on the aggregate of the per-view distances.
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "common/error.hpp"
+#include "search/search.hpp"
+#include "search/slice_counts.hpp"
+
+namespace vh {
+
+namespace {
+
+// The views' histograms concatenated (view v at [vB, (v+1)B)).
+std::vector<double> concatenated(const std::vector<ViewHistogram>& hs) {
+    std::vector<double> out;
+    for (const ViewHistogram& h : hs) out.insert(out.end(), h.visibility.begin(), h.visibility.end());
+    return out;
+}
+
+std::vector<std::vector<double>> split(const std::vector<double>& h, std::size_t views) {
+    const std::size_t bins = h.size() / views;
+    std::vector<std::vector<double>> out;
+    for (std::size_t v = 0; v < views; ++v)
+        out.emplace_back(h.begin() + static_cast<std::ptrdiff_t>(v * bins),
+                         h.begin() + static_cast<std::ptrdiff_t>((v + 1) * bins));
+    return out;
+}
+
+}  // namespace
+
+SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest& q) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t evaluations0 = engine.evaluations();
+    validate(q.settings);
+    validate(q.interval);
+    validate(q.start, "start transfer function");
+    if (q.start.rows != 1) throw UsageError("the start TF must be one-dimensional (one row)");
+    if (q.method == SearchMethod::Genetic) validate(q.ga, q.start.entries);
+    const std::vector<View>& views = q.views;
+    const std::size_t nv = views.size();
+    if (nv == 0) throw UsageError("a multi-view search needs at least one view");
+    if (!q.view_goals.empty() && q.view_goals.size() != nv)
+        throw UsageError("the goal has " + std::to_string(q.view_goals.size()) + " views but " + std::to_string(nv) +
+                         " views are searched");
+    SearchOutcome out;
+    out.views = views;
+    const std::vector<double> start = concatenated(engine.compute(q.start, q.settings, views));
+    const std::size_t bins = start.size() / nv;
+    std::vector<double> goal;
+    for (std::size_t v = 0; v < nv; ++v) {
+        const std::vector<double> sv(start.begin() + static_cast<std::ptrdiff_t>(v * bins),
+                                     start.begin() + static_cast<std::ptrdiff_t>((v + 1) * bins));
+        if (!q.view_goals.empty()) {
+            const std::vector<double>& g = q.view_goals[v];
+            if (g.size() != bins)
+                throw UsageError("the goal's view " + std::to_string(v) + " has " + std::to_string(g.size()) +
+                                 " bins but --bins is " + std::to_string(bins));
+            validate_histogram(g, "goal view " + std::to_string(v));
+            goal.insert(goal.end(), g.begin(), g.end());
+        } else {
+            const std::vector<double> g = make_goal(sv, q.interval, q.amount);
+            goal.insert(goal.end(), g.begin(), g.end());
+        }
+    }
+    auto score = [&](const std::vector<double>& h) {
+        return multi_view_distance(h, goal, nv, q.ga.metric, q.aggregate);
+    };
+    out.start_distance = score(start);
+    out.increase_asked = multi_view_increase(goal, start, nv, q.interval);
+    std::vector<double> result;
+
+    if (q.method == SearchMethod::Genetic) {
+        const std::uint64_t expected = nv * (1 + static_cast<std::uint64_t>(q.ga.population) * q.ga.generations);
+        std::uint64_t done = nv;
+        EvaluateFn evaluate = [&](const std::vector<TfTable>& tables) {
+            const auto hs = engine.compute_many_views(tables, q.settings, views);
+            done += hs.size() * nv;
+            if (q.progress) q.progress(done, expected);
+            std::vector<std::vector<double>> ms;
+            ms.reserve(hs.size());
+            for (const auto& per_view : hs) ms.push_back(concatenated(per_view));
+            return ms;
+        };
+        GaResult ga = run_genetic(q.start, goal, q.interval, out.increase_asked.value_or(1.0), q.ga, evaluate, score);
+        out.result = ga.result.table;
+        result = ga.result.histogram;
+        out.result_distance = ga.result.distance;
+        out.generations = ga.generations;
+        out.ga = std::move(ga);
+    } else {
+        // The depth heuristic on the slice counts pooled over the views (slice k = the k-th sample along each
+        // view's rays; views with fewer slices add nothing to the deeper ones), the factor chosen as in run_search:
+        // the candidate whose pooled increase is nearest the asked one, ties by the aggregate distance.
+        for (const View& v : views) {
+            const std::vector<std::uint64_t> n =
+                slice_counts(engine, q.settings, v, q.interval, engine.config().double_accumulation);
+            if (n.size() > out.slice_counts.size()) out.slice_counts.resize(n.size(), 0);
+            for (std::size_t k = 0; k < n.size(); ++k) out.slice_counts[k] += n[k];
+        }
+        const double asked = out.increase_asked.value_or(1.0);
+        const bool more = !(asked < 1.0);
+        auto gap_of = [&](const std::optional<double>& inc) {
+            if (!inc) return std::numeric_limits<double>::infinity();
+            if (asked > 0.0 && *inc > 0.0) return std::abs(std::log(*inc / asked));
+            return *inc == asked ? 0.0 : std::numeric_limits<double>::infinity();
+        };
+        std::vector<double> factors;
+        if (q.heuristic_factor) factors.push_back(*q.heuristic_factor);
+        else
+            for (int j = kHeuristicGridLow; j <= kHeuristicGridHigh; ++j) factors.push_back(std::exp2(j / 2.0));
+        const std::uint64_t expected = nv * (1 + factors.size() + (q.heuristic_factor ? 0 : kHeuristicBisections));
+        std::vector<HeuristicResult> candidates;
+        std::vector<std::vector<double>> hs;
+        auto evaluate_candidate = [&](double f) {
+            candidates.push_back(depth_heuristic(q.start, q.interval, f, out.slice_counts, more));
+            hs.push_back(concatenated(engine.compute(candidates.back().table, q.settings, views)));  // one launch
+            if (q.progress) q.progress(nv * (1 + hs.size()), expected);
+            const std::vector<double>& h = hs.back();
+            out.heuristic_candidates.push_back({f, score(h), multi_view_increase(h, start, nv, q.interval)});
+        };
+        std::size_t best = 0;
+        for (std::size_t i = 0; i < factors.size(); ++i) {
+            evaluate_candidate(factors[i]);
+            const auto& c = out.heuristic_candidates[i];
+            const auto& b = out.heuristic_candidates[best];
+            if (gap_of(c.increase) < gap_of(b.increase) ||
+                (gap_of(c.increase) == gap_of(b.increase) && fitness(c.distance) > fitness(b.distance)))
+                best = i;
+        }
+        if (!q.heuristic_factor && factors.size() > 1) {
+            const double inc_best = out.heuristic_candidates[best].increase.value_or(asked);
+            std::size_t other = best;
+            if (inc_best < asked && best + 1 < factors.size()) other = best + 1;
+            if (inc_best > asked && best > 0) other = best - 1;
+            double lo_f = std::min(factors[best], factors[other]), hi_f = std::max(factors[best], factors[other]);
+            for (int step = 0; other != best && step < kHeuristicBisections; ++step) {
+                const double mid = std::sqrt(lo_f * hi_f);
+                evaluate_candidate(mid);
+                const std::size_t i = hs.size() - 1;
+                const auto& c = out.heuristic_candidates[i];
+                if (gap_of(c.increase) < gap_of(out.heuristic_candidates[best].increase)) best = i;
+                if (c.increase.value_or(asked) < asked) lo_f = mid;
+                else hi_f = mid;
+            }
+        }
+        HeuristicResult h = std::move(candidates[best]);
+        out.result = h.table;
+        result = hs[best];
+        out.result_distance = out.heuristic_candidates[best].distance;
+        out.heuristic = std::move(h);
+    }
+    out.increase_reached = multi_view_increase(result, start, nv, q.interval);
+    multi_view_distance(start, goal, nv, q.ga.metric, q.aggregate, &out.view_start_distance);
+    multi_view_distance(result, goal, nv, q.ga.metric, q.aggregate, &out.view_result_distance);
+    out.view_start = split(start, nv);
+    out.view_goal = split(goal, nv);
+    out.view_result = split(result, nv);
+    out.start_histogram = out.view_start.front();
+    out.goal = out.view_goal.front();
+    out.result_histogram = out.view_result.front();
+    out.evaluations = engine.evaluations() - evaluations0;
+    out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+}  // namespace vh
