@@ -65,7 +65,7 @@ void validate(const GoalAmount& amount) {
 
 double curve_factor(const std::vector<CurvePoint>& curve, double x) {
     if (curve.empty()) return 1.0;
-    if (x <= curve.front().x) return curve.front().factor;
+    if (x < curve.front().x) return curve.front().factor;
     if (x >= curve.back().x) return curve.back().factor;
     // The first point with px > x (x lies inside, so it exists and has a predecessor with px <= x).
     const auto hi = std::upper_bound(curve.begin(), curve.end(), x,
