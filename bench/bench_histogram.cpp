@@ -139,6 +139,28 @@ void BM_PopulationCached(benchmark::State& state) {
 }
 BENCHMARK(BM_PopulationCached)->ArgName("ray_spacing")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
+// A GA generation on a multi-view goal: 60 TFs on 8 yaws. one_launch = 1: compute_many_views (all views' run caches
+// concatenated, one launch; caches built once outside the timing); 0: compute_many per view, as without multi-view
+// support (it keeps one view's cache, so each view rebuilds its cache).
+void BM_PopulationViews(benchmark::State& state) {
+    const Volume& volume = engine_volume(VoxelType::UInt8);
+    HistogramSettings settings;
+    settings.ray_spacing = 2.0;
+    HistogramEngine engine(runtime(), volume);
+    const auto tfs = population(60, settings.tf_entries);
+    std::vector<View> views;
+    for (int v = 0; v < 8; ++v) views.push_back({45.0 * v, 0.0});
+    const bool one_launch = state.range(0) == 1;
+    if (one_launch) engine.compute_many_views(tfs, settings, views);
+    for (auto _ : state) {
+        if (one_launch) benchmark::DoNotOptimize(engine.compute_many_views(tfs, settings, views).size());
+        else
+            for (const View& v : views) benchmark::DoNotOptimize(engine.compute_many(tfs, settings, v).size());
+    }
+    state.counters["histograms/s"] = benchmark::Counter(480.0 * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PopulationViews)->ArgName("one_launch")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
 void BM_PopulationFullKernel(benchmark::State& state) {
     const Volume& volume = engine_volume(VoxelType::UInt8);
     HistogramSettings settings;
