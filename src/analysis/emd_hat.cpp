@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "analysis/emd_line.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 namespace {

@@ -1,10 +1,10 @@
-// `vishist goal`: a goal histogram (SPEC §6) from one view (or all views) of a histogram file: scaled or shifted on an
+// `vishist goal`: a goal histogram (docs/semantics.md, Goals) from one view (or all views) of a histogram file: scaled or shifted on an
 // interval, or multiplied by a piecewise-linear curve.
 #include <cstdio>
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/histogram_json.hpp"
 #include "search/goal.hpp"
 
@@ -79,7 +79,7 @@ void run_goal(const GoalOptions& o, bool has_scale, bool has_add, bool has_view)
 
 void add_goal_command(CLI::App& app) {
     auto options = std::make_shared<GoalOptions>();
-    CLI::App* cmd = app.add_subcommand("goal", "Make a goal histogram (SPEC §6): scale (or add to) the bins an interval meets");
+    CLI::App* cmd = app.add_subcommand("goal", "Make a goal histogram (docs/semantics.md, Goals): scale (or add to) the bins an interval meets");
     cmd->add_option("histogram", options->histogram, "Histogram JSON written by `vishist histogram`")->required();
     cmd->add_option("--interval", options->interval,
                     "Normalised value interval X0 X1 (0 <= X0 <= X1 <= 1); with --curve optional (default: the bins "

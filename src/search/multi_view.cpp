@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <limits>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "search/search.hpp"
-#include "search/slice_counts.hpp"
+#include "render/slice_counts.hpp"
 
 namespace vh {
 

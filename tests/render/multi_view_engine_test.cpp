@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/volume_reader.hpp"
 #include "render/histogram_engine.hpp"
 #include "support/cl_fixture.hpp"

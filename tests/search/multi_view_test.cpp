@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "render/histogram_engine.hpp"
 #include "search/multi_view.hpp"
 #include "search/search.hpp"
