@@ -76,6 +76,14 @@ typedef struct VhPopulationLaunch {
     vh_float fixed_scale; /* 2^s, exact in float; the kernel accumulates in double */
 } VhPopulationLaunch;
 
+/* evaluate_population_views (population.cl): the number of views, the padded population, the bins. */
+typedef struct VhPopulationViewsLaunch {
+    vh_int views;
+    vh_int lanes_total;
+    vh_int bins;
+    vh_int unused;
+} VhPopulationViewsLaunch;
+
 #define VH_TF_SINGLE 0
 #define VH_TF_PER_SLICE 1
 #define VH_TF_PER_VIEW 2
@@ -101,6 +109,8 @@ static_assert(sizeof(VhSliceLaunch) == 80 && offsetof(VhSliceLaunch, bin_lo) == 
               "VhSliceLaunch layout must match OpenCL C");
 static_assert(sizeof(VhPopulationLaunch) == 16 && offsetof(VhPopulationLaunch, fixed_scale) == 12,
               "VhPopulationLaunch layout must match OpenCL C");
+static_assert(sizeof(VhPopulationViewsLaunch) == 16 && offsetof(VhPopulationViewsLaunch, bins) == 8,
+              "VhPopulationViewsLaunch layout must match OpenCL C");
 #endif
 
 #endif /* VH_TYPES_H */

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "analysis/emd_hat.hpp"
 #include "analysis/emd_line.hpp"
 #include "core/error.hpp"
 
@@ -95,6 +96,25 @@ void parse_metric(const std::string& text, DistanceOptions& options) {
     for (const MetricInfo& m : metric_table()) {
         if (!m.takes_p && text == m.name) {
             options.metric = m.metric;
+            if (m.takes_alpha) options.alpha = 1.0;
+            return;
+        }
+        if (m.takes_alpha && text.rfind(std::string(m.name) + ":", 0) == 0) {
+            const std::string num = text.substr(std::string(m.name).size() + 1);
+            double alpha = 0.0;
+            std::size_t used = 0;
+            try {
+                alpha = std::stod(num, &used);
+            } catch (const std::out_of_range&) {
+                used = 0;
+            } catch (const std::invalid_argument&) {
+                used = 0;
+            }
+            if (used == 0 || used != num.size() || !std::isfinite(alpha) || alpha < m.alpha_min)
+                throw UsageError("--metric " + std::string(m.name) + ":ALPHA needs a number ALPHA >= " +
+                                 format_value(m.alpha_min) + ", got '" + num + "'");
+            options.metric = m.metric;
+            options.alpha = alpha;
             return;
         }
         const std::string prefix = std::string(m.name) + ":";
@@ -121,6 +141,7 @@ void parse_metric(const std::string& text, DistanceOptions& options) {
 
 std::string metric_name(const DistanceOptions& options) {
     const MetricInfo& m = metric_info(options.metric);
+    if (m.takes_alpha && options.alpha != 1.0) return std::string(m.name) + ":" + format_value(options.alpha);
     return m.takes_p ? std::string(m.name) + ":" + format_value(options.p) : std::string(m.name);
 }
 
@@ -297,6 +318,11 @@ double emd_distance(std::span<const double> a, std::span<const double> b, const 
     return emd(a, b, options);
 }
 
+// So does EMD-hat (analysis/emd_hat.hpp).
+double emd_hat_distance(std::span<const double> a, std::span<const double> b, const DistanceOptions& options) {
+    return emd_hat(a, b, options);
+}
+
 // Exactly scaled copies (every remaining metric is homogeneous of degree 1, intersection of degree 0), then `f`.
 template <double (*f)(std::span<const double>, std::span<const double>, double, const DistanceOptions&)>
 double on_scaled_copies(std::span<const double> a_in, std::span<const double> b_in, const DistanceOptions& options) {
@@ -324,6 +350,9 @@ const MetricInfo kMetrics[] = {
     {Metric::Quadratic, "quadratic", false, "sqrt(z^T A z), z = a - b, a_ij = 1 - |i-j|/(B-1)",
      on_scaled_copies<quadratic_distance>},
     {Metric::Match, "match", false, "sum |A_i - B_i| of the cumulative sums", on_scaled_copies<match_distance>},
+    {Metric::EmdHat, "emd-hat", false,
+     "Pele & Werman's mass-aware EMD: transport in bins + ALPHA (B-1) |sum a - sum b|, ALPHA = 1 by default",
+     emd_hat_distance, true, 0.5},
 };
 
 }  // namespace
@@ -342,6 +371,7 @@ std::string metric_choices(const std::string& separator) {
         if (!out.empty()) out += separator;
         out += m.name;
         if (m.takes_p) out += ":P";
+        if (m.takes_alpha) out += separator + m.name + ":ALPHA";
     }
     return out;
 }

@@ -7,7 +7,7 @@
 
 namespace vh {
 
-enum class Metric { Emd, L1, L2, Lp, Intersection, Quadratic, Match };
+enum class Metric { Emd, L1, L2, Lp, Intersection, Quadratic, Match, EmdHat };
 
 // Which EMD algorithm: Auto picks an exact fast path (CDF for equal mass, line partial matching otherwise);
 // Simplex forces the general transportation simplex; Fast forces the fast path.
@@ -16,6 +16,7 @@ enum class EmdSolver { Auto, Simplex, Fast };
 struct DistanceOptions {
     Metric metric = Metric::Emd;
     double p = 2.0;  // exponent of Metric::Lp (>= 1)
+    double alpha = 1.0;  // mass penalty of Metric::EmdHat (>= 0.5: a metric; analysis/emd_hat.hpp)
     EmdSolver solver = EmdSolver::Auto;
     EmdInit init = EmdInit::Vogel;  // initial basis of the simplex (fewer pivots on unequal masses: docs/distances.md)
 };
@@ -28,6 +29,10 @@ struct MetricInfo {
     bool takes_p;
     const char* summary;
     double (*compute)(std::span<const double> a, std::span<const double> b, const DistanceOptions& options);
+    // An optional parameter written name:ALPHA, stored in options.alpha (1 when left out), at least alpha_min
+    // (emd-hat); false for the others.
+    bool takes_alpha = false;
+    double alpha_min = 0.0;
 };
 // Every metric, in the order help and docs list them.
 std::span<const MetricInfo> metric_table();

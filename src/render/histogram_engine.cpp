@@ -170,4 +170,51 @@ std::vector<ViewHistogram> HistogramEngine::compute_many(const std::vector<TfTab
     return out;
 }
 
+std::vector<std::vector<ViewHistogram>> HistogramEngine::compute_many_views(const std::vector<TfTable>& tfs,
+                                                                            const HistogramSettings& settings,
+                                                                            const std::vector<View>& views) {
+    validate(settings);
+    for (const TfTable& tf : tfs) validate(tf, "transfer function");
+    if (views.empty()) throw UsageError("compute_many_views needs at least one view");
+    std::vector<std::vector<ViewHistogram>> out(tfs.size());
+    if (!run_cache_applies(tfs, settings)) {
+        for (std::size_t t = 0; t < tfs.size(); ++t) out[t] = compute(tfs[t], settings, views);  // one launch per TF
+        return out;
+    }
+    const std::pair<double, double> range = value_range(settings);
+    if (!multi_view_cache_ || !multi_view_cache_->matches(settings, views, range)) {
+        multi_view_cache_.reset();
+        std::vector<std::shared_ptr<const RunCache>> caches;
+        for (const View& v : views) caches.push_back(build_run_cache(*device_volume_, config_, settings, v, range));
+        multi_view_cache_ = concatenate_run_caches(*device_volume_, config_, std::move(caches));
+    }
+    const MultiViewRunCache& mv = *multi_view_cache_;
+    const std::size_t bins = static_cast<std::size_t>(settings.bins), nviews = views.size();
+    const std::size_t per_launch = population_per_launch(config_, settings.bins, runtime().info().local_memory / 2);
+    for (std::size_t first = 0; first < tfs.size(); first += per_launch) {
+        const std::size_t count = std::min(per_launch, tfs.size() - first);
+        const PopulationSums sums = run_population_views(*device_volume_, config_, mv, tfs, first, count);
+        timing_.kernel_ms = sums.kernel_ms;
+        timing_.samples = 0;
+        for (std::size_t v = 0; v < nviews; ++v) {
+            const RunCache& c = *mv.caches[v];
+            timing_.samples += c.info.samples * count;
+            const std::uint64_t* s = sums.sums.data() + v * bins * sums.lanes;
+            for (std::size_t p = 0; p < count; ++p) {
+                ViewHistogram h;
+                h.view = views[v];
+                h.count = c.counts;
+                h.visibility_sum.resize(bins);
+                for (std::size_t b = 0; b < bins; ++b)
+                    h.visibility_sum[b] = static_cast<double>(s[b * sums.lanes + p]) / c.fixed_scale;
+                h.ray_opacity_sum = static_cast<double>(sums.opacity[v * sums.lanes + p]) / c.fixed_scale;
+                finish_means(h);
+                out[first + p].push_back(std::move(h));
+            }
+        }
+        evaluations_ += count * nviews;
+    }
+    return out;
+}
+
 }  // namespace vh

@@ -22,4 +22,10 @@ struct PopulationSums {
 PopulationSums run_population(const DeviceVolume& volume, const KernelConfig& config, const RunCache& cache,
                               const std::vector<TfTable>& tfs, std::size_t first, std::size_t count);
 
+// The same over every view of `cache` in one launch (evaluate_population_views): sums views x bins x lanes,
+// opacity views x lanes; per view the sums of run_population on that view's cache.
+PopulationSums run_population_views(const DeviceVolume& volume, const KernelConfig& config,
+                                    const MultiViewRunCache& cache, const std::vector<TfTable>& tfs,
+                                    std::size_t first, std::size_t count);
+
 }  // namespace vh

@@ -90,4 +90,57 @@ std::shared_ptr<const RunCache> build_run_cache(const DeviceVolume& volume, cons
     return cache;
 }
 
+bool MultiViewRunCache::matches(const HistogramSettings& settings, const std::vector<View>& views,
+                                std::pair<double, double> range) const {
+    if (views.size() != caches.size() || caches.empty()) return false;
+    for (std::size_t v = 0; v < views.size(); ++v)
+        if (!caches[v]->matches(settings, views[v], range)) return false;
+    return true;
+}
+
+std::shared_ptr<const MultiViewRunCache> concatenate_run_caches(const DeviceVolume& volume, const KernelConfig& config,
+                                                                std::vector<std::shared_ptr<const RunCache>> caches) {
+    ClRuntime& runtime = volume.runtime();
+    auto mv = std::make_shared<MultiViewRunCache>();
+    std::uint64_t total_runs = 0, total_rays = 0;
+    for (const auto& c : caches) {
+        total_runs += c->info.runs;
+        total_rays += c->info.rays;
+    }
+    if (total_runs * sizeof(cl_uint) > kMaxRunCacheBytes)
+        throw Error("the run caches of these " + std::to_string(caches.size()) + " views would need " +
+                    std::to_string(total_runs * 4 >> 20) + " MiB");
+    if (total_rays >= (std::uint64_t{1} << 31)) throw Error("too many rays over the views for one launch");
+    std::vector<cl_ulong> offsets(total_rays + 1, 0);
+    mv->runs = output_buffer(runtime, std::max<std::uint64_t>(1, total_runs) * sizeof(cl_uint), "runs of the views");
+    std::uint64_t run_base = 0, ray_base = 0;
+    int item_base = 0;
+    const std::uint64_t per_item = static_cast<std::uint64_t>(config.population_rays_per_item);
+    for (const auto& c : caches) {
+        const std::uint64_t rays = c->info.rays;
+        const std::vector<cl_ulong> own = read_buffer<cl_ulong>(runtime, c->offsets, rays + 1, "run offsets");
+        for (std::uint64_t r = 0; r <= rays; ++r) offsets[ray_base + r] = run_base + own[r];
+        if (c->info.runs > 0)
+            cl_call(runtime, "clEnqueueCopyBuffer(runs of the views)", [&] {
+                runtime.queue().enqueueCopyBuffer(c->runs, mv->runs, 0, run_base * sizeof(cl_uint),
+                                                  c->info.runs * sizeof(cl_uint));
+            });
+        mv->first_ray.push_back(static_cast<int>(ray_base));
+        mv->first_item.push_back(item_base);
+        mv->fixed_scale.push_back(c->fixed_scale);
+        run_base += c->info.runs;
+        ray_base += rays;
+        item_base += static_cast<int>((rays + per_item - 1) / per_item);
+    }
+    mv->first_ray.push_back(static_cast<int>(ray_base));
+    mv->first_item.push_back(item_base);
+    cl_call(runtime, "clFinish(runs of the views)", [&] { runtime.queue().finish(); });
+    mv->offsets = input_buffer(runtime, offsets, "run offsets of the views");
+    mv->first_ray_buffer = input_buffer(runtime, mv->first_ray, "first ray of each view");
+    mv->first_item_buffer = input_buffer(runtime, mv->first_item, "first work-item of each view");
+    mv->fixed_scale_buffer = input_buffer(runtime, mv->fixed_scale, "fixed scale of each view");
+    mv->caches = std::move(caches);
+    return mv;
+}
+
 }  // namespace vh

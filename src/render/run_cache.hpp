@@ -56,4 +56,22 @@ std::shared_ptr<const RunCache> build_run_cache(const DeviceVolume& volume, cons
                                                 const HistogramSettings& settings, const View& view,
                                                 std::pair<double, double> range);
 
+// Several views' run caches in one set of device buffers (compute_many_views): runs and offsets concatenated view
+// after view, view v owning rays first_ray[v] .. first_ray[v+1]-1 and population work-items first_item[v] ..
+// first_item[v+1]-1 (kernels/population.cl, evaluate_population_views), with its own fixed-point scale.
+struct MultiViewRunCache {
+    std::vector<std::shared_ptr<const RunCache>> caches;  // one per view: counts, partition, fixed scale
+    std::vector<int> first_ray, first_item;                // views + 1 each
+    std::vector<double> fixed_scale;                      // per view
+    cl::Buffer runs, offsets, first_ray_buffer, first_item_buffer, fixed_scale_buffer;
+
+    bool matches(const HistogramSettings& settings, const std::vector<View>& views,
+                 std::pair<double, double> range) const;
+};
+
+// Concatenates the caches (device-to-device copies of the runs; offsets shifted on the host). Throws Error past
+// kMaxRunCacheBytes in all or 2^31 rays.
+std::shared_ptr<const MultiViewRunCache> concatenate_run_caches(const DeviceVolume& volume, const KernelConfig& config,
+                                                                std::vector<std::shared_ptr<const RunCache>> caches);
+
 }  // namespace vh

@@ -117,7 +117,7 @@ std::vector<std::vector<double>> initial_population(const TfTable& start, const 
 // Histograms and distances to the goal of every genome (one call of `evaluate` for the whole generation).
 std::vector<Scored> score_population(std::vector<std::vector<double>>& genes, int entries,
                                      const std::vector<double>& goal, const GaOptions& options,
-                                     const EvaluateFn& evaluate, std::uint64_t& evaluations) {
+                                     const EvaluateFn& evaluate, const ScoreFn& score, std::uint64_t& evaluations) {
     std::vector<TfTable> tables(genes.size());
     for (std::size_t i = 0; i < genes.size(); ++i) {
         tables[i].entries = entries;
@@ -128,7 +128,7 @@ std::vector<Scored> score_population(std::vector<std::vector<double>>& genes, in
     evaluations += genes.size();
     std::vector<Scored> scored(genes.size());
     for (std::size_t i = 0; i < genes.size(); ++i) {
-        scored[i].distance = distance(hists[i], goal, options.metric);
+        scored[i].distance = score ? score(hists[i]) : distance(hists[i], goal, options.metric);
         scored[i].genes = std::move(genes[i]);
         scored[i].histogram = std::move(hists[i]);
     }
@@ -215,7 +215,8 @@ std::vector<std::vector<double>> next_generation(const std::vector<Scored>& curr
 }  // namespace
 
 GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, const Interval& interval,
-                     double increase_asked, const GaOptions& options, const EvaluateFn& evaluate) {
+                     double increase_asked, const GaOptions& options, const EvaluateFn& evaluate,
+                     const ScoreFn& score) {
     validate(start, "start transfer function");
     if (start.rows != 1) throw UsageError("the genetic search starts from a one-row (1D) TF");
     validate(options, start.entries);
@@ -224,7 +225,7 @@ GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, cons
     SearchRng rng(options.seed);
     GaResult result;
     std::vector<std::vector<double>> genomes = initial_population(start, interval, increase_asked, options, rng);
-    std::vector<Scored> current = score_population(genomes, n, goal, options, evaluate, result.evaluations);
+    std::vector<Scored> current = score_population(genomes, n, goal, options, evaluate, score, result.evaluations);
     for (int gen = 0;; ++gen) {
         const std::vector<std::size_t> order = fittest_first(current);
         result.generations.push_back(generation_stats(current, order));
@@ -238,7 +239,7 @@ GaResult run_genetic(const TfTable& start, const std::vector<double>& goal, cons
             break;
         }
         std::vector<std::vector<double>> children = next_generation(current, order, options, rng);
-        current = score_population(children, n, goal, options, evaluate, result.evaluations);
+        current = score_population(children, n, goal, options, evaluate, score, result.evaluations);
     }
     return result;
 }
