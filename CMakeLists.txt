@@ -12,6 +12,21 @@ set(CL_HPP_TARGET_OPENCL_VERSION 120)
 
 option(VISHIST_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VISHIST_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# Sanitizers and fuzzing (docs/reliability.md): VISHIST_SANITIZE builds everything with ASan + UBSan (scripts/sanitize.sh
+# runs the whole suite so); VISHIST_FUZZ (clang only) adds libFuzzer coverage and the harnesses of tests/fuzz/.
+option(VISHIST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VISHIST_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang; implies VISHIST_SANITIZE)" OFF)
+if(VISHIST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VISHIST_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++ (see scripts/fuzz.sh)")
+  endif()
+  set(VISHIST_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(VISHIST_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(OpenCL REQUIRED)
 find_package(glm REQUIRED)

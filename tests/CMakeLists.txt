@@ -1,10 +1,26 @@
 # One GoogleTest executable per source folder (tests mirror src/); each test case is registered with CTest.
+# Tests that read the larger datasets have a suite name starting with "Datasets": they get the CTest label `datasets`
+# and read $VISHIST_DATA (default below); without that folder they report themselves skipped (ctest lists them
+# under "did not run"), and `ctest -LE datasets` leaves them out. Everything else needs only the repository.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+set(VISHIST_DATASETS_DEFAULT "${CMAKE_SOURCE_DIR}/../shared/data")
+if(DEFINED ENV{VISHIST_DATA} AND NOT "$ENV{VISHIST_DATA}" STREQUAL "")
+  set(VISHIST_DATASETS_AT_CONFIGURE "$ENV{VISHIST_DATA}")
+else()
+  set(VISHIST_DATASETS_AT_CONFIGURE "${VISHIST_DATASETS_DEFAULT}")
+endif()
+if(IS_DIRECTORY "${VISHIST_DATASETS_AT_CONFIGURE}")
+  message(STATUS "vishist tests: datasets folder ${VISHIST_DATASETS_AT_CONFIGURE} found: tests labelled `datasets` will run")
+else()
+  message(STATUS "vishist tests: no datasets folder at ${VISHIST_DATASETS_AT_CONFIGURE}: tests labelled `datasets` will "
+                 "report themselves skipped (set VISHIST_DATA to run them)")
+endif()
+set(VISHIST_DATASET_TESTS "Datasets*:*/Datasets*")
 file(GLOB VISHIST_TEST_DIRS LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${VISHIST_TEST_DIRS})
   get_filename_component(dirname ${dir} NAME)
-  if(IS_DIRECTORY ${dir} AND NOT dirname STREQUAL "support")
+  if(IS_DIRECTORY ${dir} AND NOT dirname STREQUAL "support" AND NOT dirname STREQUAL "fuzz")
     get_filename_component(name ${dir} NAME)
     file(GLOB sources CONFIGURE_DEPENDS ${dir}/*.cpp)
     if(sources)
@@ -12,10 +28,13 @@ foreach(dir ${VISHIST_TEST_DIRS})
       target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
       target_link_libraries(test_${name} PRIVATE vishist_core GTest::gtest GTest::gtest_main)
       target_compile_definitions(test_${name} PRIVATE
-        VISHIST_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data"
+        VISHIST_SHARED_DATA="${VISHIST_DATASETS_DEFAULT}"
         VISHIST_PROJECT_DIR="${CMAKE_SOURCE_DIR}")
       gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 120
-        PROPERTIES TIMEOUT 900)
+        TEST_FILTER "-${VISHIST_DATASET_TESTS}" TEST_LIST test_${name}_repository PROPERTIES TIMEOUT 900)
+      gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} DISCOVERY_TIMEOUT 120
+        TEST_FILTER "${VISHIST_DATASET_TESTS}" TEST_LIST test_${name}_datasets
+        PROPERTIES TIMEOUT 900 LABELS datasets)
     endif()
   endif()
 endforeach()
@@ -23,3 +42,4 @@ if(TARGET vishist AND TARGET test_cli)
   add_dependencies(test_cli vishist)
   target_compile_definitions(test_cli PRIVATE VISHIST_BINARY="$<TARGET_FILE:vishist>")
 endif()
+add_subdirectory(fuzz)

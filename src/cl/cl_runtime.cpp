@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cl/cl_error.hpp"
+#include "cl/device_memory.hpp"
 #include "common/error.hpp"
 
 namespace vh::embedded {
@@ -39,6 +40,8 @@ DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
     info.version = device.getInfo<CL_DEVICE_VERSION>();
     info.compute_units = static_cast<int>(device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>());
     info.global_memory = device.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
+    info.max_allocation = device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>();
+    apply_memory_limit(info);
     info.local_memory = device.getInfo<CL_DEVICE_LOCAL_MEM_SIZE>();
     const std::string ext = device.getInfo<CL_DEVICE_EXTENSIONS>();
     info.fp64 = ext.find("cl_khr_fp64") != std::string::npos;

@@ -15,6 +15,7 @@ struct DeviceInfo {
     std::string version;
     int compute_units = 0;
     std::uint64_t global_memory = 0;
+    std::uint64_t max_allocation = 0;  // CL_DEVICE_MAX_MEM_ALLOC_SIZE (both capped by $VISHIST_DEVICE_MEMORY_LIMIT)
     std::uint64_t local_memory = 0;
     bool fp64 = false;
     bool int64_atomics = false;

@@ -5,8 +5,10 @@
 
 #include "cli/commands.hpp"
 #include "common/error.hpp"
+#include "core/interrupt.hpp"
 
 int main(int argc, char** argv) {
+    vh::install_interrupt_handlers();  // Ctrl-C: one line, exit 130, no temporary file left
     CLI::App app{"vishist: visibility histograms for direct volume rendering, computed with OpenCL"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "vishist 0.1.0");

@@ -8,9 +8,11 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
 #include "common/error.hpp"
+#include "core/output_file.hpp"
 
 namespace vh {
 
@@ -143,31 +145,22 @@ int text_width(const std::string& text, int size) {
 
 void write_png(const RgbImage& image, const std::string& path) {
     if (image.width() < 1 || image.height() < 1) throw UsageError(path + ": cannot write an empty image");
-    const std::filesystem::path target(path);
-    // The temporary name keeps the extension so OpenImageIO picks the PNG writer.
-    const std::filesystem::path temp =
-        target.parent_path() / ("." + target.stem().string() + ".tmp" + std::to_string(::getpid()) + ".png");
+    // Encoded in memory, then written by write_output_file (symlinks followed, FIFOs and "-" in place, atomic).
     const std::vector<unsigned char> bytes = image.to_8bit();
+    std::vector<unsigned char> encoded;
     {
+        OIIO::Filesystem::IOVecOutput memory(encoded);
         auto out = OIIO::ImageOutput::create("png");
         if (!out) throw InputError(path, "OpenImageIO has no PNG writer: " + OIIO::geterror());
         OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
         spec.attribute("png:compressionLevel", 6);
-        if (!out->open(temp.string(), spec)) throw InputError(path, "cannot open for writing: " + out->geterror());
+        if (!out->set_ioproxy(&memory) || !out->open("memory.png", spec))
+            throw InputError(path, "cannot encode PNG: " + out->geterror());
         const bool ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
         const bool closed = out->close();
-        if (!ok || !closed) {
-            const std::string why = out->geterror();
-            std::filesystem::remove(temp);
-            throw InputError(path, "PNG write failed: " + why);
-        }
+        if (!ok || !closed) throw InputError(path, "PNG encoding failed: " + out->geterror());
     }
-    std::error_code ec;
-    std::filesystem::rename(temp, target, ec);
-    if (ec) {
-        std::filesystem::remove(temp);
-        throw InputError(path, "cannot replace file: " + ec.message());
-    }
+    write_output_file(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 RgbImage read_image(const std::string& path) {

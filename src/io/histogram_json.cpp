@@ -5,10 +5,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <unistd.h>
 
 #include "common/error.hpp"
+#include "core/checked_number.hpp"
+#include "core/output_file.hpp"
 #include "io/json_file.hpp"
 
 namespace vh {
@@ -16,26 +19,7 @@ namespace vh {
 using nlohmann::json;
 
 void write_text_atomically(const std::string& path, const std::string& text) {
-    const std::filesystem::path target(path);
-    const std::filesystem::path temp =
-        target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
-    {
-        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        if (!out) throw InputError(path, "cannot open for writing");
-        out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        out.flush();
-        if (!out) {
-            out.close();
-            std::filesystem::remove(temp);
-            throw InputError(path, "write failed");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(temp, target, ec);
-    if (ec) {
-        std::filesystem::remove(temp);
-        throw InputError(path, "cannot replace file: " + ec.message());
-    }
+    write_output_file(path, text);  // symlinks followed, FIFOs/devices/"-" written in place (core/output_file.hpp)
 }
 
 json to_json(const HistogramRun& run) {
@@ -91,50 +75,83 @@ std::vector<double> number_list(const json& value, const std::string& what, cons
 
 HistogramRun histogram_run_from_json(const json& doc, const std::string& what) {
     HistogramRun run;
+    constexpr std::int64_t kMaxDim = std::int64_t{1} << 31;
+    constexpr int kMaxImageSide = 1 << 24;
+    const double kTiny = std::numeric_limits<double>::min();
+    const double kHuge = std::numeric_limits<double>::max();
     try {
         if (!doc.is_object() || !doc.contains("views") || !doc.at("views").is_array())
             throw InputError(what, "is not a histogram file (no \"views\" list)");
         if (doc.contains("volume")) {
             const json& v = doc.at("volume");
             run.volume_path = v.value("path", "");
-            if (v.contains("dims")) run.dims = v.at("dims").get<std::array<std::int64_t, 3>>();
-            if (v.contains("spacing")) run.spacing = v.at("spacing").get<std::array<double, 3>>();
+            if (v.contains("dims")) {
+                const json& d = v.at("dims");
+                if (!d.is_array() || d.size() != 3) throw InputError(what, "\"volume.dims\" is not a list of 3 sizes");
+                for (int a = 0; a < 3; ++a)
+                    run.dims[a] = checked_integer<std::int64_t>(d[a], what, "volume.dims[" + std::to_string(a) + "]", 1, kMaxDim);
+            }
+            if (v.contains("spacing")) {
+                const json& sp = v.at("spacing");
+                if (!sp.is_array() || sp.size() != 3) throw InputError(what, "\"volume.spacing\" is not a list of 3 numbers");
+                for (int a = 0; a < 3; ++a)
+                    run.spacing[a] = checked_double(sp[a], what, "volume.spacing[" + std::to_string(a) + "]", kTiny, kHuge);
+            }
             run.voxel_type = v.value("type", "");
-            if (v.contains("range")) run.range = {v.at("range").at(0).get<double>(), v.at("range").at(1).get<double>()};
+            if (v.contains("range")) {
+                const json& r = v.at("range");
+                if (!r.is_array() || r.size() != 2) throw InputError(what, "\"volume.range\" is not [lo, hi]");
+                run.range = {checked_finite(r[0], what, "volume.range[0]"), checked_finite(r[1], what, "volume.range[1]")};
+            }
         }
         if (doc.contains("settings")) {
             const json& s = doc.at("settings");
-            run.settings.bins = s.value("bins", 32);
-            run.settings.tf_entries = s.value("tf_entries", 256);
-            run.settings.step = s.value("step", 1.0);
-            run.settings.ray_spacing = s.value("ray_spacing", 1.0);
-            run.settings.ert = s.value("ert", 0.0);
+            if (s.contains("bins")) run.settings.bins = checked_integer<int>(s.at("bins"), what, "settings.bins", 1, 65536);
+            if (s.contains("tf_entries"))
+                run.settings.tf_entries = checked_integer<int>(s.at("tf_entries"), what, "settings.tf_entries", 1, 65536);
+            if (s.contains("step")) run.settings.step = checked_double(s.at("step"), what, "settings.step", kTiny, kHuge);
+            if (s.contains("ray_spacing"))
+                run.settings.ray_spacing = checked_double(s.at("ray_spacing"), what, "settings.ray_spacing", kTiny, kHuge);
+            if (s.contains("ert")) run.settings.ert = checked_double(s.at("ert"), what, "settings.ert", 0.0, 1.0);
             run.settings.interpolation = parse_interpolation(s.value("interpolation", std::string("trilinear")));
             if (s.contains("image")) {
-                run.image_width = s.at("image").at(0).get<int>();
-                run.image_height = s.at("image").at(1).get<int>();
+                const json& im = s.at("image");
+                if (!im.is_array() || im.size() != 2) throw InputError(what, "\"settings.image\" is not [width, height]");
+                run.image_width = checked_integer<int>(im[0], what, "settings.image[0]", 0, kMaxImageSide);
+                run.image_height = checked_integer<int>(im[1], what, "settings.image[1]", 0, kMaxImageSide);
             }
-            run.samples_per_ray = s.value("samples_per_ray", 0);
+            if (s.contains("samples_per_ray"))
+                run.samples_per_ray = checked_integer<int>(s.at("samples_per_ray"), what, "settings.samples_per_ray", 0,
+                                                           std::numeric_limits<int>::max());
             run.tf_source = s.value("tf", "");
         }
         run.device = doc.value("device", "");
         for (std::size_t i = 0; i < doc.at("views").size(); ++i) {
             const json& v = doc.at("views")[i];
             const std::string at = "views[" + std::to_string(i) + "]";
+            if (!v.is_object()) throw InputError(what, at + " is not an object");
             ViewHistogram h;
-            h.view.yaw = v.value("yaw", 0.0);
-            h.view.pitch = v.value("pitch", 0.0);
+            if (v.contains("yaw")) h.view.yaw = checked_finite(v.at("yaw"), what, at + ".yaw");
+            if (v.contains("pitch")) h.view.pitch = checked_finite(v.at("pitch"), what, at + ".pitch");
             if (!v.contains("visibility")) throw InputError(what, at + " has no \"visibility\"");
             h.visibility = number_list(v.at("visibility"), what, at + ".visibility");
             if (v.contains("visibility_sum")) h.visibility_sum = number_list(v.at("visibility_sum"), what, at + ".visibility_sum");
-            if (v.contains("count"))
-                for (double c : number_list(v.at("count"), what, at + ".count")) h.count.push_back(static_cast<std::uint64_t>(c));
+            if (v.contains("count")) {
+                const json& c = v.at("count");
+                if (!c.is_array()) throw InputError(what, "\"" + at + ".count\" is not a list");
+                for (std::size_t b = 0; b < c.size(); ++b)
+                    h.count.push_back(checked_integer<std::uint64_t>(c[b], what, at + ".count[" + std::to_string(b) + "]", 0,
+                                                                     std::numeric_limits<std::uint64_t>::max()));
+            }
             const std::size_t bins = h.visibility.size();
             if ((!h.visibility_sum.empty() && h.visibility_sum.size() != bins) || (!h.count.empty() && h.count.size() != bins))
                 throw InputError(what, at + " has lists of different lengths");
-            h.ray_opacity_sum = v.value("ray_opacity_sum", 0.0);
-            h.terminated_rays = v.value("terminated_rays", std::uint64_t{0});
-            h.ert_bound = v.value("ert_bound", 0.0);
+            if (v.contains("ray_opacity_sum"))
+                h.ray_opacity_sum = checked_double(v.at("ray_opacity_sum"), what, at + ".ray_opacity_sum", 0.0, kHuge);
+            if (v.contains("terminated_rays"))
+                h.terminated_rays = checked_integer<std::uint64_t>(v.at("terminated_rays"), what, at + ".terminated_rays", 0,
+                                                                   std::numeric_limits<std::uint64_t>::max());
+            if (v.contains("ert_bound")) h.ert_bound = checked_double(v.at("ert_bound"), what, at + ".ert_bound", 0.0, kHuge);
             run.views.push_back(std::move(h));
         }
         if (doc.contains("timing_ms")) run.timing_ms = doc.at("timing_ms");

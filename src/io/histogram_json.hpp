@@ -34,7 +34,8 @@ void write_histogram_csv(const HistogramRun& run, const std::string& path);
 // Throws InputError naming the file when it is not a histogram file (missing keys, NaN, negative values).
 HistogramRun read_histogram_json(const std::string& path);
 
-// Writes `text` to `path` through a temporary file and a rename; throws InputError on failure.
+// Writes `text` to `path` (write_output_file: a temporary file and a rename for regular files, symlinks followed,
+// FIFOs, devices and "-" written in place); throws InputError on failure.
 void write_text_atomically(const std::string& path, const std::string& text);
 
 }  // namespace vh

@@ -7,6 +7,7 @@
 
 #include "common/error.hpp"
 #include "io/byte_order.hpp"
+#include "core/checked_number.hpp"
 #include "io/gzip.hpp"
 #include "io/reader_util.hpp"
 #include "io/volume_reader.hpp"
@@ -135,7 +136,7 @@ Volume read_nifti(const std::string& path) {
     if (!std::isfinite(h.vox_offset) || h.vox_offset < 348 || h.vox_offset != std::floor(h.vox_offset) ||
         h.vox_offset > 1e12f)
         src.fail("vox_offset is " + std::to_string(h.vox_offset) + " (must be a whole number of at least 348)");
-    const auto vox_offset = static_cast<std::uint64_t>(h.vox_offset);
+    const auto vox_offset = checked_integer<std::uint64_t>(double{h.vox_offset}, path, "vox_offset", 348, 1000000000000);
 
     const std::uint64_t expected = payload_bytes(src, dims, type);
     std::vector<std::byte> bytes;

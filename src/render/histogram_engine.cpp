@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "cl/cl_error.hpp"
+#include "cl/device_memory.hpp"
 #include "common/error.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/view_geometry.hpp"
@@ -41,6 +42,7 @@ HistogramEngine::HistogramEngine(ClRuntime& runtime, const Volume& volume, std::
       min_max_(volume.min_max()) {
     if (!runtime_.info().fp64) config_.double_accumulation = false;
     const auto t0 = Clock::now();
+    check_device_memory(runtime_, "the volume " + volume_.path, volume_.data.size(), volume_.data.size());
     cl_call(runtime_, "clCreateBuffer(volume)", [&] {
         volume_buffer_ = cl::Buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, volume_.data.size(),
                                     const_cast<std::byte*>(volume_.data.data()));
@@ -83,6 +85,11 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     const std::size_t nviews = views.size(), bins = static_cast<std::size_t>(settings.bins);
     const std::vector<cl_ushort> class_table = value_class_table(settings);
     cl::Buffer tf_buffer, class_buffer, views_buffer, sum_buffer, count_buffer, extra_buffer;
+    const std::uint64_t histogram_bytes = nviews * bins * sizeof(cl_ulong);
+    check_device_memory(runtime_, "the histograms of " + std::to_string(nviews) + " views", histogram_bytes,
+                        volume_.data.size() + pairs_bytes + view_params.size() * sizeof(VhView) +
+                            class_table.size() * sizeof(cl_ushort) + 2 * histogram_bytes +
+                            nviews * VH_EXTRA_COUNT * sizeof(cl_ulong));
     cl_call(runtime_, "clCreateBuffer(histogram inputs/outputs)", [&] {
         tf_buffer = cl::Buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, pairs_bytes,
                                const_cast<void*>(pairs));
@@ -343,6 +350,8 @@ void HistogramEngine::build_run_cache(const HistogramSettings& settings, const V
         cache->info.runs = offsets[rays];
         if (cache->info.runs * sizeof(cl_uint) > kMaxRunBytes)
             throw Error("the run cache of this view would need " + std::to_string(cache->info.runs * 4 >> 20) + " MiB");
+        check_device_memory(runtime_, "the run cache of this view", cache->info.runs * sizeof(cl_uint),
+                            volume_.data.size() + cache->info.runs * sizeof(cl_uint) + offsets.size() * sizeof(cl_ulong));
         cache->offsets = cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, offsets.size() * sizeof(cl_ulong),
                                     offsets.data());
         cache->runs = cl::Buffer(ctx, CL_MEM_READ_WRITE, std::max<std::uint64_t>(1, cache->info.runs) * sizeof(cl_uint));

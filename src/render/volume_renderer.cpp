@@ -3,6 +3,7 @@
 
 #include <chrono>
 
+#include "cl/device_memory.hpp"
 #include "cl/kernel_config.hpp"
 #include "render/kernel_view.hpp"
 #include "vh_types.h"
@@ -12,6 +13,7 @@ namespace vh {
 VolumeRenderer::VolumeRenderer(ClRuntime& runtime, const Volume& volume, bool double_precision)
     : runtime_(runtime), volume_(volume), double_precision_(double_precision && runtime.info().fp64),
       min_max_(volume.min_max()) {
+    check_device_memory(runtime_, "the volume " + volume_.path, volume_.data.size(), volume_.data.size());
     cl_call(runtime_, "clCreateBuffer(volume)", [&] {
         volume_buffer_ = cl::Buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, volume_.data.size(),
                                     const_cast<std::byte*>(volume_.data.data()));

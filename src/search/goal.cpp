@@ -3,9 +3,11 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "analysis/distance.hpp"
 #include "common/error.hpp"
+#include "core/checked_number.hpp"
 #include "io/json_file.hpp"
 #include "io/histogram_json.hpp"
 
@@ -93,7 +95,8 @@ std::vector<double> histogram_list(const json& doc, const char* key, const std::
     std::vector<double> out;
     for (const json& v : doc.at(key)) {
         if (!v.is_number()) throw InputError(path, std::string("\"") + key + "\" holds a value that is not a number");
-        out.push_back(v.get<double>());
+        out.push_back(checked_double(v, path, std::string(key) + "[" + std::to_string(out.size()) + "]", 0.0,
+                                     std::numeric_limits<double>::max()));
     }
     try {
         validate_histogram(out, std::string("\"") + key + "\"");
@@ -117,13 +120,19 @@ GoalFile read_goal_file(const std::string& path) {
         if (!g.current.empty() && g.current.size() != g.goal.size())
             throw InputError(path, "\"goal\" and \"current\" have different numbers of bins");
         const json& iv = doc.at("interval");
-        g.interval = {iv.at(0).get<double>(), iv.at(1).get<double>()};
+        if (!iv.is_array() || iv.size() != 2) throw InputError(path, "\"interval\" is not [lo, hi]");
+        g.interval = {checked_double(iv[0], path, "interval[0]", 0.0, 1.0), checked_double(iv[1], path, "interval[1]", 0.0, 1.0)};
         validate(g.interval);
-        if (doc.contains("scale")) g.amount = {GoalKind::Scale, doc.at("scale").get<double>()};
-        else if (doc.contains("add")) g.amount = {GoalKind::Add, doc.at("add").get<double>()};
+        if (doc.contains("scale")) g.amount = {GoalKind::Scale, checked_finite(doc.at("scale"), path, "scale")};
+        else if (doc.contains("add")) g.amount = {GoalKind::Add, checked_finite(doc.at("add"), path, "add")};
         else throw InputError(path, "goal file has neither \"scale\" nor \"add\"");
         validate(g.amount);
-        if (doc.contains("view")) g.view = {doc.at("view").value("yaw", 0.0), doc.at("view").value("pitch", 0.0)};
+        if (doc.contains("view")) {
+            const json& v = doc.at("view");
+            if (!v.is_object()) throw InputError(path, "\"view\" is not {\"yaw\": .., \"pitch\": ..}");
+            if (v.contains("yaw")) g.view.yaw = checked_finite(v.at("yaw"), path, "view.yaw");
+            if (v.contains("pitch")) g.view.pitch = checked_finite(v.at("pitch"), path, "view.pitch");
+        }
         g.source = doc.value("source", std::string());
         if (doc.contains("settings")) g.settings = doc.at("settings");
     } catch (const json::exception& e) {

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/error.hpp"
+#include "core/checked_number.hpp"
 #include "io/json_file.hpp"
 #include "io/histogram_json.hpp"
 
@@ -62,8 +63,8 @@ std::optional<TfTable> tf_table_from_json(const json& doc, const std::string& wh
     TfTable t;
     try {
         const json& j = doc.at("table");
-        t.entries = j.at("entries").get<int>();
-        t.rows = j.at("rows").get<int>();
+        t.entries = checked_integer<int>(j.at("entries"), what, "table.entries", 1, 65536);
+        t.rows = checked_integer<int>(j.at("rows"), what, "table.rows", 1, 1 << 24);
         const std::string kind = j.value("rows_are", std::string("single"));
         if (kind == "single") t.row_kind = TfRows::Single;
         else if (kind == "slice") t.row_kind = TfRows::PerSlice;
@@ -77,8 +78,8 @@ std::optional<TfTable> tf_table_from_json(const json& doc, const std::string& wh
             if (!row.is_array() || row.size() != static_cast<std::size_t>(t.entries))
                 throw InputError(what, "a \"table\" row does not hold \"entries\" opacities");
             for (const json& v : row) {
-                if (!v.is_number()) throw InputError(what, "\"table\" holds a value that is not a number");
-                t.alpha.push_back(v.get<double>());
+                t.alpha.push_back(checked_double(v, what, "table.alpha[" + std::to_string(t.alpha.size() / t.entries) + "][" +
+                                                     std::to_string(t.alpha.size() % t.entries) + "]", 0.0, 1.0));
             }
         }
         validate(t, what);

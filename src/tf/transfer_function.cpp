@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
+#include "core/checked_number.hpp"
 #include "io/json_file.hpp"
 #include "io/histogram_json.hpp"
 
@@ -19,8 +20,7 @@ namespace {
 using nlohmann::json;
 
 double number(const json& value, const std::string& path, const std::string& where) {
-    if (!value.is_number()) throw InputError(path, where + " is not a number");
-    return value.get<double>();
+    return checked_finite(value, path, where);  // "<where>" is <type>, not a number ... / NaN or infinite
 }
 
 // ParaView presets are rescaled to the data range when applied; we do the same by normalising their x range.

@@ -1,4 +1,4 @@
-// Loads every dataset of shared/data (MANIFEST.md) through its header and checks dims, spacing, type and range.
+// Loads the shipped volumes and every dataset of the datasets folder (MANIFEST.md; label `datasets`) through its header and checks dims, spacing, type and range.
 #include <numeric>
 
 #include "io_test_helpers.hpp"
@@ -23,6 +23,7 @@ double sum_of(const Volume& v) {
 }
 
 TEST_P(DatasetTest, LoadsWithManifestProperties) {
+    VISHIST_REQUIRE_DATASETS();
     const DatasetCase& c = GetParam();
     const std::string path = shared_data(c.file).string();
     const Volume v = read_volume(path);
@@ -37,7 +38,7 @@ TEST_P(DatasetTest, LoadsWithManifestProperties) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    SharedData, DatasetTest,
+    Datasets, DatasetTest,
     ::testing::Values(
         DatasetCase{"cthead/CThead.nhdr", {256, 256, 113}, {1, 1, 2}, VoxelType::Int16, 0, 3272, 379.54},
         DatasetCase{"engine/engine.nhdr", {256, 256, 128}, {1, 1, 1}, VoxelType::UInt8, 0, 255, 20.69},
@@ -56,6 +57,24 @@ INSTANTIATE_TEST_SUITE_P(
         return name;
     });
 
+// The volumes shipped in data/ (data/README.md) load with the properties their provenance states.
+TEST(ShippedData, LoadWithTheirStatedProperties) {
+    for (const DatasetCase& c : {DatasetCase{"data/neghip.nhdr", {66, 66, 66}, {1, 1, 1}, VoxelType::UInt8, 0, 255, 16.78},
+                                 DatasetCase{"data/headsq_quarter.nhdr", {64, 64, 93}, {3.2, 3.2, 1.5}, VoxelType::Int16, 0,
+                                             3926, 507.69},
+                                 DatasetCase{"data/engine_crop.nhdr", {64, 64, 64}, {1, 1, 1}, VoxelType::UInt8, 0, 255,
+                                             60.1336}}) {
+        const Volume v = read_volume((project_dir() / c.file).string());
+        EXPECT_EQ(v.dims, c.dims) << c.file;
+        for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(v.spacing[a], c.spacing[a]) << c.file;
+        EXPECT_EQ(v.type, c.type) << c.file;
+        const auto [lo, hi] = v.min_max();
+        EXPECT_EQ(lo, c.lo) << c.file;
+        EXPECT_EQ(hi, c.hi) << c.file;
+        EXPECT_NEAR(sum_of(v) / static_cast<double>(v.voxel_count()), c.mean, 0.006) << c.file;
+    }
+}
+
 // The NRRD and the NIfTI copy of the same scan hold byte-identical voxels.
 void expect_same_voxels(const std::string& a, const std::string& b) {
     const Volume va = read_volume(shared_data(a).string());
@@ -66,11 +85,18 @@ void expect_same_voxels(const std::string& a, const std::string& b) {
     EXPECT_TRUE(va.data == vb.data);
 }
 
-TEST(DatasetEquality, EngineNhdrMatchesNiftiGz) { expect_same_voxels("engine/engine.nhdr", "engine/engine.nii.gz"); }
-TEST(DatasetEquality, Colin27NhdrMatchesNiftiGz) { expect_same_voxels("mri_colin27/ch2.nhdr", "mri_colin27/ch2.nii.gz"); }
+TEST(DatasetsEquality, EngineNhdrMatchesNiftiGz) {
+    VISHIST_REQUIRE_DATASETS();
+    expect_same_voxels("engine/engine.nhdr", "engine/engine.nii.gz");
+}
+TEST(DatasetsEquality, Colin27NhdrMatchesNiftiGz) {
+    VISHIST_REQUIRE_DATASETS();
+    expect_same_voxels("mri_colin27/ch2.nhdr", "mri_colin27/ch2.nii.gz");
+}
 
 // CThead is stored big-endian: spot values must come out in host order (a wrong swap gives values > 3272 or < 0).
-TEST(DatasetEquality, CtheadBigEndianVoxelsAreInRange) {
+TEST(DatasetsEquality, CtheadBigEndianVoxelsAreInRange) {
+    VISHIST_REQUIRE_DATASETS();
     const Volume v = read_volume(shared_data("cthead/CThead.nhdr").string());
     std::int64_t nonzero = 0;
     for (std::int64_t i = 0; i < v.voxel_count(); i += 997) {
@@ -83,7 +109,8 @@ TEST(DatasetEquality, CtheadBigEndianVoxelsAreInRange) {
 }
 
 // The first voxels of engine.nii.gz's payload are the first bytes of engine.raw (the NIfTI vox_offset is honoured).
-TEST(DatasetEquality, EngineRawLayoutMatches) {
+TEST(DatasetsEquality, EngineRawLayoutMatches) {
+    VISHIST_REQUIRE_DATASETS();
     RawLayout layout;
     layout.dims = {256, 256, 128};
     layout.type = VoxelType::UInt8;

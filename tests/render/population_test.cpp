@@ -40,7 +40,8 @@ void expect_close(const ViewHistogram& cached, const ViewHistogram& full, const 
     EXPECT_NEAR(cached.ray_opacity_sum, full.ray_opacity_sum, 1e-10 * full.ray_opacity_sum + 1e-9) << what;
 }
 
-TEST(RunCache, PopulationMatchesTheFullKernel) {
+TEST(DatasetsRunCache, PopulationMatchesTheFullKernel) {
+    VISHIST_REQUIRE_DATASETS();
     const Volume volume = read_volume(test::shared_data("engine/engine.nhdr").string());
     HistogramEngine engine(test::runtime(), volume);
     for (Interpolation interpolation : {Interpolation::Trilinear, Interpolation::Nearest}) {
@@ -62,7 +63,7 @@ TEST(RunCache, PopulationMatchesTheFullKernel) {
 }
 
 TEST(RunCache, MatchesTheReferenceAndIsDeterministic) {
-    const Volume volume = read_volume(test::shared_data("neghip/neghip.nhdr").string());
+    const Volume volume = read_volume((test::project_dir() / "data/neghip.nhdr").string());
     HistogramSettings settings;
     settings.ray_spacing = 1.5;
     const auto tfs = random_population(9, settings.tf_entries, 11);  // 9: padding to two SIMD chunks
@@ -79,7 +80,7 @@ TEST(RunCache, MatchesTheReferenceAndIsDeterministic) {
 }
 
 TEST(RunCache, FallsBackWhereRunsCannotApply) {
-    const Volume volume = read_volume(test::shared_data("neghip/neghip.nhdr").string());
+    const Volume volume = read_volume((test::project_dir() / "data/neghip.nhdr").string());
     HistogramSettings settings;
     settings.ray_spacing = 2.0;
     settings.ert = 0.05;

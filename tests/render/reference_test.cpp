@@ -1,4 +1,5 @@
-// The OpenCL kernel against the double-precision CPU reference on every shared dataset, plus invariants.
+// The OpenCL kernel against the double-precision CPU reference on the shipped volumes (data/) and, where the datasets
+// folder is present, on every larger dataset (suites named Datasets*, CTest label `datasets`), plus invariants.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -16,12 +17,17 @@
 namespace vh {
 namespace {
 
+// "data/..." is a volume shipped in the repository; anything else is relative to the datasets folder.
 const Volume& dataset(const std::string& relative) {
     static std::map<std::string, Volume> cache;
     auto it = cache.find(relative);
-    if (it == cache.end()) it = cache.emplace(relative, read_volume(test::shared_data(relative).string())).first;
+    const bool shipped = relative.rfind("data/", 0) == 0;
+    const auto path = shipped ? test::project_dir() / relative : test::shared_data(relative);
+    if (it == cache.end()) it = cache.emplace(relative, read_volume(path.string())).first;
     return it->second;
 }
+
+bool is_shipped(const std::string& relative) { return relative.rfind("data/", 0) == 0; }
 
 // A TF with structure: a ramp with a bump, so visibility is spread over many bins and occlusion matters.
 TfTable structured_tf(int entries) {
@@ -59,6 +65,7 @@ Comparison compare(const ViewHistogram& kernel, const ViewHistogram& ref) {
 class DatasetTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DatasetTest, KernelMatchesCpuReference) {
+    if (!is_shipped(GetParam())) VISHIST_REQUIRE_DATASETS();
     const Volume& volume = dataset(GetParam());
     HistogramSettings settings;
     settings.ray_spacing = 4.0;  // reduced ray density keeps the double-precision reference fast
@@ -85,6 +92,7 @@ TEST_P(DatasetTest, KernelMatchesCpuReference) {
 }
 
 TEST_P(DatasetTest, VisibilitySumEqualsRayOpacity) {
+    if (!is_shipped(GetParam())) VISHIST_REQUIRE_DATASETS();
     const Volume& volume = dataset(GetParam());
     HistogramSettings settings;
     settings.ray_spacing = 3.0;
@@ -97,18 +105,25 @@ TEST_P(DatasetTest, VisibilitySumEqualsRayOpacity) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Shared, DatasetTest,
-                         ::testing::Values("neghip/neghip.nhdr", "engine/engine.nhdr", "cthead/CThead.nhdr",
-                                           "mri_colin27/ch2.nhdr", "lidc2_chest_ct/LIDC2.nhdr",
-                                           "headsq_quarter_mri/headsq_quarter.nhdr"),
-                         [](const auto& info) {
-                             std::string name = info.param.substr(0, info.param.find('/'));
-                             std::replace(name.begin(), name.end(), '-', '_');
-                             return name;
-                         });
+std::string volume_name(const ::testing::TestParamInfo<std::string>& info) {
+    std::string name = is_shipped(info.param) ? info.param.substr(5, info.param.find('.') - 5)
+                                              : info.param.substr(0, info.param.find('/'));
+    std::replace(name.begin(), name.end(), '-', '_');
+    return name;
+}
+
+// Shipped in the repository (data/README.md): always run.
+INSTANTIATE_TEST_SUITE_P(Shipped, DatasetTest,
+                         ::testing::Values("data/neghip.nhdr", "data/headsq_quarter.nhdr", "data/engine_crop.nhdr"),
+                         volume_name);
+// The datasets folder: run where it is present, reported as skipped where it is not.
+INSTANTIATE_TEST_SUITE_P(Datasets, DatasetTest,
+                         ::testing::Values("engine/engine.nhdr", "cthead/CThead.nhdr", "mri_colin27/ch2.nhdr",
+                                           "lidc2_chest_ct/LIDC2.nhdr"),
+                         volume_name);
 
 TEST(KernelInvariants, CountsDoNotDependOnTheTransferFunction) {
-    const Volume& volume = dataset("neghip/neghip.nhdr");
+    const Volume& volume = dataset("data/neghip.nhdr");
     HistogramSettings settings;
     settings.bins = 64;
     HistogramEngine engine(test::runtime(), volume);
@@ -131,8 +146,7 @@ TEST(KernelInvariants, CountsDoNotDependOnTheTransferFunction) {
     }
 }
 
-TEST(KernelInvariants, BitwiseDeterministicAcrossWorkGroupSizesAndTiles) {
-    const Volume& volume = dataset("engine/engine.nhdr");
+void expect_bitwise_deterministic(const Volume& volume) {
     HistogramSettings settings;
     settings.ray_spacing = 2.0;
     settings.bins = 256;
@@ -160,8 +174,7 @@ TEST(KernelInvariants, BitwiseDeterministicAcrossWorkGroupSizesAndTiles) {
         }
 }
 
-TEST(KernelInvariants, EarlyTerminationStaysWithinItsBound) {
-    const Volume& volume = dataset("engine/engine.nhdr");
+void expect_termination_within_bound(const Volume& volume) {
     HistogramSettings settings;
     settings.ray_spacing = 3.0;
     TfTable tf = structured_tf(256);
@@ -187,8 +200,23 @@ TEST(KernelInvariants, EarlyTerminationStaysWithinItsBound) {
     }
 }
 
+TEST(KernelInvariants, BitwiseDeterministicAcrossWorkGroupSizesAndTiles) {
+    expect_bitwise_deterministic(dataset("data/engine_crop.nhdr"));
+}
+TEST(DatasetsKernelInvariants, BitwiseDeterministicAcrossWorkGroupSizesAndTiles) {
+    VISHIST_REQUIRE_DATASETS();
+    expect_bitwise_deterministic(dataset("engine/engine.nhdr"));
+}
+TEST(KernelInvariants, EarlyTerminationStaysWithinItsBound) {
+    expect_termination_within_bound(dataset("data/engine_crop.nhdr"));
+}
+TEST(DatasetsKernelInvariants, EarlyTerminationStaysWithinItsBound) {
+    VISHIST_REQUIRE_DATASETS();
+    expect_termination_within_bound(dataset("engine/engine.nhdr"));
+}
+
 TEST(KernelInvariants, DepthAndViewTablesMatchTheReference) {
-    const Volume& volume = dataset("neghip/neghip.nhdr");
+    const Volume& volume = dataset("data/neghip.nhdr");
     HistogramSettings settings;
     settings.ray_spacing = 1.5;
     const TfTable base = structured_tf(256);
@@ -225,7 +253,7 @@ namespace vh {
 namespace {
 
 TEST(KernelInvariants, BinsThatDoNotDivideTheEntriesMatchTheReference) {
-    const Volume& volume = dataset("headsq_quarter_mri/headsq_quarter.nhdr");
+    const Volume& volume = dataset("data/headsq_quarter.nhdr");
     for (auto [bins, entries] : {std::pair{48, 256}, std::pair{32, 200}, std::pair{7, 7}}) {
         HistogramSettings settings;
         settings.ray_spacing = 3.0;
@@ -247,8 +275,8 @@ TEST(KernelInvariants, BinsThatDoNotDivideTheEntriesMatchTheReference) {
 namespace vh {
 namespace {
 
-TEST(KernelInvariants, ValueTableClassifiesLikeTheArithmetic) {
-    for (const char* name : {"cthead/CThead.nhdr", "neghip/neghip.nhdr"}) {
+void expect_table_like_arithmetic(const std::vector<std::string>& names) {
+    for (const std::string& name : names) {
         const Volume& volume = dataset(name);
         HistogramSettings settings;
         settings.ray_spacing = 3.0;
@@ -266,6 +294,14 @@ TEST(KernelInvariants, ValueTableClassifiesLikeTheArithmetic) {
             EXPECT_EQ(ha.visibility_sum, hb.visibility_sum) << name << " " << bins;
         }
     }
+}
+
+TEST(KernelInvariants, ValueTableClassifiesLikeTheArithmetic) {
+    expect_table_like_arithmetic({"data/headsq_quarter.nhdr", "data/neghip.nhdr"});
+}
+TEST(DatasetsKernelInvariants, ValueTableClassifiesLikeTheArithmetic) {
+    VISHIST_REQUIRE_DATASETS();
+    expect_table_like_arithmetic({"cthead/CThead.nhdr"});
 }
 
 }  // namespace

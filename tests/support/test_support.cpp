@@ -1,13 +1,20 @@
-// Shared test helpers: paths into ../shared/data and the project, temp dirs, synthetic volumes.
+// Shared test helpers: paths into the datasets folder ($VISHIST_DATA or ../shared/data) and the project, temp dirs, synthetic volumes.
 #include "support/test_support.hpp"
 
 #include <atomic>
+#include <cstdlib>
 #include <fstream>
 #include <unistd.h>
 
 namespace vh::test {
 
-std::filesystem::path shared_data(const std::string& relative) { return std::filesystem::path(VISHIST_SHARED_DATA) / relative; }
+std::filesystem::path shared_data(const std::string& relative) {
+    const char* from_env = std::getenv("VISHIST_DATA");
+    const std::filesystem::path root = from_env && *from_env ? from_env : VISHIST_SHARED_DATA;
+    return relative.empty() ? root : root / relative;
+}
+
+bool datasets_present() { return std::filesystem::is_directory(shared_data("")); }
 std::filesystem::path project_dir() { return std::filesystem::path(VISHIST_PROJECT_DIR); }
 
 std::filesystem::path temp_dir(const std::string& tag) {

@@ -1,0 +1,63 @@
+// Device memory limits (see device_memory.hpp).
+#include "cl/device_memory.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "cl/cl_runtime.hpp"
+#include "common/error.hpp"
+#include "core/checked_number.hpp"
+
+namespace vh {
+
+namespace {
+
+constexpr const char* kLimitVariable = "VISHIST_DEVICE_MEMORY_LIMIT";
+
+std::string mib(std::uint64_t bytes) {
+    const double m = static_cast<double>(bytes) / (1024.0 * 1024.0);
+    char text[64];
+    std::snprintf(text, sizeof text, m >= 10 ? "%.0f MiB" : "%.2f MiB", m);
+    return std::to_string(bytes) + " bytes (" + text + ")";
+}
+
+}  // namespace
+
+void apply_memory_limit(DeviceInfo& info) {
+    const char* text = std::getenv(kLimitVariable);
+    if (!text || !*text) return;
+    std::string s(text);
+    std::uint64_t scale = 1;
+    const char suffix = s.empty() ? '\0' : static_cast<char>(std::toupper(static_cast<unsigned char>(s.back())));
+    if (suffix == 'K' || suffix == 'M' || suffix == 'G') {
+        scale = suffix == 'K' ? 1024 : suffix == 'M' ? 1024 * 1024 : 1024ull * 1024 * 1024;
+        s.pop_back();
+    }
+    char* end = nullptr;
+    const double value = std::strtod(s.c_str(), &end);
+    if (s.empty() || end != s.c_str() + s.size())
+        throw UsageError(std::string(kLimitVariable) + " is '" + text + "', not a number of bytes (e.g. 64M)");
+    const auto limit = checked_integer<std::uint64_t>(value * static_cast<double>(scale), kLimitVariable,
+                                                      "limit in bytes", 1, std::uint64_t{1} << 60);
+    info.max_allocation = std::min(info.max_allocation, limit);
+    info.global_memory = std::min(info.global_memory, limit);
+}
+
+void check_device_memory(const ClRuntime& runtime, const std::string& what, std::uint64_t bytes,
+                         std::uint64_t total_bytes) {
+    const DeviceInfo& info = runtime.info();
+    const std::string advice =
+        ": use a device with more memory (--device, see `vishist devices`), a smaller volume (crop or downsample it), "
+        "or, for per-ray buffers, a larger --ray-spacing";
+    if (bytes > info.max_allocation)
+        throw Error(what + " needs one device buffer of " + mib(bytes) + ", more than the largest allocation of " +
+                    runtime.description() + ", " + mib(info.max_allocation) + advice);
+    if (total_bytes > info.global_memory)
+        throw Error(what + " needs " + mib(total_bytes) + " of device memory at once, more than the " +
+                    mib(info.global_memory) + " of " + runtime.description() + advice);
+}
+
+}  // namespace vh

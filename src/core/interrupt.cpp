@@ -1,0 +1,55 @@
+// Signal handlers for interrupts: remove the pending temporary file, print one line, _exit with 128 + signal.
+#include "core/interrupt.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <cstring>
+#include <unistd.h>
+
+namespace vh {
+
+namespace {
+
+// Process-wide by nature: a signal handler can reach nothing else. Written only by set_pending_temp_file().
+char g_pending[4096];
+std::atomic<bool> g_has_pending{false};
+
+void write_all(const char* text) {
+    std::size_t left = std::strlen(text);
+    while (left > 0) {
+        const ssize_t n = ::write(2, text, left);
+        if (n <= 0) return;
+        text += n;
+        left -= static_cast<std::size_t>(n);
+    }
+}
+
+extern "C" void on_interrupt(int sig) {
+    if (g_has_pending.load()) ::unlink(g_pending);
+    write_all(sig == SIGINT ? "vishist: error: interrupted (SIGINT); unfinished outputs were not written\n"
+                            : "vishist: error: terminated (SIGTERM); unfinished outputs were not written\n");
+    ::_exit(128 + sig);
+}
+
+}  // namespace
+
+void install_interrupt_handlers() {
+    struct sigaction action {};
+    action.sa_handler = on_interrupt;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, nullptr);
+    ::sigaction(SIGTERM, &action, nullptr);
+    std::signal(SIGXFSZ, SIG_IGN);
+}
+
+void set_pending_temp_file(const char* path) {
+    if (path == nullptr || std::strlen(path) >= sizeof g_pending) {
+        g_has_pending.store(false);
+        return;
+    }
+    g_has_pending.store(false);
+    std::memcpy(g_pending, path, std::strlen(path) + 1);
+    g_has_pending.store(true);
+}
+
+}  // namespace vh

@@ -1,0 +1,31 @@
+// Writing an output file where the user points: regular files atomically, symlinks followed, FIFOs/devices/"-" directly.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace vh {
+
+// What an output path leads to once symlinks are followed.
+enum class OutputKind {
+    File,            // a regular file or nothing yet: written to a temporary file beside it, then renamed over it
+    Stream,          // a FIFO, character device or socket: opened and written in place, never replaced
+    StandardOutput,  // "-": written to file descriptor 1
+};
+
+struct OutputTarget {
+    std::string given;               // the path as the user wrote it (for messages)
+    std::filesystem::path resolved;  // symlinks followed (the final target, which may not exist yet)
+    OutputKind kind = OutputKind::File;
+};
+
+// Follows symlinks (also a dangling one: its target is created) and classifies the target; throws InputError(path)
+// for a directory or a symlink loop.
+OutputTarget resolve_output(const std::string& path);
+
+// Writes `bytes` to `path` as described by OutputKind. A failure (full disk, RLIMIT_FSIZE, unwritable folder)
+// throws InputError(path, ...) and leaves an existing file unchanged and no temporary file behind; an interrupt
+// (core/interrupt.hpp) while writing removes the temporary file too.
+void write_output_file(const std::string& path, std::string_view bytes);
+
+}  // namespace vh
