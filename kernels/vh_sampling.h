@@ -4,6 +4,10 @@
 #define VH_SAMPLING_H
 
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
+/* Every a*b + c below is two roundings, never a fused multiply-add, on every device: sample positions and
+   classification follow one documented rule (docs/semantics.md, "Exact rounding"; render/sample_rule.hpp), which
+   the CPU reference follows too, so nearest-sampling counts agree exactly. mad() stays free to fuse. */
+#pragma OPENCL FP_CONTRACT OFF
 
 /* Tuning knobs: set by the host from one config struct (src/cl/kernel_config.hpp). */
 #ifndef VOXEL_T

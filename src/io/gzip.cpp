@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -12,6 +13,7 @@ namespace vh {
 
 namespace {
 constexpr std::size_t kMaxChunk = std::size_t{1} << 30;  // zlib counts in uInt
+constexpr std::size_t kStreamChunk = std::size_t{1} << 20;  // input buffer when streaming from a file
 }
 
 struct Inflater::State {
@@ -29,6 +31,13 @@ Inflater::Inflater(const std::byte* data, std::size_t size, Format format, FailF
     }
 }
 
+Inflater::Inflater(ReadFn read, std::uint64_t size, Format format, FailFn fail)
+    : Inflater(nullptr, 0, format, std::move(fail)) {
+    size_ = size;
+    read_ = std::move(read);
+    buffer_.resize(kStreamChunk);
+}
+
 Inflater::~Inflater() {
     if (state_) {
         inflateEnd(&state_->zs);
@@ -41,10 +50,28 @@ void Inflater::fail(const std::string& problem) const {
     throw std::logic_error("Inflater fail function returned");  // fail_fn_ must throw
 }
 
+void Inflater::ensure_input(std::size_t n) {
+    z_stream& zs = state_->zs;
+    if (!read_ || zs.avail_in >= n || consumed_ >= size_) return;
+    // Move what is left to the front of the buffer and read more after it.
+    std::size_t kept = zs.avail_in;
+    if (kept > 0) std::memmove(buffer_.data(), zs.next_in, kept);
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(buffer_.size() - kept, size_ - consumed_));
+    const std::size_t got = read_(buffer_.data() + kept, want);
+    if (got == 0) fail("read error in compressed data after " + std::to_string(consumed_) + " bytes");
+    consumed_ += got;
+    zs.next_in = reinterpret_cast<Bytef*>(buffer_.data());
+    zs.avail_in = static_cast<uInt>(kept + got);
+}
+
 void Inflater::refill_input() {
     z_stream& zs = state_->zs;
+    if (read_) {
+        if (zs.avail_in == 0) ensure_input(1);
+        return;
+    }
     if (zs.avail_in == 0 && consumed_ < size_) {
-        const std::size_t chunk = std::min(kMaxChunk, size_ - consumed_);
+        const std::size_t chunk = static_cast<std::size_t>(std::min<std::uint64_t>(kMaxChunk, size_ - consumed_));
         zs.next_in = reinterpret_cast<Bytef*>(const_cast<std::byte*>(data_ + consumed_));
         zs.avail_in = static_cast<uInt>(chunk);
         consumed_ += chunk;
@@ -52,17 +79,24 @@ void Inflater::refill_input() {
 }
 
 // Input bytes not yet consumed by zlib.
-static std::size_t remaining_input(const z_stream& zs, std::size_t size, std::size_t consumed) {
+static std::uint64_t remaining_input(const z_stream& zs, std::uint64_t size, std::uint64_t consumed) {
     return zs.avail_in + (size - consumed);
 }
 
 bool Inflater::start_next_member() {
     z_stream& zs = state_->zs;
-    const std::size_t left = remaining_input(zs, size_, consumed_);
+    const std::uint64_t left = remaining_input(zs, size_, consumed_);
     if (left == 0 || format_ == Format::Zlib) return false;
+    ensure_input(2);
+    if (read_) {
+        if (!has_gzip_magic(reinterpret_cast<const std::byte*>(zs.next_in), zs.avail_in)) return false;
+        if (inflateReset(&zs) != Z_OK) fail("cannot reset zlib");
+        ended_ = false;
+        return true;
+    }
     // Peek at the next two input bytes (they may straddle a chunk boundary only in >1 GiB inputs).
     const std::byte* next = zs.avail_in > 0 ? reinterpret_cast<const std::byte*>(zs.next_in) : data_ + consumed_;
-    const std::size_t contiguous = zs.avail_in > 0 ? zs.avail_in : size_ - consumed_;
+    const std::size_t contiguous = zs.avail_in > 0 ? zs.avail_in : static_cast<std::size_t>(size_ - consumed_);
     if (!has_gzip_magic(next, contiguous)) return false;
     if (inflateReset(&zs) != Z_OK) fail("cannot reset zlib");
     ended_ = false;
@@ -136,12 +170,22 @@ void Inflater::expect_end() {
     }
     // Anything left must be zero padding.
     z_stream& zs = state_->zs;
-    std::size_t trailing = 0;
+    std::uint64_t trailing = 0;
     auto is_zero = [](std::byte b) { return b == std::byte{0}; };
     const std::byte* tail = reinterpret_cast<const std::byte*>(zs.next_in);
-    bool zeros = std::all_of(tail, tail + zs.avail_in, is_zero) &&
-                 std::all_of(data_ + consumed_, data_ + size_, is_zero);
+    bool zeros = std::all_of(tail, tail + zs.avail_in, is_zero);
     trailing = remaining_input(zs, size_, consumed_);
+    if (read_) {
+        zs.avail_in = 0;
+        while (zeros && consumed_ < size_) {
+            ensure_input(1);
+            const std::byte* p = reinterpret_cast<const std::byte*>(zs.next_in);
+            zeros = std::all_of(p, p + zs.avail_in, is_zero);
+            zs.avail_in = 0;
+        }
+    } else {
+        zeros = zeros && std::all_of(data_ + consumed_, data_ + size_, is_zero);
+    }
     if (trailing > 0 && !zeros)
         fail(std::to_string(trailing) + " bytes of trailing garbage after the compressed stream");
 }

@@ -8,7 +8,8 @@
 
 namespace vh {
 
-// Decompresses a gzip (RFC 1952, concatenated members allowed) or zlib (RFC 1950) stream held in memory.
+// Decompresses a gzip (RFC 1952, concatenated members allowed) or zlib (RFC 1950) stream held in memory or read
+// in chunks from a file.
 // Gzip uses inflateInit2 with 16+MAX_WBITS, Zlib plain MAX_WBITS, Auto 32+MAX_WBITS.
 // Every error is reported through `fail(problem)`, which must throw (readers pass one that throws InputError
 // naming the file); the Inflater never produces more bytes than asked for, so a hostile stream cannot
@@ -18,7 +19,13 @@ public:
     enum class Format { Gzip, Zlib, Auto };  // Auto: gzip or zlib, told by the stream's header
     using FailFn = std::function<void(const std::string& problem)>;
 
+    // Reads up to `max` input bytes into `out` and returns how many (0 only at a read error).
+    using ReadFn = std::function<std::size_t(std::byte* out, std::size_t max)>;
+
     Inflater(const std::byte* data, std::size_t size, Format format, FailFn fail);
+    // Streams `size` input bytes from `read` through a 1 MiB buffer, so a file is never held in memory compressed
+    // beside its decompressed volume (peak memory: the output plus about 1 MiB).
+    Inflater(ReadFn read, std::uint64_t size, Format format, FailFn fail);
     ~Inflater();
     Inflater(const Inflater&) = delete;
     Inflater& operator=(const Inflater&) = delete;
@@ -36,14 +43,18 @@ public:
 private:
     [[noreturn]] void fail(const std::string& problem) const;
     void refill_input();
+    // Streaming: makes at least `n` input bytes available in zlib's window when the input holds that many.
+    void ensure_input(std::size_t n);
     bool start_next_member();  // after a member ended: true if another gzip member follows
     void inflate_some(std::byte* out, std::size_t n, std::size_t& got, bool& ended);
 
     struct State;
     State* state_;
     const std::byte* data_;
-    std::size_t size_;
-    std::size_t consumed_ = 0;  // input bytes handed to zlib so far
+    std::uint64_t size_;
+    std::uint64_t consumed_ = 0;  // input bytes handed to zlib so far (streaming: read from the source)
+    ReadFn read_;                 // set when streaming
+    std::vector<std::byte> buffer_;
     Format format_;
     FailFn fail_fn_;
     std::uint64_t produced_ = 0;

@@ -84,13 +84,13 @@ Volume read_nifti(const std::string& path) {
     const auto magic = read_bytes(src, 0, 2);
     const bool gz = has_gzip_magic(magic.data(), magic.size());
 
-    std::vector<std::byte> compressed;
+    std::ifstream compressed;
     std::optional<Inflater> inflater;
     std::vector<std::byte> hbytes;
     if (gz) {
         if (size > kMaxVolumeBytes) src.fail("compressed file of " + std::to_string(size) + " bytes is too large");
-        compressed = read_bytes(src, 0, size);
-        inflater.emplace(compressed.data(), compressed.size(), Inflater::Format::Gzip, src.fail_fn());
+        compressed = open_input(src);  // streamed: never held in memory beside the volume
+        inflater.emplace(stream_reader(compressed), size, Inflater::Format::Gzip, src.fail_fn());
         hbytes.resize(kHeaderBytes);
         inflater->read(hbytes.data(), kHeaderBytes);
     } else {
@@ -139,8 +139,13 @@ Volume read_nifti(const std::string& path) {
     const auto vox_offset = checked_integer<std::uint64_t>(double{h.vox_offset}, path, "vox_offset", 348, 1000000000000);
 
     const std::uint64_t expected = payload_bytes(src, dims, type);
+    // Scaling: slope 0 (or not finite) means none; (1, 0) is the identity.
+    const bool scale = std::isfinite(h.scl_slope) && h.scl_slope != 0 && !(h.scl_slope == 1 && h.scl_inter == 0);
+    const std::uint64_t voxels = expected / voxel_size(type);
     std::vector<std::byte> bytes;
     if (gz) {
+        // Room for the float32 result up front: the scaling below then works in place, without a second buffer.
+        if (scale) bytes.reserve(static_cast<std::size_t>(voxels * 4));
         if (vox_offset + expected > max_inflated_size(size))
             src.fail("truncated data: " + std::to_string(size) + " compressed bytes cannot hold the " +
                      std::to_string(expected) + " bytes the header says");
@@ -152,21 +157,19 @@ Volume read_nifti(const std::string& path) {
         bytes = read_raw_payload(src, vox_offset, false, expected);
     }
 
-    // Scaling: slope 0 (or not finite) means none; (1, 0) is the identity.
-    const bool scale = std::isfinite(h.scl_slope) && h.scl_slope != 0 && !(h.scl_slope == 1 && h.scl_inter == 0);
     if (!scale) return make_volume(path, dims, spacing, type, std::move(bytes), h.big_endian);
     if (!std::isfinite(h.scl_inter)) src.fail("scl_inter is not a finite number");
     Volume stored = make_volume(path, dims, spacing, type, std::move(bytes), h.big_endian);
     const std::int64_t n = stored.voxel_count();
-    std::vector<std::byte> scaled(static_cast<std::size_t>(n) * 4);
     const double slope = h.scl_slope, inter = h.scl_inter;
-    for (std::int64_t i = 0; i < n; ++i) {
+    // In place, last voxel first: voxel i is read from [i*size, (i+1)*size) before [4i, 4i+4) is written, and every
+    // write lands at or past the voxels still to be read (size <= 4).
+    stored.data.resize(static_cast<std::size_t>(n) * 4);
+    for (std::int64_t i = n - 1; i >= 0; --i) {
         const float f = static_cast<float>(slope * stored.value_at(i) + inter);
-        std::memcpy(scaled.data() + 4 * i, &f, 4);
+        std::memcpy(stored.data.data() + 4 * i, &f, 4);
     }
-    stored.data.clear();
-    stored.data.shrink_to_fit();
-    return make_volume(path, dims, spacing, VoxelType::Float32, std::move(scaled), kHostIsBigEndian);
+    return make_volume(path, dims, spacing, VoxelType::Float32, std::move(stored.data), kHostIsBigEndian);
 }
 
 }  // namespace vh

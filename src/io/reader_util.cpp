@@ -40,10 +40,17 @@ std::uint64_t file_size(const Source& src) {
     return size;
 }
 
-static std::ifstream open_input(const Source& src) {
+std::ifstream open_input(const Source& src) {
     std::ifstream in(src.file, std::ios::binary);
     if (!in) src.fail(std::string("cannot open: ") + std::strerror(errno));
     return in;
+}
+
+Inflater::ReadFn stream_reader(std::istream& in) {
+    return [&in](std::byte* out, std::size_t max) -> std::size_t {
+        in.read(reinterpret_cast<char*>(out), static_cast<std::streamsize>(max));
+        return in.gcount() > 0 ? static_cast<std::size_t>(in.gcount()) : 0;
+    };
 }
 
 std::vector<std::byte> read_bytes(const Source& src, std::uint64_t offset, std::uint64_t n) {
@@ -130,8 +137,10 @@ std::vector<std::byte> read_compressed_payload(const Source& src, std::uint64_t 
     if (__builtin_add_overflow(skip, expected, &wanted) || wanted > max_inflated_size(avail))
         src.fail("truncated data: " + std::to_string(avail) + " compressed bytes cannot hold the " +
                  std::to_string(expected) + " bytes the header says");
-    const std::vector<std::byte> compressed = read_bytes(src, offset, avail);
-    Inflater inflater(compressed.data(), compressed.size(), format, src.fail_fn());
+    // Streamed through a 1 MiB buffer straight into the volume's buffer: peak memory is the volume plus ~1 MiB.
+    std::ifstream in = open_input(src);
+    in.seekg(static_cast<std::streamoff>(offset));
+    Inflater inflater(stream_reader(in), avail, format, src.fail_fn());
     inflater.skip(skip);
     std::vector<std::byte> out(static_cast<std::size_t>(expected));
     inflater.read(out.data(), out.size());

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -27,6 +28,10 @@ struct Source {
 
 // Size of the file in bytes; fails if it is missing, unreadable or not a regular file.
 std::uint64_t file_size(const Source& src);
+// The file opened for reading (fails with the reason when it cannot be).
+std::ifstream open_input(const Source& src);
+// An Inflater input that reads from `in` (which must outlive the Inflater).
+Inflater::ReadFn stream_reader(std::istream& in);
 // Exactly `n` bytes from `offset`; fails if the file is shorter.
 std::vector<std::byte> read_bytes(const Source& src, std::uint64_t offset, std::uint64_t n);
 // Up to `max` bytes from the start of the file.

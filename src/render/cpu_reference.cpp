@@ -1,4 +1,5 @@
-// Double-precision, sample-by-sample implementation of the visibility histogram (SPEC §1-4).
+// Double-precision, sample-by-sample implementation of the visibility histogram (SPEC §1-4), with the kernels'
+// position and classification rounding (render/sample_rule.hpp) so that nearest-sampling counts agree exactly.
 #include "render/cpu_reference.hpp"
 
 #include <algorithm>
@@ -6,6 +7,7 @@
 #include <thread>
 
 #include "common/error.hpp"
+#include "render/sample_rule.hpp"
 #include "render/view_geometry.hpp"
 
 namespace vh {
@@ -17,14 +19,9 @@ double voxel_coordinate(double p, std::int64_t n, double spacing) { return (p + 
 
 }  // namespace
 
-double reference_sample(const Volume& volume, double px, double py, double pz, Interpolation interpolation) {
-    const double c[3] = {voxel_coordinate(px, volume.dims[0], volume.spacing[0]),
-                         voxel_coordinate(py, volume.dims[1], volume.spacing[1]),
-                         voxel_coordinate(pz, volume.dims[2], volume.spacing[2])};
+double reference_sample_voxel(const Volume& volume, const std::array<double, 3>& c, Interpolation interpolation) {
     if (interpolation == Interpolation::Nearest) {
-        std::int64_t idx[3];
-        for (int a = 0; a < 3; ++a)
-            idx[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(c[a] + 0.5)), 0, volume.dims[a] - 1);
+        const auto idx = nearest_voxel(c, volume.dims);
         return volume.value(idx[0], idx[1], idx[2]);
     }
     std::int64_t i0[3], i1[3];
@@ -45,6 +42,13 @@ double reference_sample(const Volume& volume, double px, double py, double pz, I
     return result;
 }
 
+double reference_sample(const Volume& volume, double px, double py, double pz, Interpolation interpolation) {
+    const std::array<double, 3> c = {voxel_coordinate(px, volume.dims[0], volume.spacing[0]),
+                                     voxel_coordinate(py, volume.dims[1], volume.spacing[1]),
+                                     voxel_coordinate(pz, volume.dims[2], volume.spacing[2])};
+    return reference_sample_voxel(volume, c, interpolation);
+}
+
 double corrected_opacity(double alpha, double step_ratio) {
     if (alpha <= 0.0) return 0.0;
     if (alpha >= 1.0) return 1.0;
@@ -62,7 +66,9 @@ ViewHistogram reference_histogram(const Volume& volume, const TfTable& tf, const
         throw UsageError("TF table has " + std::to_string(tf.entries) + " entries, settings ask for " +
                          std::to_string(settings.tf_entries));
     const ViewGeometry g = make_view_geometry(volume, view, settings.step, settings.ray_spacing);
+    const SampleGrid grid(g, volume);  // positions, box and rounding exactly as the kernels (render/sample_rule.hpp)
     const auto [lo, hi] = value_range(volume, settings);
+    const ValueClassifier classifier(lo, hi);
     const int bins = settings.bins, entries = settings.tf_entries;
 
     // Rows of rays are split into fixed chunks whose partial sums are added in chunk order, so the result does not
@@ -86,19 +92,17 @@ ViewHistogram reference_histogram(const Volume& volume, const TfTable& tf, const
                 double transmittance = 1.0;
                 bool terminated = false;
                 for (int k = 0; k < g.samples_per_ray; ++k) {
-                    const glm::dvec3 p = g.sample_position(a, b, k);
-                    if (!g.inside_box(p)) continue;
-                    const double f = reference_sample(volume, p.x, p.y, p.z, settings.interpolation);
-                    const double t = hi > lo ? (f - lo) * bins / (hi - lo) : 0.0;
-                    const int bin = std::clamp(static_cast<int>(std::floor(t)), 0, bins - 1);
+                    const std::array<double, 3> c = grid.position(a, b, k);
+                    if (!grid.inside(c)) continue;
+                    const double f = reference_sample_voxel(volume, c, settings.interpolation);
+                    const int bin = classifier.cell(f, bins);
                     part.count[bin] += 1;
                     if (terminated) continue;
                     if (settings.ert > 0.0 && transmittance < settings.ert) {
                         terminated = true;
                         continue;
                     }
-                    const double te = hi > lo ? (f - lo) * entries / (hi - lo) : 0.0;
-                    const int entry = std::clamp(static_cast<int>(std::floor(te)), 0, entries - 1);
+                    const int entry = classifier.cell(f, entries);
                     int row = 0;
                     if (tf.row_kind == TfRows::PerSlice) row = std::min(k, tf.rows - 1);
                     if (tf.row_kind == TfRows::PerView) row = std::min(view_index, tf.rows - 1);

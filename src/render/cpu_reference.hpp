@@ -1,5 +1,6 @@
 // The CPU reference of SPEC §1-4 in plain double-precision C++: the oracle every kernel test compares against.
 #pragma once
+#include <array>
 #include <vector>
 
 #include "io/volume.hpp"
@@ -11,13 +12,17 @@ namespace vh {
 // Field value f(p) at a world point p inside the box (SPEC §1), trilinear or nearest, in double.
 double reference_sample(const Volume& volume, double px, double py, double pz, Interpolation interpolation);
 
+// The same at continuous voxel coordinate c (voxel centres at integers); nearest takes nearest_voxel(c).
+double reference_sample_voxel(const Volume& volume, const std::array<double, 3>& c, Interpolation interpolation);
+
 // SPEC §3 opacity correction, -expm1(ratio * log1p(-alpha)), exact at 0 and 1.
 double corrected_opacity(double alpha, double step_ratio);
 
 // Value range used for classification: settings.range or the volume's min/max.
 std::pair<double, double> value_range(const Volume& volume, const HistogramSettings& settings);
 
-// One view's histogram computed sample by sample, testing every sample against the box.
+// One view's histogram computed sample by sample, testing every sample against the box. Positions, the box test,
+// the nearest voxel and the bin/entry follow the kernels' rounding (render/sample_rule.hpp, docs/semantics.md).
 // `view_index` selects the row of a per-view TF. Uses up to `threads` threads; the result does not depend on it.
 ViewHistogram reference_histogram(const Volume& volume, const TfTable& tf, const HistogramSettings& settings,
                                   const View& view, int view_index = 0, int threads = 2);

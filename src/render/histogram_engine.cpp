@@ -9,6 +9,7 @@
 #include "cl/device_memory.hpp"
 #include "common/error.hpp"
 #include "render/cpu_reference.hpp"
+#include "render/sample_rule.hpp"
 #include "render/view_geometry.hpp"
 #include "render/kernel_view.hpp"
 #include "vh_types.h"
@@ -196,10 +197,8 @@ std::vector<cl_ushort> HistogramEngine::value_class_table(const HistogramSetting
     const int first = volume_.type == VoxelType::Int16 ? -32768 : 0;
     const int count = volume_.type == VoxelType::UInt8 ? 256 : 65536;
     std::vector<cl_ushort> table(2 * static_cast<std::size_t>(count));
-    auto cell = [&](double v, int cells) {
-        if (!(hi > lo)) return 0;
-        return std::clamp(static_cast<int>(std::floor((v - lo) * cells / (hi - lo))), 0, cells - 1);
-    };
+    const ValueClassifier classifier(lo, hi);  // the arithmetic path's rule (render/sample_rule.hpp)
+    auto cell = [&](double v, int cells) { return classifier.cell(v, cells); };
     for (int i = 0; i < count; ++i) {
         table[2 * i] = static_cast<cl_ushort>(cell(first + i, settings.tf_entries));
         table[2 * i + 1] = static_cast<cl_ushort>(cell(first + i, settings.bins));

@@ -1,0 +1,198 @@
+// The CLI's promises under faults (docs/reliability.md): outputs through symlinks, FIFOs and "-" go where the user
+// points; a full file system (RLIMIT_FSIZE), an unwritable folder, Ctrl-C during a sweep and a device too small for
+// the volume each end with one clear line, a non-zero exit and no partial output; the reproducers of issue 12 fail.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+extern char** environ;
+
+namespace vh {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path binary() { return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "vishist"; }
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+struct Result {
+    int status;  // exit status (128 + signal when killed)
+    std::string out, err;
+};
+
+// Runs `prefix vishist args` through the shell in the project folder (prefix: ulimit, env, setpriv).
+Result run(const std::string& args, const fs::path& dir, const std::string& prefix = "") {
+    const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
+    const std::string command = "cd '" + test::project_dir().string() + "' && " + prefix + " '" + binary().string() +
+                                "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+    const int raw = std::system(("bash -c \"" + command + "\"").c_str());
+    const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+    return {status, slurp(out), slurp(err)};
+}
+
+int error_lines(const std::string& err) {
+    int n = 0;
+    std::istringstream lines(err);
+    for (std::string line; std::getline(lines, line);) n += line.find("error:") != std::string::npos;
+    return n;
+}
+
+std::vector<std::string> names_in(const fs::path& dir) {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+const std::string kSmall = "histogram data/neghip.nhdr --views 2 --bins 8 --ray-spacing 3";
+
+TEST(ReliabilityCli, JsonThroughASymlinkUpdatesTheTargetAndKeepsTheLink) {
+    const auto dir = test::temp_dir("rel-link");
+    fs::create_directories(dir / "store");
+    test::write_file(dir / "store/h.json", "old");
+    fs::create_symlink(dir / "store/h.json", dir / "h.json");
+    const Result r = run(kSmall + " --json " + (dir / "h.json").string(), dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(fs::is_symlink(dir / "h.json"));
+    EXPECT_EQ(nlohmann::json::parse(slurp(dir / "store/h.json"))["settings"]["bins"], 8);
+    EXPECT_EQ(names_in(dir / "store"), std::vector<std::string>{"h.json"});
+}
+
+TEST(ReliabilityCli, JsonIntoAFifoAndToStandardOutput) {
+    const auto dir = test::temp_dir("rel-fifo");
+    const auto fifo = dir / "pipe";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    std::string received;
+    std::thread reader([&] { received = slurp(fifo); });
+    const Result r = run(kSmall + " --json " + fifo.string(), dir);
+    reader.join();
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(received)["views"].size(), 2u);
+    struct stat st {};
+    ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
+    EXPECT_TRUE(S_ISFIFO(st.st_mode));
+    const Result dash = run(kSmall + " --json - --csv " + (dir / "h.csv").string(), dir);
+    ASSERT_EQ(dash.status, 0) << dash.err;
+    EXPECT_EQ(nlohmann::json::parse(dash.out)["settings"]["bins"], 8);
+    EXPECT_FALSE(fs::exists(test::project_dir() / "-"));
+}
+
+TEST(ReliabilityCli, FullFileSystemFailsCleanlyAndKeepsTheOldFile) {
+    const auto dir = test::temp_dir("rel-full");
+    test::write_file(dir / "h.json", "old contents");
+    // ulimit -f counts 1024-byte blocks: the histogram JSON (several KB) cannot be written.
+    const Result r = run(kSmall + " --json " + (dir / "h.json").string(), dir, "ulimit -f 2 &&");
+    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(error_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("h.json"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+    EXPECT_EQ(slurp(dir / "h.json"), "old contents");
+    EXPECT_EQ(names_in(dir), (std::vector<std::string>{"h.json", "stderr.txt", "stdout.txt"}));
+}
+
+TEST(ReliabilityCli, UnwritableFolderFailsCleanly) {
+    const auto dir = test::temp_dir("rel-ro");
+    fs::create_directories(dir / "ro");
+    ::chmod((dir / "ro").c_str(), 0555);
+    // Root ignores permission bits, so the command runs as nobody (setpriv) when the test runs as root.
+    // PoCL then needs a kernel cache folder it may write.
+    fs::create_directories(dir / "pocl-cache");
+    ::chmod((dir / "pocl-cache").c_str(), 0777);
+    const std::string prefix = ::geteuid() == 0 ? "POCL_CACHE_DIR=" + (dir / "pocl-cache").string() +
+                                                      " setpriv --reuid=65534 --regid=65534 --clear-groups"
+                                                : "";
+    const Result r = run(kSmall + " --json " + (dir / "ro/h.json").string(), dir, prefix);
+    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(error_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("cannot create a file in " + (dir / "ro").string()), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_empty(dir / "ro"));
+}
+
+TEST(ReliabilityCli, CtrlCDuringASweepLeavesNoOutput) {
+    const auto dir = test::temp_dir("rel-sigint");
+    const auto png = dir / "sweep.png", json = dir / "sweep.json", err = dir / "stderr.txt";
+    const std::string bin = binary().string(), vol = (test::project_dir() / "data/headsq_quarter.nhdr").string();
+    std::vector<std::string> args = {bin, "sweep", vol, "--views", "100000", "--ray-spacing", "0.5",
+                                     "-o", png.string(), "--json", json.string()};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&actions);
+    std::this_thread::sleep_for(std::chrono::seconds(3));  // well into the sweep's histograms
+    ASSERT_EQ(::kill(pid, SIGINT), 0);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const std::string message = slurp(err);
+    EXPECT_NE(message.find("interrupted (SIGINT)"), std::string::npos) << message;
+    EXPECT_EQ(error_lines(message), 1) << message;
+    EXPECT_EQ(names_in(dir), std::vector<std::string>{"stderr.txt"});  // no PNG, no JSON, no temporary file
+}
+
+TEST(ReliabilityCli, VolumeLargerThanTheDeviceAllocationIsRefusedBeforeUpload) {
+    const auto dir = test::temp_dir("rel-devmem");
+    // neghip is 287496 bytes; a 256 KiB cap (docs/reliability.md) stands in for a small device.
+    const Result r = run(kSmall + " --json " + (dir / "h.json").string(), dir, "VISHIST_DEVICE_MEMORY_LIMIT=256K");
+    EXPECT_NE(r.status, 0);
+    EXPECT_EQ(error_lines(r.err), 1) << r.err;
+    EXPECT_NE(r.err.find("the volume data/neghip.nhdr needs one device buffer of 287496 bytes"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("largest allocation"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("262144 bytes"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("--device"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "h.json"));
+    const Result bad = run(kSmall, dir, "VISHIST_DEVICE_MEMORY_LIMIT=lots");
+    EXPECT_NE(bad.status, 0);
+    EXPECT_NE(bad.err.find("VISHIST_DEVICE_MEMORY_LIMIT is 'lots'"), std::string::npos) << bad.err;
+}
+
+// Issue 12's reproducers: `goal` must not write a goal file from "bins": 1e10, and `distance` must not print 0 for
+// counts of 1e300.
+TEST(ReliabilityCli, HistogramFilesWithOutOfRangeNumbersAreRejected) {
+    const auto dir = test::temp_dir("rel-numbers");
+    const Result good = run(kSmall + " --json " + (dir / "h.json").string(), dir);
+    ASSERT_EQ(good.status, 0) << good.err;
+    auto doc = nlohmann::json::parse(slurp(dir / "h.json"));
+    auto bins = doc;
+    bins["settings"]["bins"] = 1e10;
+    std::ofstream(dir / "bins.json") << bins.dump();
+    const Result g = run("goal " + (dir / "bins.json").string() + " --interval 0.2 0.4 --scale 2 -o " +
+                             (dir / "goal.json").string(), dir);
+    EXPECT_NE(g.status, 0);
+    EXPECT_NE(g.err.find("\"settings.bins\" is 10000000000, must be a whole number in [1, 65536]"), std::string::npos) << g.err;
+    EXPECT_FALSE(fs::exists(dir / "goal.json"));
+    auto counts = doc;
+    counts["views"][0]["count"][0] = 1e300;
+    std::ofstream(dir / "counts.json") << counts.dump();
+    const Result d = run("distance " + (dir / "counts.json").string() + " " + (dir / "h.json").string() + " --metric l1",
+                         dir);
+    EXPECT_NE(d.status, 0);
+    EXPECT_NE(d.err.find("\"views[0].count[0]\" is 1.0000000000000001e+300"), std::string::npos) << d.err;
+    EXPECT_EQ(error_lines(d.err), 1) << d.err;
+}
+
+}  // namespace
+}  // namespace vh
