@@ -74,7 +74,12 @@ Int checked_integer(const nlohmann::json& value, const std::string& file, const 
 // A JSON value that must be a finite number in [lo, hi]; throws InputError(file, ...).
 inline double checked_double(const nlohmann::json& value, const std::string& file, const std::string& key, double lo,
                              double hi) {
-    const std::string rule = ", must be a number in [" + checked_detail::show(lo) + ", " + checked_detail::show(hi) + "]";
+    const bool unbounded_above = hi >= std::numeric_limits<double>::max();
+    const std::string rule = unbounded_above ? (lo > 0 && lo <= std::numeric_limits<double>::min()
+                                                    ? std::string(", must be a positive number")
+                                                    : ", must be a number >= " + checked_detail::show(lo))
+                                             : ", must be a number in [" + checked_detail::show(lo) + ", " +
+                                                   checked_detail::show(hi) + "]";
     if (!value.is_number()) throw InputError(file, "\"" + key + "\" is " + std::string(value.type_name()) + ", not a number" + rule);
     const double v = value.get<double>();
     if (!std::isfinite(v)) throw InputError(file, "\"" + key + "\" is NaN or infinite" + rule);
@@ -82,9 +87,13 @@ inline double checked_double(const nlohmann::json& value, const std::string& fil
     return v;
 }
 
-// The same for a finite number without bounds beyond finiteness.
+// A JSON value that must be a finite number (no bounds beyond that); throws InputError(file, ...).
 inline double checked_finite(const nlohmann::json& value, const std::string& file, const std::string& key) {
-    return checked_double(value, file, key, -std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
+    if (!value.is_number())
+        throw InputError(file, "\"" + key + "\" is " + std::string(value.type_name()) + ", not a number");
+    const double v = value.get<double>();
+    if (!std::isfinite(v)) throw InputError(file, "\"" + key + "\" is NaN or infinite, must be a finite number");
+    return v;
 }
 
 }  // namespace vh

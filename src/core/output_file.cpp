@@ -2,7 +2,9 @@
 #include "core/output_file.hpp"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <iostream>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -61,7 +63,11 @@ void write_stream(const OutputTarget& target, std::string_view bytes) {
 void write_replacing(const OutputTarget& target, std::string_view bytes) {
     const fs::path& final_path = target.resolved;
     const fs::path dir = final_path.has_parent_path() ? final_path.parent_path() : fs::path(".");
-    const fs::path temp = dir / ("." + final_path.filename().string() + ".tmp" + std::to_string(::getpid()));
+    std::string temp_name = ".";  // built by appending: GCC 12 warns (-Wrestrict, falsely) on "." + string
+    temp_name += final_path.filename().string();
+    temp_name += ".tmp";
+    temp_name += std::to_string(::getpid());
+    const fs::path temp = dir / temp_name;
     // A file that exists keeps its permission bits; a new one gets 0666 less the umask, as the shell would.
     struct stat existing {};
     const bool exists = ::stat(final_path.c_str(), &existing) == 0;
@@ -122,6 +128,8 @@ void write_output_file(const std::string& path, std::string_view bytes) {
     const OutputTarget target = resolve_output(path);
     switch (target.kind) {
         case OutputKind::StandardOutput:
+            std::cout.flush();  // keep the order of anything printed before
+            std::fflush(stdout);
             if (!write_all(1, bytes)) throw InputError("-", "cannot write to standard output: " + why());
             return;
         case OutputKind::Stream: write_stream(target, bytes); return;

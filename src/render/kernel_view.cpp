@@ -7,8 +7,11 @@ namespace {
 
 void split(const glm::dvec3& value, float hi[4], float lo[4]) {
     for (int a = 0; a < 3; ++a) {
-        hi[a] = static_cast<float>(value[a]);
-        lo[a] = static_cast<float>(value[a] - static_cast<double>(hi[a]));
+        // volatile: GCC 12 at -O3 folded double(float(x)) back to x here, so lo was always 0 and the kernels'
+        // positions had float precision (~1e-6 voxel) instead of 48 bits (found by the ExactTies tests).
+        const volatile float rounded = static_cast<float>(value[a]);
+        hi[a] = rounded;
+        lo[a] = static_cast<float>(value[a] - static_cast<double>(rounded));
     }
     hi[3] = lo[3] = 0.0f;
 }

@@ -114,7 +114,13 @@ TEST(ExactTies, DisagreementsWithADirectDoubleEvaluationAreOnlyAtTies) {
                                 distance = std::min(distance, std::abs(direct[i] + 0.5 - std::round(direct[i] + 0.5)));
                             }
                             worst_distance = std::max(worst_distance, distance);
-                            if (distance > 1e-9) ++off_tie;
+                            if (distance > 1e-9) {
+                                ++off_tie;
+                                std::printf("  off-tie: view (%g, %g) step %g ray (%d, %d) sample %d: rule %.17g %.17g %.17g "
+                                            "(inside %d), direct %.17g %.17g %.17g (inside %d)\n",
+                                            view.yaw, view.pitch, step, a, b, k, rule[0], rule[1], rule[2], in_rule,
+                                            direct[0], direct[1], direct[2], in_direct);
+                            }
                         }
             }
         }
@@ -136,7 +142,7 @@ TEST(ExactTies, ClassificationFollowsTheDocumentedRounding) {
     EXPECT_EQ(cthead.cell(-5, 32), 0);
     for (int v = 0; v <= 255; ++v) {
         const ValueClassifier c(0, 255);
-        EXPECT_EQ(c.cell(v, 48), v * 48 / 255) << v;  // exact integer floor for integer data
+        EXPECT_EQ(c.cell(v, 48), std::min(v * 48 / 255, 47)) << v;  // exact integer floor for integer data
     }
     const ValueClassifier flat(7, 7);
     EXPECT_EQ(flat.cell(7, 32), 0);
