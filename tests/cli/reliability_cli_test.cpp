@@ -97,15 +97,21 @@ TEST(ReliabilityCli, JsonIntoAFifoAndToStandardOutput) {
 
 TEST(ReliabilityCli, FullFileSystemFailsCleanlyAndKeepsTheOldFile) {
     const auto dir = test::temp_dir("rel-full");
-    test::write_file(dir / "h.json", "old contents");
-    // ulimit -f counts 1024-byte blocks: the histogram JSON (several KB) cannot be written.
-    const Result r = run(kSmall + " --json " + (dir / "h.json").string(), dir, "ulimit -f 2 &&");
-    EXPECT_NE(r.status, 0);
+    // A 4096-bin histogram gives a goal file of about 200 KB. `goal` needs no OpenCL device, whose compiler would
+    // itself trip over the limit (PoCL writes its kernel cache on every run).
+    const Result h = run("histogram data/neghip.nhdr --views 1 --bins 4096 --ray-spacing 3 --json " +
+                             (dir / "h.json").string(), dir);
+    ASSERT_EQ(h.status, 0) << h.err;
+    test::write_file(dir / "goal.json", "old contents");
+    // ulimit -f counts 1024-byte blocks: 16 KiB is far below the goal file.
+    const Result r = run("goal " + (dir / "h.json").string() + " --interval 0.2 0.4 --scale 2 -o " +
+                             (dir / "goal.json").string(), dir, "ulimit -f 16 &&");
+    EXPECT_EQ(r.status, 1);
     EXPECT_EQ(error_lines(r.err), 1) << r.err;
-    EXPECT_NE(r.err.find("h.json"), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
-    EXPECT_EQ(slurp(dir / "h.json"), "old contents");
-    EXPECT_EQ(names_in(dir), (std::vector<std::string>{"h.json", "stderr.txt", "stdout.txt"}));
+    EXPECT_NE(r.err.find("goal.json: write failed: File too large (the output was not changed)"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(slurp(dir / "goal.json"), "old contents");
+    EXPECT_EQ(names_in(dir), (std::vector<std::string>{"goal.json", "h.json", "stderr.txt", "stdout.txt"}));
 }
 
 TEST(ReliabilityCli, UnwritableFolderFailsCleanly) {
