@@ -147,7 +147,10 @@ TEST(ReliabilityCli, CtrlCDuringASweepLeavesNoOutput) {
     pid_t pid = 0;
     ASSERT_EQ(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ), 0);
     posix_spawn_file_actions_destroy(&actions);
-    std::this_thread::sleep_for(std::chrono::seconds(3));  // well into the sweep's histograms
+    // Wait until it has opened the device (its first line), so the signal lands in the sweep, not in start-up.
+    for (int i = 0; i < 600 && slurp(err).find("device") == std::string::npos; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::this_thread::sleep_for(std::chrono::seconds(1));
     ASSERT_EQ(::kill(pid, SIGINT), 0);
     int status = 0;
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);

@@ -6,9 +6,16 @@ add_test(NAME fuzz_corpus_replay COMMAND fuzz_corpus_replay ${CMAKE_CURRENT_SOUR
 set_tests_properties(fuzz_corpus_replay PROPERTIES TIMEOUT 600 LABELS fuzz)
 
 if(VISHIST_FUZZ)
+  # The readers' closure only (no OpenCL, no images), so the instrumented fuzz build stays small.
+  file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/core/*.cpp ${CMAKE_SOURCE_DIR}/src/io/*.cpp
+       ${CMAKE_SOURCE_DIR}/src/tf/*.cpp ${CMAKE_SOURCE_DIR}/src/analysis/*.cpp)
+  add_library(vishist_fuzz_readers STATIC ${fuzz_sources} ${CMAKE_SOURCE_DIR}/src/search/goal.cpp
+              ${CMAKE_SOURCE_DIR}/src/search/search_report.cpp ${CMAKE_SOURCE_DIR}/src/render/histogram_types.cpp)
+  target_include_directories(vishist_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/kernels)
+  target_link_libraries(vishist_fuzz_readers PUBLIC ZLIB::ZLIB nlohmann_json::nlohmann_json glm::glm)
   foreach(name nrrd metaimage nifti nifti_gz tf histogram)
     add_executable(fuzz_${name} fuzz_${name}.cpp fuzz_targets.cpp)
-    target_link_libraries(fuzz_${name} PRIVATE vishist_core ZLIB::ZLIB)
+    target_link_libraries(fuzz_${name} PRIVATE vishist_fuzz_readers)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()
