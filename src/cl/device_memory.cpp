@@ -8,7 +8,7 @@
 #include <string>
 
 #include "cl/cl_runtime.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "core/checked_number.hpp"
 
 namespace vh {

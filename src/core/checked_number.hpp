@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 // Every float->integer conversion of a value that came from a file goes through checked_integer() (grep for it):
 // the value must be finite, whole and inside [lo, hi] before the cast, so no cast can be undefined behaviour.

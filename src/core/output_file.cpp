@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "core/interrupt.hpp"
 
 namespace vh {

@@ -11,7 +11,7 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "core/output_file.hpp"
 
 namespace vh {

@@ -9,18 +9,13 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "core/checked_number.hpp"
-#include "core/output_file.hpp"
 #include "io/json_file.hpp"
 
 namespace vh {
 
 using nlohmann::json;
-
-void write_text_atomically(const std::string& path, const std::string& text) {
-    write_output_file(path, text);  // symlinks followed, FIFOs/devices/"-" written in place (core/output_file.hpp)
-}
 
 json to_json(const HistogramRun& run) {
     json doc;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "io/gzip.hpp"
-#include "io/volume.hpp"
+#include "core/volume.hpp"
 
 namespace vh::io_detail {
 

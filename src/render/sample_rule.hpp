@@ -4,7 +4,7 @@
 #include <array>
 #include <cstdint>
 
-#include "io/volume.hpp"
+#include "core/volume.hpp"
 #include "render/view_geometry.hpp"
 
 namespace vh {

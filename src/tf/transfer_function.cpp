@@ -8,10 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "core/checked_number.hpp"
 #include "io/json_file.hpp"
-#include "io/histogram_json.hpp"
+#include "core/atomic_file.hpp"
 
 namespace vh {
 

@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "core/checked_number.hpp"
 #include "io/histogram_json.hpp"
 #include "search/goal.hpp"
-#include "search/search_report.hpp"
+#include "tf/tf_table_file.hpp"
 #include "support/test_support.hpp"
 #include "tf/transfer_function.hpp"
 

@@ -15,7 +15,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "core/interrupt.hpp"
 #include "core/output_file.hpp"
 #include "support/test_support.hpp"

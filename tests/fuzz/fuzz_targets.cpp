@@ -9,11 +9,11 @@
 
 #include <zlib.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/histogram_json.hpp"
 #include "io/volume_reader.hpp"
 #include "search/goal.hpp"
-#include "search/search_report.hpp"
+#include "tf/tf_table_file.hpp"
 #include "tf/transfer_function.hpp"
 
 namespace vh::fuzz {
