@@ -3,7 +3,7 @@
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET=60] [TARGET...]   (targets: nrrd metaimage nifti nifti_gz tf histogram)
 # New inputs go to build-fuzz/corpus/<target>/ (the repository's seeds are not touched); crashes to build-fuzz/crashes/.
 # Prints one line per target: "fuzz <target>: <executions> executions in <s> s, <n> corpus inputs, <k> crashes".
-# FUZZ_MERGE=1 merges the new inputs that add coverage back into tests/fuzz/corpus/.
+# FUZZ_NO_BUILD=1 runs the fuzzers as built. FUZZ_MERGE=1 merges the new inputs that add coverage back into tests/fuzz/corpus/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -19,7 +19,7 @@ if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DVISHIST_FUZZ=ON \
         -DVISHIST_BUILD_BENCH=OFF >/dev/null
 fi
-cmake --build "$build" -j"$(nproc)" --target $(printf 'fuzz_%s ' "${targets[@]}")
+[ "${FUZZ_NO_BUILD:-0}" = 1 ] || cmake --build "$build" -j"$(nproc)" --target $(printf 'fuzz_%s ' "${targets[@]}")
 mkdir -p "$build/crashes"
 echo "$seconds" > "$build/fuzz_seconds"
 export ASAN_OPTIONS="detect_leaks=0:allocator_may_return_null=1:${ASAN_OPTIONS:-}"
@@ -28,12 +28,12 @@ for t in "${targets[@]}"; do
   mkdir -p "$build/corpus/$t"
   log="$build/fuzz_$t.log"
   status=0
-  "$build/fuzz_$t" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=20 -max_len=65536 -print_final_stats=1 \
+  "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -rss_limit_mb=4096 -timeout=20 -max_len=65536 -print_final_stats=1 \
       -artifact_prefix="$build/crashes/${t}_" "$build/corpus/$t" "tests/fuzz/corpus/$t" >"$log" 2>&1 || status=$?
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   crashes=$(ls "$build/crashes" | grep -c "^${t}_" || true)
   echo "fuzz $t: ${execs:-0} executions in $seconds s, $(ls "$build/corpus/$t" | wc -l) corpus inputs, $crashes crashes (exit $status, log $log)"
   if [ "${FUZZ_MERGE:-0}" = 1 ]; then
-    "$build/fuzz_$t" -merge=1 "tests/fuzz/corpus/$t" "$build/corpus/$t" >>"$log" 2>&1
+    "$build/tests/fuzz/fuzz_$t" -merge=1 "tests/fuzz/corpus/$t" "$build/corpus/$t" >>"$log" 2>&1
   fi
 done

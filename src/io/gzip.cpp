@@ -35,7 +35,7 @@ Inflater::Inflater(ReadFn read, std::uint64_t size, Format format, FailFn fail)
     : Inflater(nullptr, 0, format, std::move(fail)) {
     size_ = size;
     read_ = std::move(read);
-    buffer_.resize(kStreamChunk);
+    buffer_.resize(static_cast<std::size_t>(std::clamp<std::uint64_t>(size, 2, kStreamChunk)));  // small files: small buffer
 }
 
 Inflater::~Inflater() {
