@@ -4,7 +4,8 @@
 
 namespace vh {
 
-// Writes `text` to `path` through a temporary file and a rename; throws InputError on failure.
+// Writes `text` to `path` (write_output_file: a temporary file and a rename for regular files, symlinks followed,
+// FIFOs, devices and "-" written in place); throws InputError on failure.
 void write_text_atomically(const std::string& path, const std::string& text);
 
 }  // namespace vh

@@ -3,10 +3,13 @@
 
 #include <chrono>
 
+#include "cl/device_memory.hpp"
+
 namespace vh {
 
 DeviceVolume::DeviceVolume(ClRuntime& runtime, const Volume& volume)
     : runtime_(runtime), volume_(volume), min_max_(volume.min_max()) {
+    check_device_memory(runtime_, "the volume " + volume_.path, volume_.data.size(), volume_.data.size());
     const auto t0 = std::chrono::steady_clock::now();
     cl_call(runtime_, "clCreateBuffer(volume)", [&] {
         buffer_ = cl::Buffer(runtime_.context(), CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, volume_.data.size(),

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "cl/device_memory.hpp"
 #include "cl/kernel_launch.hpp"
 #include "core/error.hpp"
 #include "render/kernel_view.hpp"
@@ -77,6 +78,8 @@ std::shared_ptr<const RunCache> build_run_cache(const DeviceVolume& volume, cons
     cache->info.runs = offsets[rays];
     if (cache->info.runs * sizeof(cl_uint) > kMaxRunCacheBytes)
         throw Error("the run cache of this view would need " + std::to_string(cache->info.runs * 4 >> 20) + " MiB");
+    check_device_memory(runtime, "the run cache of this view", cache->info.runs * sizeof(cl_uint),
+                        volume.volume().data.size() + cache->info.runs * sizeof(cl_uint) + offsets.size() * sizeof(cl_ulong));
     cache->offsets = input_buffer(runtime, offsets, "run offsets");
     cache->runs = output_buffer(runtime, std::max<std::uint64_t>(1, cache->info.runs) * sizeof(cl_uint), "runs");
     KernelLaunch(runtime, program, "write_runs")

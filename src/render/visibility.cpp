@@ -5,7 +5,9 @@
 #include <chrono>
 #include <cmath>
 
+#include "cl/device_memory.hpp"
 #include "cl/kernel_launch.hpp"
+#include "render/sample_rule.hpp"
 
 namespace vh {
 
@@ -24,6 +26,11 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     VisibilitySums out;
     const auto t_upload = Clock::now();
     const std::vector<float> pairs_float(in.tf_pairs.begin(), in.tf_pairs.end());
+    const std::uint64_t histogram_bytes = views * bins * sizeof(cl_ulong);
+    check_device_memory(runtime, "the histograms of " + std::to_string(views) + " views", histogram_bytes,
+                        volume.volume().data.size() + in.tf_pairs.size() * sizeof(double) +
+                            in.views.size() * sizeof(VhView) + in.class_table.size() * sizeof(std::uint16_t) +
+                            2 * histogram_bytes + views * VH_EXTRA_COUNT * sizeof(cl_ulong));
     const cl::Buffer tf = config.double_accumulation ? input_buffer(runtime, in.tf_pairs, "tf pairs")
                                                      : input_buffer(runtime, pairs_float, "tf pairs");
     const cl::Buffer view_buffer = input_buffer(runtime, in.views, "views");
@@ -66,16 +73,14 @@ double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, I
 std::vector<std::uint16_t> value_class_table(const Volume& volume, const HistogramSettings& settings,
                                              std::pair<double, double> range, const KernelConfig& config) {
     if (!uses_class_table(volume.type, settings.interpolation, config)) return {0, 0};  // unused placeholder
-    // (entry, bin) of every voxel value, as the reference classifies them: floor((v - lo) N / (hi - lo)) in double,
-    // which is exact for integer v (the quotient of integers is never within an ulp of an integer it is not).
+    // (entry, bin) of every voxel value by the arithmetic path's rule (render/sample_rule.hpp, docs/semantics.md
+    // "Exact rounding"), which the CPU reference follows too; exact for integer v.
     const auto [lo, hi] = range;
     const int first = volume.type == VoxelType::Int16 ? -32768 : 0;
     const int count = volume.type == VoxelType::UInt8 ? 256 : 65536;
     std::vector<std::uint16_t> table(2 * static_cast<std::size_t>(count));
-    auto cell = [&](double v, int cells) {
-        if (!(hi > lo)) return 0;
-        return std::clamp(static_cast<int>(std::floor((v - lo) * cells / (hi - lo))), 0, cells - 1);
-    };
+    const ValueClassifier classifier(lo, hi);
+    auto cell = [&](double v, int cells) { return classifier.cell(v, cells); };
     for (int i = 0; i < count; ++i) {
         table[2 * i] = static_cast<std::uint16_t>(cell(first + i, settings.tf_entries));
         table[2 * i + 1] = static_cast<std::uint16_t>(cell(first + i, settings.bins));

@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "analysis/distance.hpp"
 #include "core/error.hpp"
+#include "core/checked_number.hpp"
 #include "io/json_file.hpp"
 #include "io/histogram_json.hpp"
 
@@ -180,7 +182,8 @@ std::vector<double> histogram_list(const json& doc, const char* key, const std::
     std::vector<double> out;
     for (const json& v : doc.at(key)) {
         if (!v.is_number()) throw InputError(path, std::string("\"") + key + "\" holds a value that is not a number");
-        out.push_back(v.get<double>());
+        out.push_back(checked_double(v, path, std::string(key) + "[" + std::to_string(out.size()) + "]", 0.0,
+                                     std::numeric_limits<double>::max()));
     }
     try {
         validate_histogram(out, std::string("\"") + key + "\"");
@@ -204,16 +207,30 @@ GoalFile read_goal_file(const std::string& path) {
         if (!g.current.empty() && g.current.size() != g.goal.size())
             throw InputError(path, "\"goal\" and \"current\" have different numbers of bins");
         const json& iv = doc.at("interval");
-        g.interval = {iv.at(0).get<double>(), iv.at(1).get<double>()};
+        if (!iv.is_array() || iv.size() != 2) throw InputError(path, "\"interval\" is not [lo, hi]");
+        g.interval = {checked_double(iv[0], path, "interval[0]", 0.0, 1.0), checked_double(iv[1], path, "interval[1]", 0.0, 1.0)};
         validate(g.interval);
-        if (doc.contains("scale")) g.amount = {GoalKind::Scale, doc.at("scale").get<double>(), {}};
-        else if (doc.contains("add")) g.amount = {GoalKind::Add, doc.at("add").get<double>(), {}};
+        if (doc.contains("scale")) g.amount = {GoalKind::Scale, checked_finite(doc.at("scale"), path, "scale"), {}};
+        else if (doc.contains("add")) g.amount = {GoalKind::Add, checked_finite(doc.at("add"), path, "add"), {}};
         else if (doc.contains("curve")) {
             g.amount.kind = GoalKind::Curve;
-            for (const json& p : doc.at("curve")) g.amount.curve.push_back({p.at(0).get<double>(), p.at(1).get<double>()});
+            const json& curve = doc.at("curve");
+            if (!curve.is_array()) throw InputError(path, "\"curve\" is not a list of [x, factor] points");
+            for (std::size_t i = 0; i < curve.size(); ++i) {
+                const json& p = curve[i];
+                if (!p.is_array() || p.size() != 2)
+                    throw InputError(path, "\"curve\"[" + std::to_string(i) + "] is not [x, factor]");
+                g.amount.curve.push_back({checked_finite(p[0], path, "curve[" + std::to_string(i) + "][0]"),
+                                          checked_finite(p[1], path, "curve[" + std::to_string(i) + "][1]")});
+            }
         } else throw InputError(path, "goal file has neither \"scale\", \"add\" nor \"curve\"");
         validate(g.amount);
-        if (doc.contains("view")) g.view = {doc.at("view").value("yaw", 0.0), doc.at("view").value("pitch", 0.0)};
+        if (doc.contains("view")) {
+            const json& v = doc.at("view");
+            if (!v.is_object()) throw InputError(path, "\"view\" is not {\"yaw\": .., \"pitch\": ..}");
+            if (v.contains("yaw")) g.view.yaw = checked_finite(v.at("yaw"), path, "view.yaw");
+            if (v.contains("pitch")) g.view.pitch = checked_finite(v.at("pitch"), path, "view.pitch");
+        }
         g.source = doc.value("source", std::string());
         if (doc.contains("settings")) g.settings = doc.at("settings");
         // A multi-view goal lists V > 1 views, each with its goal ("visibility") and "current"; a single-view goal
@@ -224,7 +241,9 @@ GoalFile read_goal_file(const std::string& path) {
                 const json& v = views->at(i);
                 const std::string which = "view " + std::to_string(i);
                 GoalView gv;
-                gv.view = {v.value("yaw", 0.0), v.value("pitch", 0.0)};
+                if (!v.is_object()) throw InputError(path, which + " is not an object");
+                if (v.contains("yaw")) gv.view.yaw = checked_finite(v.at("yaw"), path, which + ".yaw");
+                if (v.contains("pitch")) gv.view.pitch = checked_finite(v.at("pitch"), path, which + ".pitch");
                 gv.goal = histogram_list(v, "visibility", path);
                 if (v.contains("current")) gv.current = histogram_list(v, "current", path);
                 if (gv.goal.size() != g.goal.size() || (!gv.current.empty() && gv.current.size() != g.goal.size()))
