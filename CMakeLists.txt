@@ -20,6 +20,10 @@ find_package(OpenImageIO REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Readers of the field's formats: GDCM for DICOM, pugixml for VTK XML and the XML TF files, libbz2 for NRRD bzip2.
+find_package(GDCM REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(BZip2 REQUIRED)
 
 # Kernels are embedded at build time so the installed tool runs from anywhere;
 # VISHIST_KERNEL_DIR overrides them at run time for kernel development.
@@ -40,7 +44,7 @@ target_compile_definitions(vishist_core PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
   VISHIST_SOURCE_KERNEL_DIR="${CMAKE_SOURCE_DIR}/kernels")
 target_link_libraries(vishist_core PUBLIC OpenCL::OpenCL glm::glm ZLIB::ZLIB OpenImageIO::OpenImageIO
-  nlohmann_json::nlohmann_json Threads::Threads)
+  nlohmann_json::nlohmann_json Threads::Threads gdcmMSFF pugixml::pugixml BZip2::BZip2)
 target_compile_options(vishist_core PRIVATE -Wall -Wextra)
 
 file(GLOB VISHIST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

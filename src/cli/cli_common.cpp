@@ -5,12 +5,19 @@
 #include <unistd.h>
 
 #include "common/error.hpp"
+#include "tf/tf_import.hpp"
 
 namespace vh::cli {
 
 void add_volume_options(CLI::App& cmd, VolumeOptions& o) {
-    cmd.add_option("volume", o.path, "Volume file: .nrrd/.nhdr, .mhd/.mha, .nii/.nii.gz, or raw with --dims/--type")
+    cmd.add_option("volume", o.path,
+                   "Volume: .nrrd/.nhdr, .mhd/.mha, .nii/.nii.gz, .hdr/.img, .vti, .vtk, a DICOM folder or file, or "
+                   "raw with --dims/--type (docs/formats-volumes.md)")
         ->required();
+    cmd.add_option("--series", o.read.series_uid, "DICOM: Series Instance UID to read from a folder of several series");
+    cmd.add_option("--array", o.read.array_name, "VTK: name of the data array to read when there are several");
+    cmd.add_option("--volume-index", o.read.volume_index, "4D NIfTI: which volume to read (0-based)")
+        ->check(CLI::NonNegativeNumber)->capture_default_str();
     cmd.add_option("--dims", o.dims, "Raw volumes: nx ny nz")->expected(3);
     cmd.add_option("--type", o.type, "Raw volumes: voxel type (uint8, uint16, int16, float32)")->capture_default_str();
     cmd.add_option("--spacing", o.spacing, "Raw volumes: sx sy sz")->expected(3);
@@ -30,7 +37,9 @@ Volume load_volume(const VolumeOptions& o) {
         layout.byte_skip = o.byte_skip;
         raw = layout;
     }
-    return read_volume(o.path, raw);
+    Volume volume = read_volume(o.path, raw, o.read);
+    for (const auto& w : volume.warnings) std::fprintf(stderr, "vishist: warning: %s: %s\n", o.path.c_str(), w.c_str());
+    return volume;
 }
 
 void add_settings_options(CLI::App& cmd, SettingsOptions& o) {
@@ -67,7 +76,10 @@ ClRuntime open_runtime(const std::string& device) {
 }
 
 TransferFunction load_tf(const std::string& path) {
-    return path.empty() ? ramp_transfer_function() : read_transfer_function(path);
+    if (path.empty()) return ramp_transfer_function();
+    ImportedTf imported = import_transfer_function(path);
+    for (const auto& w : imported.warnings) std::fprintf(stderr, "vishist: warning: %s: %s\n", path.c_str(), w.c_str());
+    return std::move(imported.tf);
 }
 
 Progress::Progress(std::string what, int total) : what_(std::move(what)), total_(total) {}

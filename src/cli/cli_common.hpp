@@ -20,8 +20,10 @@ struct VolumeOptions {
     std::vector<double> spacing;
     std::string endian = "little";
     std::uint64_t byte_skip = 0;
+    ReadOptions read;  // --series, --array, --volume-index
 };
 void add_volume_options(CLI::App& cmd, VolumeOptions& options);
+// Reads the volume and prints its warnings to stderr, one line each ("vishist: warning: PATH: ...").
 Volume load_volume(const VolumeOptions& options);
 
 struct SettingsOptions {

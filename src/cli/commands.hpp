@@ -13,5 +13,7 @@ void add_sweep_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_goal_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_tf_command(CLI::App& app);
 
 }  // namespace vh::cli

@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
     vh::cli::add_plot_command(app);
     vh::cli::add_goal_command(app);
     vh::cli::add_optimize_command(app);
+    vh::cli::add_info_command(app);
+    vh::cli::add_tf_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,14 +1,17 @@
-// NIfTI-1 reader: parses the 348-byte header (either byte order) and loads the voxels (see nifti_reader.hpp).
+// NIfTI-1/NIfTI-2/Analyze reader: parses the header (either byte order), finds the data (same file or .img), picks
+// one volume of a 4D file, converts the datatype and checks sform against pixdim (see nifti_reader.hpp).
 #include "io/nifti_reader.hpp"
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <optional>
 
 #include "common/error.hpp"
 #include "io/byte_order.hpp"
 #include "io/gzip.hpp"
 #include "io/reader_util.hpp"
+#include "io/stored_type.hpp"
 #include "io/volume_reader.hpp"
 
 namespace vh {
@@ -17,13 +20,21 @@ using namespace io_detail;
 
 namespace {
 
-constexpr std::size_t kHeaderBytes = 348;
+constexpr std::size_t kHeader1Bytes = 348;
+constexpr std::size_t kHeader2Bytes = 540;
+
+enum class Flavour { Nifti1, Nifti2, Analyze };
 
 struct NiftiHeader {
-    std::array<std::int16_t, 8> dim{};
-    std::int16_t datatype = 0;
-    std::array<float, 8> pixdim{};
-    float vox_offset = 0, scl_slope = 0, scl_inter = 0;
+    Flavour flavour = Flavour::Nifti1;
+    bool pair = false;  // header and data in two files (.hdr/.img)
+    std::array<std::int64_t, 8> dim{};
+    int datatype = 0;
+    std::array<double, 8> pixdim{};
+    double vox_offset = 0, scl_slope = 0, scl_inter = 0;
+    int qform_code = 0, sform_code = 0;
+    std::array<double, 3> quatern{};
+    std::array<double, 12> srow{};
     bool big_endian = false;
 };
 
@@ -51,121 +62,266 @@ std::string datatype_name(int code) {
     }
 }
 
-NiftiHeader parse_header(const Source& src, const std::byte* h) {
-    NiftiHeader out;
+std::optional<StoredType> stored_type_of(int code) {
+    switch (code) {
+        case 2: return StoredType::UInt8;
+        case 4: return StoredType::Int16;
+        case 8: return StoredType::Int32;
+        case 16: return StoredType::Float32;
+        case 64: return StoredType::Float64;
+        case 256: return StoredType::Int8;
+        case 512: return StoredType::UInt16;
+        case 768: return StoredType::UInt32;
+        case 1024: return StoredType::Int64;
+        case 1280: return StoredType::UInt64;
+        default: return std::nullopt;
+    }
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// sizeof_hdr in the first 4 bytes: 348 (NIfTI-1/Analyze) or 540 (NIfTI-2), in either byte order.
+std::optional<std::pair<std::size_t, bool>> header_kind(const std::byte* h) {
     const std::int32_t le = load_scalar<std::int32_t>(h, false);
     const std::int32_t be = load_scalar<std::int32_t>(h, true);
-    if (le == 348) out.big_endian = false;
-    else if (be == 348) out.big_endian = true;
-    else if (le == 540 || be == 540) src.fail("NIfTI-2 files are not supported (only NIfTI-1)");
-    else src.fail("not a NIfTI-1 file (sizeof_hdr is " + std::to_string(le) + ", expected 348)");
-    if (std::memcmp(h + 344, "n+1\0", 4) != 0) {
-        if (std::memcmp(h + 344, "ni1\0", 4) == 0)
-            src.fail("two-file NIfTI (.hdr/.img, magic 'ni1') is not supported; use a single-file .nii");
-        src.fail("not a NIfTI-1 file (missing the 'n+1' magic; Analyze 7.5 is not supported)");
+    if (le == 348) return std::pair<std::size_t, bool>{kHeader1Bytes, false};
+    if (be == 348) return std::pair<std::size_t, bool>{kHeader1Bytes, true};
+    if (le == 540) return std::pair<std::size_t, bool>{kHeader2Bytes, false};
+    if (be == 540) return std::pair<std::size_t, bool>{kHeader2Bytes, true};
+    return std::nullopt;
+}
+
+NiftiHeader parse_header(const Source& src, const std::byte* h, std::size_t size, bool big_endian,
+                         bool header_file) {
+    NiftiHeader out;
+    out.big_endian = big_endian;
+    const bool b = big_endian;
+    if (size == kHeader2Bytes) {
+        out.flavour = Flavour::Nifti2;
+        if (std::memcmp(h + 4, "n+2\0", 4) == 0) out.pair = false;
+        else if (std::memcmp(h + 4, "ni2\0", 4) == 0) out.pair = true;
+        else src.fail("not a NIfTI-2 file (sizeof_hdr is 540 but the magic is not 'n+2' or 'ni2')");
+        out.datatype = load_scalar<std::int16_t>(h + 12, b);
+        for (int i = 0; i < 8; ++i) out.dim[i] = load_scalar<std::int64_t>(h + 16 + 8 * i, b);
+        for (int i = 0; i < 8; ++i) out.pixdim[i] = load_scalar<double>(h + 104 + 8 * i, b);
+        out.vox_offset = static_cast<double>(load_scalar<std::int64_t>(h + 168, b));
+        out.scl_slope = load_scalar<double>(h + 176, b);
+        out.scl_inter = load_scalar<double>(h + 184, b);
+        out.qform_code = load_scalar<std::int32_t>(h + 344, b);
+        out.sform_code = load_scalar<std::int32_t>(h + 348, b);
+        for (int i = 0; i < 3; ++i) out.quatern[i] = load_scalar<double>(h + 352 + 8 * i, b);
+        for (int i = 0; i < 12; ++i) out.srow[i] = load_scalar<double>(h + 400 + 8 * i, b);
+        return out;
     }
-    const bool b = out.big_endian;
+    if (std::memcmp(h + 344, "n+1\0", 4) == 0) {
+        out.pair = false;
+    } else if (std::memcmp(h + 344, "ni1\0", 4) == 0) {
+        if (!header_file)
+            src.fail("two-file NIfTI header (magic 'ni1') in a single file: such a header belongs in a .hdr file "
+                     "with its data in the .img beside it");
+        out.pair = true;
+    } else if (header_file) {
+        out.flavour = Flavour::Analyze;
+        out.pair = true;
+    } else {
+        src.fail("not a NIfTI-1 file (missing the 'n+1' magic; an Analyze 7.5 header must be a .hdr file)");
+    }
     for (int i = 0; i < 8; ++i) out.dim[i] = load_scalar<std::int16_t>(h + 40 + 2 * i, b);
     out.datatype = load_scalar<std::int16_t>(h + 70, b);
     for (int i = 0; i < 8; ++i) out.pixdim[i] = load_scalar<float>(h + 76 + 4 * i, b);
     out.vox_offset = load_scalar<float>(h + 108, b);
     out.scl_slope = load_scalar<float>(h + 112, b);
     out.scl_inter = load_scalar<float>(h + 116, b);
+    if (out.flavour != Flavour::Analyze) {
+        out.qform_code = load_scalar<std::int16_t>(h + 252, b);
+        out.sform_code = load_scalar<std::int16_t>(h + 254, b);
+        for (int i = 0; i < 3; ++i) out.quatern[i] = load_scalar<float>(h + 256 + 4 * i, b);
+        for (int i = 0; i < 12; ++i) out.srow[i] = load_scalar<float>(h + 280 + 4 * i, b);
+    }
     return out;
+}
+
+std::string num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
 }
 
 }  // namespace
 
-Volume read_nifti(const std::string& path) {
-    const Source src(path);
-    const std::uint64_t size = file_size(src);
-    if (size < 2) src.fail("not a NIfTI-1 file (only " + std::to_string(size) + " bytes)");
-    const auto magic = read_bytes(src, 0, 2);
+bool looks_like_nifti(const std::string& prefix) {
+    if (prefix.size() < 4) return false;
+    const auto kind = header_kind(reinterpret_cast<const std::byte*>(prefix.data()));
+    if (!kind) return false;
+    if (kind->first == kHeader2Bytes) return prefix.size() >= 8 && prefix[4] == 'n' && prefix[6] == '2';
+    return prefix.size() >= 348 && prefix[344] == 'n' && prefix[346] == '1';
+}
+
+Volume read_nifti(const std::string& path, const ReadOptions& options) {
+    // A pair is named by either file: x.hdr (+ x.img) or x.img (+ x.hdr).
+    const std::string lname = lower(path);
+    std::string header_path = path, data_path = path;
+    const bool header_file = ends_with(lname, ".hdr") || ends_with(lname, ".img");
+    if (ends_with(lname, ".img")) header_path = path.substr(0, path.size() - 4) + (path.back() == 'G' ? ".HDR" : ".hdr");
+    if (ends_with(lname, ".hdr")) data_path = path.substr(0, path.size() - 4) + (path.back() == 'R' ? ".IMG" : ".img");
+    const Source src(path, header_path);
+    const Source owner_src(path);
+    const Source& hsrc = header_path == path ? owner_src : src;
+
+    const std::uint64_t size = file_size(hsrc);
+    if (size < 4) hsrc.fail("not a NIfTI-1 file (only " + std::to_string(size) + " bytes)");
+    const auto magic = read_bytes(hsrc, 0, 2);
     const bool gz = has_gzip_magic(magic.data(), magic.size());
 
     std::vector<std::byte> compressed;
     std::optional<Inflater> inflater;
-    std::vector<std::byte> hbytes;
+    std::vector<std::byte> hbytes(4);
     if (gz) {
-        if (size > kMaxVolumeBytes) src.fail("compressed file of " + std::to_string(size) + " bytes is too large");
-        compressed = read_bytes(src, 0, size);
-        inflater.emplace(compressed.data(), compressed.size(), Inflater::Format::Gzip, src.fail_fn());
-        hbytes.resize(kHeaderBytes);
-        inflater->read(hbytes.data(), kHeaderBytes);
+        if (size > kMaxVolumeBytes) hsrc.fail("compressed file of " + std::to_string(size) + " bytes is too large");
+        compressed = read_bytes(hsrc, 0, size);
+        inflater.emplace(compressed.data(), compressed.size(), Inflater::Format::Gzip, hsrc.fail_fn());
+        inflater->read(hbytes.data(), 4);
     } else {
-        if (size < kHeaderBytes)
-            src.fail("truncated header: file holds " + std::to_string(size) + " bytes, a NIfTI-1 header needs 348");
-        hbytes = read_bytes(src, 0, kHeaderBytes);
+        hbytes = read_bytes(hsrc, 0, 4);
     }
-    const NiftiHeader h = parse_header(src, hbytes.data());
+    const auto kind = header_kind(hbytes.data());
+    if (!kind)
+        hsrc.fail("not a NIfTI-1 file (sizeof_hdr is " + std::to_string(load_scalar<std::int32_t>(hbytes.data(), false)) +
+                  ", expected 348, or 540 for NIfTI-2)");
+    const std::size_t hsize = kind->first;
+    hbytes.resize(hsize);
+    if (gz) {
+        inflater->read(hbytes.data() + 4, hsize - 4);
+    } else {
+        if (size < hsize)
+            hsrc.fail("truncated header: file holds " + std::to_string(size) + " bytes, a " +
+                      (hsize == kHeader1Bytes ? "NIfTI-1" : "NIfTI-2") + " header needs " + std::to_string(hsize));
+        hbytes = read_bytes(hsrc, 0, hsize);
+    }
+    const NiftiHeader h = parse_header(hsrc, hbytes.data(), hsize, kind->second, header_file);
+    const std::string flavour = h.flavour == Flavour::Nifti2 ? "NIfTI-2" : h.flavour == Flavour::Nifti1 ? "NIfTI-1"
+                                                                                                      : "Analyze 7.5";
+    if (h.pair && !header_file)
+        hsrc.fail(flavour + " header of a two-file pair (magic 'ni2') in a single file: rename it .hdr with its .img");
+    if (h.pair && gz) hsrc.fail("gzip-compressed .hdr/.img pairs are not supported");
 
-    // dims: dim[0] in 3..7 with every dimension past the third equal to 1
-    const int ndim = h.dim[0];
-    if (ndim < 3 || ndim > 7) src.fail("only 3D scalar volumes are supported (dim[0] is " + std::to_string(ndim) + ")");
-    for (int i = 4; i <= ndim; ++i)
+    // dims: 3D, or 4D (one volume is read); dimensions past the fourth must be 1.
+    const std::int64_t ndim = h.dim[0];
+    if (ndim < 3 || ndim > 7)
+        hsrc.fail("only 3D volumes and 4D series of 3D volumes are supported (dim[0] is " + std::to_string(ndim) + ")");
+    for (int i = 5; i <= ndim; ++i)
         if (h.dim[i] != 1)
-            src.fail("only 3D scalar volumes are supported (dim[0] is " + std::to_string(ndim) + ", dim[" +
-                     std::to_string(i) + "] is " + std::to_string(h.dim[i]) + ")");
+            hsrc.fail("only 3D volumes and 4D series of 3D volumes are supported (dim[0] is " + std::to_string(ndim) +
+                      ", dim[" + std::to_string(i) + "] is " + std::to_string(h.dim[i]) + ")");
+    const std::int64_t volumes = ndim >= 4 ? h.dim[4] : 1;
+    if (volumes <= 0) hsrc.fail("dim[4] is " + std::to_string(volumes) + " (sizes must be positive)");
     const std::array<std::int64_t, 3> dims{h.dim[1], h.dim[2], h.dim[3]};
     for (int a = 0; a < 3; ++a)
         if (dims[a] <= 0)
-            src.fail("dim[" + std::to_string(a + 1) + "] is " + std::to_string(dims[a]) + " (sizes must be positive)");
+            hsrc.fail("dim[" + std::to_string(a + 1) + "] is " + std::to_string(dims[a]) + " (sizes must be positive)");
+    if (options.volume_index < 0 || options.volume_index >= volumes)
+        hsrc.fail("--volume-index " + std::to_string(options.volume_index) + " is out of range: the file holds " +
+                  std::to_string(volumes) + (volumes == 1 ? " volume" : " volumes"));
 
-    VoxelType type;
-    switch (h.datatype) {
-        case 2: type = VoxelType::UInt8; break;
-        case 4: type = VoxelType::Int16; break;
-        case 16: type = VoxelType::Float32; break;
-        case 512: type = VoxelType::UInt16; break;
-        default:
-            src.fail("unsupported datatype " + datatype_name(h.datatype) + " (" + std::to_string(h.datatype) +
-                     "; supported: uint8, int16, uint16, float32)");
-    }
+    const auto stored = stored_type_of(h.datatype);
+    if (!stored)
+        hsrc.fail("unsupported datatype " + datatype_name(h.datatype) + " (" + std::to_string(h.datatype) +
+                  "; supported: uint8, int8, int16, uint16, int32, uint32, int64, uint64, float32, float64)");
 
     // Spacing: pixdim[1..3] must be positive finite numbers (zero is an error, not "1").
     std::array<double, 3> spacing{};
     for (int a = 0; a < 3; ++a) {
-        const float p = h.pixdim[a + 1];
+        const double p = h.pixdim[a + 1];
         if (!std::isfinite(p) || p <= 0)
-            src.fail("pixdim[" + std::to_string(a + 1) + "] is " + std::to_string(p) +
-                     " (the spacing must be a positive number)");
+            hsrc.fail("pixdim[" + std::to_string(a + 1) + "] is " + std::to_string(p) +
+                      " (the spacing must be a positive number)");
         spacing[a] = p;
     }
 
-    if (!std::isfinite(h.vox_offset) || h.vox_offset < 348 || h.vox_offset != std::floor(h.vox_offset) ||
-        h.vox_offset > 1e12f)
-        src.fail("vox_offset is " + std::to_string(h.vox_offset) + " (must be a whole number of at least 348)");
+    const std::uint64_t min_offset = h.pair ? 0 : hsize;
+    if (!std::isfinite(h.vox_offset) || h.vox_offset < static_cast<double>(min_offset) ||
+        h.vox_offset != std::floor(h.vox_offset) || h.vox_offset > 1e12)
+        hsrc.fail("vox_offset is " + std::to_string(h.vox_offset) + " (must be a whole number of at least " +
+                  std::to_string(min_offset) + ")");
     const auto vox_offset = static_cast<std::uint64_t>(h.vox_offset);
 
-    const std::uint64_t expected = payload_bytes(src, dims, type);
+    const std::uint64_t count = payload_bytes(hsrc, dims, VoxelType::UInt8);
+    const std::uint64_t volume_bytes = count * stored_size(*stored);
+    if (volume_bytes > kMaxVolumeBytes)
+        hsrc.fail("dims need " + std::to_string(volume_bytes) + " bytes of " + datatype_name(h.datatype) +
+                  ", more than the limit of " + std::to_string(kMaxVolumeBytes) + " bytes (too large for memory)");
+    const std::uint64_t all_bytes = volume_bytes * static_cast<std::uint64_t>(volumes);
+    const std::uint64_t skip = volume_bytes * static_cast<std::uint64_t>(options.volume_index);
     std::vector<std::byte> bytes;
     if (gz) {
-        if (vox_offset + expected > max_inflated_size(size))
-            src.fail("truncated data: " + std::to_string(size) + " compressed bytes cannot hold the " +
-                     std::to_string(expected) + " bytes the header says");
-        inflater->skip(vox_offset - kHeaderBytes);
-        bytes.resize(static_cast<std::size_t>(expected));
+        if (vox_offset + all_bytes > max_inflated_size(size))
+            hsrc.fail("truncated data: " + std::to_string(size) + " compressed bytes cannot hold the " +
+                      std::to_string(all_bytes) + " bytes the header says");
+        inflater->skip(vox_offset - hsize + skip);
+        bytes.resize(static_cast<std::size_t>(volume_bytes));
         inflater->read(bytes.data(), bytes.size());
+        inflater->skip(all_bytes - skip - volume_bytes);
         inflater->expect_end();
     } else {
-        bytes = read_raw_payload(src, vox_offset, false, expected);
+        const Source data_src(path, data_path);
+        const Source& dsrc = data_path == path ? owner_src : data_src;
+        if (volumes == 1) {
+            bytes = read_raw_payload(dsrc, vox_offset, false, volume_bytes);
+        } else {
+            const std::uint64_t dsize = file_size(dsrc);
+            const std::uint64_t avail = dsize > vox_offset ? dsize - vox_offset : 0;
+            if (avail < all_bytes)
+                dsrc.fail("truncated data: file holds " + std::to_string(avail) + " data bytes, the header says " +
+                          std::to_string(all_bytes) + " (" + std::to_string(volumes) + " volumes)");
+            if (avail > all_bytes)
+                dsrc.fail("size mismatch: file holds " + std::to_string(avail) + " data bytes, the header says " +
+                          std::to_string(all_bytes) + " (" + std::to_string(volumes) + " volumes)");
+            bytes = read_bytes(dsrc, vox_offset + skip, volume_bytes);
+        }
     }
 
-    // Scaling: slope 0 (or not finite) means none; (1, 0) is the identity.
-    const bool scale = std::isfinite(h.scl_slope) && h.scl_slope != 0 && !(h.scl_slope == 1 && h.scl_inter == 0);
-    if (!scale) return make_volume(path, dims, spacing, type, std::move(bytes), h.big_endian);
-    if (!std::isfinite(h.scl_inter)) src.fail("scl_inter is not a finite number");
-    Volume stored = make_volume(path, dims, spacing, type, std::move(bytes), h.big_endian);
-    const std::int64_t n = stored.voxel_count();
-    std::vector<std::byte> scaled(static_cast<std::size_t>(n) * 4);
-    const double slope = h.scl_slope, inter = h.scl_inter;
-    for (std::int64_t i = 0; i < n; ++i) {
-        const float f = static_cast<float>(slope * stored.value_at(i) + inter);
-        std::memcpy(scaled.data() + 4 * i, &f, 4);
+    // Scaling: slope 0 (or not finite) means none; (1, 0) is the identity; any scaling gives float32.
+    Rescale rescale;
+    if (std::isfinite(h.scl_slope) && h.scl_slope != 0) {
+        if (!std::isfinite(h.scl_inter)) hsrc.fail("scl_inter is not a finite number");
+        rescale = {h.scl_slope, h.scl_inter};
     }
-    stored.data.clear();
-    stored.data.shrink_to_fit();
-    return make_volume(path, dims, spacing, VoxelType::Float32, std::move(scaled), kHostIsBigEndian);
+    Converted converted = convert_stored(std::move(bytes), static_cast<std::size_t>(count), *stored, h.big_endian,
+                                         rescale, /*scaled_to_float=*/true, hsrc.fail_fn());
+    Volume v = make_converted_volume(path, dims, spacing, std::move(converted));
+    v.format = flavour + (h.pair ? " (.hdr/.img pair)" : gz ? " (gzip)" : "");
+    v.details.insert(v.details.begin(), "datatype " + datatype_name(h.datatype) +
+                                            (h.big_endian ? ", big-endian" : ", little-endian"));
+    if (!rescale.identity()) v.details.push_back("scl_slope " + num(rescale.slope) + ", scl_inter " + num(rescale.intercept) + " applied");
+    if (volumes > 1) {
+        v.details.push_back("volume " + std::to_string(options.volume_index) + " of " + std::to_string(volumes));
+        v.warnings.push_back("holds " + std::to_string(volumes) + " volumes; read volume " +
+                             std::to_string(options.volume_index) + " (choose another with --volume-index K)");
+    }
+    // sform scaling versus pixdim: the spacing is pixdim's; a disagreement is worth a warning.
+    if (h.sform_code > 0) {
+        std::array<double, 3> lengths{};
+        for (int j = 0; j < 3; ++j)
+            lengths[j] = std::sqrt(h.srow[j] * h.srow[j] + h.srow[4 + j] * h.srow[4 + j] + h.srow[8 + j] * h.srow[8 + j]);
+        bool agree = true;
+        for (int j = 0; j < 3; ++j)
+            if (std::fabs(lengths[j] - spacing[j]) > 1e-4 * std::max(spacing[j], lengths[j])) agree = false;
+        if (!agree)
+            v.warnings.push_back("the sform's voxel sizes (" + num(lengths[0]) + ", " + num(lengths[1]) + ", " +
+                                 num(lengths[2]) + ") disagree with pixdim (" + num(spacing[0]) + ", " +
+                                 num(spacing[1]) + ", " + num(spacing[2]) + "); using pixdim");
+        v.details.push_back("sform_code " + std::to_string(h.sform_code));
+    }
+    if (h.qform_code > 0) {
+        const double q = h.quatern[0] * h.quatern[0] + h.quatern[1] * h.quatern[1] + h.quatern[2] * h.quatern[2];
+        if (!std::isfinite(q) || q > 1.0 + 1e-6)
+            v.warnings.push_back("the qform quaternion (b, c, d) has norm above 1 and is invalid; "
+                                        "spacing taken from pixdim");
+        v.details.push_back("qform_code " + std::to_string(h.qform_code));
+    }
+    return v;
 }
 
 }  // namespace vh

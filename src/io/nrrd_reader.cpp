@@ -6,7 +6,11 @@
 #include <optional>
 
 #include "common/error.hpp"
+#include "io/nrrd_encodings.hpp"
 #include "io/reader_util.hpp"
+#include "io/stored_type.hpp"
+#include "io/byte_order.hpp"
+#include "io/nrrd_geometry.hpp"
 #include "io/volume_reader.hpp"
 
 namespace vh {
@@ -26,9 +30,9 @@ std::string canonical_key(const std::string& key) {
     return k;
 }
 
-// Parses "(a,b,c)" tuples and "none" entries; returns the norm of each vector (nullopt for none).
-std::vector<std::optional<double>> parse_space_directions(const Source& src, const std::string& value) {
-    std::vector<std::optional<double>> out;
+// Parses "(a,b,c)" tuples and "none" entries; returns each vector (nullopt for none).
+std::vector<std::optional<std::vector<double>>> parse_space_directions(const Source& src, const std::string& value) {
+    std::vector<std::optional<std::vector<double>>> out;
     std::size_t i = 0;
     const auto bad = [&](const std::string& why) {
         src.fail("field 'space directions' cannot be parsed (" + why + "): '" + value + "'");
@@ -45,7 +49,7 @@ std::vector<std::optional<double>> parse_space_directions(const Source& src, con
         const std::size_t close = value.find(')', i);
         if (close == std::string::npos) bad("missing ')'");
         const std::string inner = value.substr(i + 1, close - i - 1);
-        double sum = 0;
+        std::vector<double> vec;
         std::size_t start = 0;
         int components = 0;
         while (true) {
@@ -53,13 +57,13 @@ std::vector<std::optional<double>> parse_space_directions(const Source& src, con
             const std::string part = trim(inner.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
             const auto v = parse_double(part);
             if (!v) bad("'" + part + "' is not a number");
-            sum += *v * *v;
+            vec.push_back(*v);
             ++components;
             if (comma == std::string::npos) break;
             start = comma + 1;
         }
         if (components < 1) bad("empty vector");
-        out.emplace_back(std::sqrt(sum));
+        out.emplace_back(std::move(vec));
         i = close + 1;
     }
     return out;
@@ -111,14 +115,12 @@ Volume read_nrrd(const std::string& path) {
         return *v;
     };
 
-    // type
+    // type (types the engine does not hold are converted, see stored_type.hpp)
     const std::string type_name = required("type");
-    VoxelType type;
-    try {
-        type = parse_voxel_type(type_name);
-    } catch (const UsageError&) {
-        header.fail("unsupported type '" + type_name + "' (supported: uint8, uint16, int16, float32)");
-    }
+    const std::optional<StoredType> stored = parse_stored_type(type_name);
+    if (!stored)
+        header.fail("unsupported type '" + type_name + "' (supported: int8, uint8, int16, uint16, int32, uint32, "
+                    "int64, uint64, float, double)");
 
     // dimension and sizes
     const std::string dim_text = required("dimension");
@@ -146,13 +148,19 @@ Volume read_nrrd(const std::string& path) {
 
     // spacing
     std::array<double, 3> spacing{1.0, 1.0, 1.0};
+    std::vector<std::string> warnings;
     if (const auto dirs = field("space directions")) {
-        const auto norms = parse_space_directions(header, *dirs);
-        if (static_cast<std::int64_t>(norms.size()) != *dimension)
-            header.fail("field 'space directions' has " + std::to_string(norms.size()) + " entries, dimension is " +
+        const auto vectors = parse_space_directions(header, *dirs);
+        if (static_cast<std::int64_t>(vectors.size()) != *dimension)
+            header.fail("field 'space directions' has " + std::to_string(vectors.size()) + " entries, dimension is " +
                         std::to_string(*dimension));
         for (int a = 0; a < 3; ++a)
-            if (norms[axes[a]]) spacing[a] = *norms[axes[a]];
+            if (const auto& v = vectors[axes[a]]) {
+                double sum = 0;
+                for (double c : *v) sum += c * c;
+                spacing[a] = std::sqrt(sum);
+            }
+        if (const auto w = nrrd_direction_warning(vectors, axes, spacing)) warnings.push_back(*w);
     } else if (const auto sp = field("spacings")) {
         const auto tokens = split_ws(*sp);
         if (static_cast<std::int64_t>(tokens.size()) != *dimension)
@@ -163,6 +171,8 @@ Volume read_nrrd(const std::string& path) {
             if (!v) header.fail("field 'spacings' holds '" + tokens[axes[a]] + "', not a number");
             if (!std::isnan(*v)) spacing[a] = std::fabs(*v);  // NaN = unknown: keep 1
         }
+    } else if (const auto mins = field("axis mins"), maxs = field("axis maxs"); mins && maxs) {
+        spacing = nrrd_spacing_from_extent(header, *mins, *maxs, field("centers"), sizes, axes);
     }
     for (int a = 0; a < 3; ++a)
         if (!std::isfinite(spacing[a]) || spacing[a] <= 0)
@@ -172,15 +182,16 @@ Volume read_nrrd(const std::string& path) {
     // encoding and endianness
     const std::string encoding = lower(required("encoding"));
     bool gzip = false;
+    const bool extra_encoding = is_extra_nrrd_encoding(encoding);
     if (encoding == "gzip" || encoding == "gz") gzip = true;
-    else if (encoding != "raw")
-        header.fail("unsupported encoding '" + encoding + "' (supported: raw, gzip)");
+    else if (encoding != "raw" && !extra_encoding)
+        header.fail("unsupported encoding '" + encoding + "' (supported: raw, gzip, bzip2, ascii, hex)");
     bool big_endian = false;
     if (const auto e = field("endian")) {
         const std::string el = lower(*e);
         if (el == "big") big_endian = true;
         else if (el != "little") header.fail("field 'endian' must be 'big' or 'little', not '" + *e + "'");
-    } else if (voxel_size(type) > 1) {
+    } else if (stored_size(*stored) > 1 && encoding != "ascii" && encoding != "txt" && encoding != "text") {
         header.fail("missing required field 'endian' (needed for type " + type_name + ")");
     }
 
@@ -213,16 +224,31 @@ Volume read_nrrd(const std::string& path) {
         start = data_offset;
     }
 
-    const std::uint64_t expected = payload_bytes(header, dims, type);
+    const std::uint64_t count = payload_bytes(header, dims, VoxelType::UInt8);
+    if (count * stored_size(*stored) > kMaxVolumeBytes)
+        header.fail("sizes need " + std::to_string(count * stored_size(*stored)) + " bytes of " + type_name +
+                    ", more than the limit of " + std::to_string(kMaxVolumeBytes) + " bytes (too large for memory)");
+    const std::uint64_t expected = count * stored_size(*stored);
     start = skip_lines(*data, start, line_skip);
     std::vector<std::byte> bytes;
-    if (gzip)
+    bool host_order = false;
+    if (extra_encoding) {
+        if (byte_skip == -1) header.fail("'byte skip: -1' is only allowed with raw encoding");
+        bytes = read_nrrd_encoded(*data, start, encoding, static_cast<std::uint64_t>(byte_skip), *stored, count,
+                                  host_order);
+    } else if (gzip)
         bytes = read_compressed_payload(*data, start, std::nullopt, Inflater::Format::Auto,
                                         static_cast<std::uint64_t>(byte_skip), expected);
     else
         bytes = read_raw_payload(*data, start + static_cast<std::uint64_t>(std::max<std::int64_t>(byte_skip, 0)),
                                  byte_skip == -1, expected);
-    return make_volume(path, dims, spacing, type, std::move(bytes), big_endian);
+    Converted converted = convert_stored(std::move(bytes), static_cast<std::size_t>(count), *stored,
+                                         host_order ? kHostIsBigEndian : big_endian, {}, false, header.fail_fn());
+    Volume v = make_converted_volume(path, dims, spacing, std::move(converted));
+    v.format = "NRRD (" + encoding + ")";
+    v.details.insert(v.details.begin(), "type " + type_name);
+    for (auto& w : warnings) v.warnings.push_back(std::move(w));
+    return v;
 }
 
 }  // namespace vh

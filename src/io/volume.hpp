@@ -23,6 +23,9 @@ struct Volume {
     std::array<double, 3> spacing{1.0, 1.0, 1.0};
     VoxelType type = VoxelType::UInt8;
     std::vector<std::byte> data;           // dims product * voxel_size(type) bytes
+    std::string format;                    // the format recognised, e.g. "NIfTI-1 (gzip)" (for `info` and messages)
+    std::vector<std::string> details;      // what the reader found or did (stored type, scaling, orientation)
+    std::vector<std::string> warnings;     // one-line warnings the CLI prints to stderr
 
     std::int64_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }
     double value(std::int64_t i, std::int64_t j, std::int64_t k) const {

@@ -1,4 +1,4 @@
-// Reading, validating and sampling transfer functions (our JSON and ParaView presets).
+// Reading (through tf_import), validating and sampling transfer functions.
 #include "tf/transfer_function.hpp"
 
 #include <algorithm>
@@ -11,79 +11,13 @@
 #include "common/error.hpp"
 #include "io/json_file.hpp"
 #include "io/histogram_json.hpp"
+#include "tf/tf_import.hpp"
 
 namespace vh {
 
 namespace {
 
 using nlohmann::json;
-
-double number(const json& value, const std::string& path, const std::string& where) {
-    if (!value.is_number()) throw InputError(path, where + " is not a number");
-    return value.get<double>();
-}
-
-// ParaView presets are rescaled to the data range when applied; we do the same by normalising their x range.
-TransferFunction from_paraview(const json& preset, const std::string& path) {
-    TransferFunction tf;
-    tf.source = path;
-    const json& points = preset.at("Points");
-    if (!points.is_array() || points.size() % 4 != 0 || points.empty())
-        throw InputError(path, "ParaView \"Points\" must hold x, alpha, midpoint, sharpness quadruples");
-    for (std::size_t i = 0; i < points.size(); i += 4)
-        tf.opacity.push_back({number(points[i], path, "Points[" + std::to_string(i) + "]"),
-                              number(points[i + 1], path, "Points[" + std::to_string(i + 1) + "]")});
-    if (preset.contains("RGBPoints")) {
-        const json& rgb = preset.at("RGBPoints");
-        if (!rgb.is_array() || rgb.size() % 4 != 0)
-            throw InputError(path, "ParaView \"RGBPoints\" must hold x, r, g, b quadruples");
-        for (std::size_t i = 0; i < rgb.size(); i += 4)
-            tf.color.push_back({number(rgb[i], path, "RGBPoints"),
-                                {number(rgb[i + 1], path, "RGBPoints"), number(rgb[i + 2], path, "RGBPoints"),
-                                 number(rgb[i + 3], path, "RGBPoints")}});
-    }
-    auto normalise = [](auto& pts) {
-        if (pts.empty()) return;
-        double lo = pts.front().x, hi = pts.front().x;
-        for (const auto& p : pts) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
-        for (auto& p : pts) p.x = hi > lo ? (p.x - lo) / (hi - lo) : 0.0;
-    };
-    for (const auto& p : tf.opacity)
-        if (!std::isfinite(p.x)) throw InputError(path, "opacity control point x is NaN or infinite");
-    normalise(tf.opacity);
-    normalise(tf.color);
-    return tf;
-}
-
-TransferFunction from_ours(const json& doc, const std::string& path) {
-    TransferFunction tf;
-    tf.source = path;
-    if (doc.contains("space")) {
-        const std::string space = doc.at("space").is_string() ? doc.at("space").get<std::string>() : "";
-        if (space == "data") tf.data_space = true;
-        else if (space != "normalized" && space != "normalised")
-            throw InputError(path, "\"space\" must be \"data\" or \"normalized\"");
-    }
-    const json& opacity = doc.at("opacity");
-    if (!opacity.is_array() || opacity.empty()) throw InputError(path, "\"opacity\" must be a non-empty list of [x, alpha]");
-    for (std::size_t i = 0; i < opacity.size(); ++i) {
-        const json& p = opacity[i];
-        if (!p.is_array() || p.size() != 2) throw InputError(path, "opacity point " + std::to_string(i) + " is not [x, alpha]");
-        tf.opacity.push_back({number(p[0], path, "opacity point " + std::to_string(i) + " x"),
-                              number(p[1], path, "opacity point " + std::to_string(i) + " alpha")});
-    }
-    if (doc.contains("color")) {
-        const json& color = doc.at("color");
-        if (!color.is_array()) throw InputError(path, "\"color\" must be a list of [x, r, g, b]");
-        for (std::size_t i = 0; i < color.size(); ++i) {
-            const json& p = color[i];
-            if (!p.is_array() || p.size() != 4) throw InputError(path, "color point " + std::to_string(i) + " is not [x, r, g, b]");
-            const std::string w = "color point " + std::to_string(i);
-            tf.color.push_back({number(p[0], path, w), {number(p[1], path, w), number(p[2], path, w), number(p[3], path, w)}});
-        }
-    }
-    return tf;
-}
 
 template <typename Point, typename Value>
 double interpolate(const std::vector<Point>& pts, double x, Value value) {
@@ -126,24 +60,8 @@ void validate(const TransferFunction& tf, const std::string& what) {
 }
 
 TransferFunction read_transfer_function(const std::string& path) {
-    json doc = read_json_file(path, "transfer function file");
-    TransferFunction tf;
-    try {
-        if (doc.is_array()) {
-            if (doc.empty() || !doc.front().is_object()) throw InputError(path, "is an empty ParaView preset list");
-            tf = from_paraview(doc.front(), path);
-        } else if (doc.is_object() && doc.contains("Points")) {
-            tf = from_paraview(doc, path);
-        } else if (doc.is_object() && doc.contains("opacity")) {
-            tf = from_ours(doc, path);
-        } else {
-            throw InputError(path, "is neither a vishist TF ({\"opacity\": [[x, alpha], ...]}) nor a ParaView preset");
-        }
-    } catch (const json::exception& e) {
-        throw InputError(path, std::string("malformed transfer function: ") + e.what());
-    }
-    validate(tf, path);
-    return tf;
+    // Every format vishist imports, told by content (tf/tf_import.hpp); warnings are for the CLI to print.
+    return import_transfer_function(path).tf;
 }
 
 void write_transfer_function(const TransferFunction& tf, const std::string& path) {

@@ -40,8 +40,8 @@ struct TfTable {
 TransferFunction ramp_transfer_function();
 
 // Reads our JSON ({"opacity": [[x, a], ...], "color": [[x, r, g, b], ...], "space": "data"|"normalized"})
-// or a ParaView preset (a list or object with "Points" = x, a, mid, sharp quadruples, optional "RGBPoints").
-// Throws InputError naming the file for NaN, alpha outside [0,1], unsorted x, or malformed JSON.
+// or any format tf_import.hpp lists (ParaView, VolView, Slicer, Inviwo, Voreen, ImageVis3D; FILE#NAME picks a
+// preset). Throws InputError naming the file for NaN, alpha outside [0,1], unsorted x, or a malformed file.
 TransferFunction read_transfer_function(const std::string& path);
 void write_transfer_function(const TransferFunction& tf, const std::string& path);
 // Checks the rules above without a file; `what` names the TF in the message.

@@ -1,0 +1,95 @@
+// TF import dispatch: splits FILE#NAME, reads the file and picks the importer by content (see tf_import.hpp).
+#include "tf/tf_import.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <pugixml.hpp>
+
+#include "common/error.hpp"
+
+namespace vh {
+
+namespace tf_detail {
+
+void TfSource::fail(const std::string& format, const std::string& problem) const {
+    throw InputError(path, format.empty() ? problem : format + ": " + problem);
+}
+
+}  // namespace tf_detail
+
+namespace {
+
+using tf_detail::TfSource;
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+    if (s.size() < suffix.size()) return false;
+    for (std::size_t i = 0; i < suffix.size(); ++i)
+        if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i]) return false;
+    return true;
+}
+
+std::size_t first_non_space(const std::string& text) {
+    std::size_t i = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;  // UTF-8 byte order mark
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    return i;
+}
+
+}  // namespace
+
+ImportedTf import_transfer_function(const std::string& spec) {
+    TfSource src;
+    src.path = spec;
+    std::error_code ec;
+    const std::size_t hash = spec.rfind('#');
+    if (hash != std::string::npos && !std::filesystem::exists(spec, ec)) {
+        src.path = spec.substr(0, hash);
+        src.preset = spec.substr(hash + 1);
+    }
+    if (std::filesystem::is_directory(src.path, ec)) src.fail("", "is a directory, not a transfer function file");
+    std::ifstream in(src.path, std::ios::binary);
+    if (!in) src.fail("", "cannot open transfer function file: no such file or not readable");
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    src.text = buffer.str();
+    if (src.text.size() > (std::size_t{64} << 20)) src.fail("", "transfer function file is larger than 64 MiB");
+
+    ImportedTf out;
+    const std::size_t start = first_non_space(src.text);
+    if (ends_with(src.path, ".2dt"))
+        src.fail("ImageVis3D 2D transfer function (.2dt)",
+                 "2D transfer functions (value x gradient magnitude) are not supported; vishist's TFs are 1D "
+                 "(export a 1D TF, .1dt, instead)");
+    if (start >= src.text.size()) src.fail("", "is empty (not a transfer function)");
+    const char first = src.text[start];
+    if (first == '{' || first == '[') out = tf_detail::import_json_tf(src);
+    else if (first == '<') out = tf_detail::import_xml_tf(src);
+    else if (ends_with(src.path, ".vp")) out = tf_detail::import_slicer_vp(src);
+    else if (ends_with(src.path, ".1dt")) out = tf_detail::import_imagevis_1dt(src);
+    else {
+        // Text without a telling extension: a .1dt holds one count and 4 numbers per entry; a .vp has 9 lines.
+        std::istringstream lines(src.text);
+        std::string line;
+        int count = 0;
+        while (std::getline(lines, line)) ++count;
+        if (count >= 9) out = tf_detail::import_slicer_vp(src);
+        else if (count >= 2) out = tf_detail::import_imagevis_1dt(src);
+        else
+            src.fail("", "unknown transfer function format (supported: vishist JSON, ParaView/VolView presets, "
+                         "Slicer presets.xml/.vp/.vp.json, Inviwo .itf, Voreen .tfi, ImageVis3D .1dt)");
+    }
+    if (!src.preset.empty() && out.format.find(src.preset) == std::string::npos)
+        src.fail(out.format, "holds a single transfer function; '#" + src.preset + "' names no preset in it");
+    out.tf.source = spec;
+    try {
+        validate(out.tf, src.path);
+    } catch (const InputError& e) {
+        // validate names the path; add the format.
+        const std::string msg = e.what();
+        throw InputError(src.path, out.format + ": " + msg.substr(std::min(msg.size(), src.path.size() + 2)));
+    }
+    return out;
+}
+
+}  // namespace vh

@@ -1,0 +1,48 @@
+// Transfer-function import from the field's tools, told by content: vishist JSON, ParaView presets, VolView presets,
+// 3D Slicer presets.xml / .vp / .vp.json, Inviwo .itf, Voreen .tfi and ImageVis3D .1dt (FILE#NAME picks a preset).
+#pragma once
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tf/transfer_function.hpp"
+
+namespace vh {
+
+struct ImportedTf {
+    TransferFunction tf;
+    std::string format;                 // e.g. "ParaView preset 'Cool to Warm'"
+    std::vector<std::string> warnings;  // one line each (the CLI prints them to stderr)
+};
+
+// `spec` is FILE or FILE#NAME (NAME selects a preset in a file of several; a file whose name contains '#' is read
+// whole when it exists). Throws InputError naming the file, the format recognised and the problem.
+ImportedTf import_transfer_function(const std::string& spec);
+
+namespace tf_detail {
+
+// What every importer gets: the path (for messages), the whole text and the preset name asked for ("" = none).
+struct TfSource {
+    std::string path;
+    std::string text;
+    std::string preset;
+    [[noreturn]] void fail(const std::string& format, const std::string& problem) const;
+};
+
+// Piecewise segments with VTK's midpoint/sharpness, sampled as vtkPiecewiseFunction does (SPEC-free; see
+// docs/formats.md): returns the value between nodes (x0,y0,m0,s0) and (x1,y1) at t in [0,1].
+double vtk_segment_value(double y0, double y1, double midpoint, double sharpness, double t);
+// Appends the opacity nodes (x, y, midpoint, sharpness) to `tf`, subdividing segments whose midpoint/sharpness
+// are not the linear default (0.5, 0) into `kVtkSubdivisions` linear pieces.
+inline constexpr int kVtkSubdivisions = 64;
+void add_vtk_opacity_nodes(TransferFunction& tf, const std::vector<std::array<double, 4>>& nodes);
+
+// Importers, each for one family; they fill `out` or fail through `src`.
+ImportedTf import_json_tf(const TfSource& src);       // vishist, ParaView, VolView, Slicer .vp.json
+ImportedTf import_xml_tf(const TfSource& src);        // Slicer presets.xml, Inviwo .itf, Voreen .tfi
+ImportedTf import_slicer_vp(const TfSource& src);     // Slicer .vp (text)
+ImportedTf import_imagevis_1dt(const TfSource& src);  // ImageVis3D .1dt (text)
+
+}  // namespace tf_detail
+}  // namespace vh
