@@ -182,7 +182,8 @@ Volume read_nifti(const std::string& path, const ReadOptions& options) {
         if (size > kMaxVolumeBytes) hsrc.fail("compressed file of " + std::to_string(size) + " bytes is too large");
         compressed = read_bytes(hsrc, 0, size);
         inflater.emplace(compressed.data(), compressed.size(), Inflater::Format::Gzip, hsrc.fail_fn());
-        inflater->read(hbytes.data(), 4);
+        hbytes.resize(kHeader1Bytes);  // both header sizes hold at least 348 bytes: corrupt streams fail here
+        inflater->read(hbytes.data(), kHeader1Bytes);
     } else {
         hbytes = read_bytes(hsrc, 0, 4);
     }
@@ -193,7 +194,8 @@ Volume read_nifti(const std::string& path, const ReadOptions& options) {
     const std::size_t hsize = kind->first;
     hbytes.resize(hsize);
     if (gz) {
-        inflater->read(hbytes.data() + 4, hsize - 4);
+        hbytes.resize(hsize);
+        if (hsize > kHeader1Bytes) inflater->read(hbytes.data() + kHeader1Bytes, hsize - kHeader1Bytes);
     } else {
         if (size < hsize)
             hsrc.fail("truncated header: file holds " + std::to_string(size) + " bytes, a " +

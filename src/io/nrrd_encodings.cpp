@@ -90,7 +90,7 @@ std::vector<std::byte> hex_data(const Source& src, std::uint64_t start, std::uin
             half = -1;
         }
     }
-    if (half >= 0) src.fail("hex data ends with half a byte");
+    if (half >= 0) src.fail("truncated data: hex data ends with half a byte");
     if (out.size() < expected)
         src.fail("truncated data: hex data holds " + std::to_string(out.size()) + " bytes, header says " +
                  std::to_string(expected));

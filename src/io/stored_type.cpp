@@ -143,7 +143,7 @@ Converted convert_stored(std::vector<std::byte> bytes, std::size_t count, Stored
     }
 
     std::vector<double> values(count);
-    bool whole = is_integer(stored) && !scaled_to_float;
+    bool whole = is_integer(stored) && !(scaled_to_float && !rescale.identity());
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t i = 0; i < count; ++i) {
         double v = element(bytes.data() + i * size, stored);
@@ -183,7 +183,7 @@ Converted convert_stored(std::vector<std::byte> bytes, std::size_t count, Stored
         const double v = values[i];
         if (std::isfinite(v) && std::fabs(v) > kFloatMax)
             fail("voxel " + std::to_string(i) + " is " + number_text(v) + scaling +
-                 ", beyond the float32 range the engine holds");
+                 ", beyond the float32 range the engine holds (it would be infinite)");
     }
     out.type = VoxelType::Float32;
     store_all<float>(values, out.data);

@@ -244,8 +244,6 @@ Volume read_vti(const std::string& path, const ReadOptions& options) {
         for (char c : text)
             if (!std::isspace(static_cast<unsigned char>(c))) compact.push_back(c);
         const std::size_t header_bytes_guess = zlib ? 3 * hsize : hsize;
-        auto whole = base64_decode(compact);
-        if (!whole) src.fail("VTK XML: " + what + " is not valid base64");
         // Separate blocks: the header's own base64 ends with padding (or is a multiple of 3 bytes).
         std::size_t hchars = base64_chars(header_bytes_guess);
         if (compact.size() >= hchars && compact.find('=') != std::string::npos && compact.find('=') < compact.size() - 2) {
@@ -267,6 +265,8 @@ Volume read_vti(const std::string& path, const ReadOptions& options) {
             head->insert(head->end(), body->begin(), body->end());
             return decode_blocks(head->data(), head->size());
         }
+        auto whole = base64_decode(compact);
+        if (!whole) src.fail("VTK XML: " + what + " is not valid base64");
         return decode_blocks(whole->data(), whole->size());
     };
 

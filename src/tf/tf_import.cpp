@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include <pugixml.hpp>
+#include <nlohmann/json.hpp>
 
 #include "common/error.hpp"
 
@@ -63,7 +63,13 @@ ImportedTf import_transfer_function(const std::string& spec) {
                  "(export a 1D TF, .1dt, instead)");
     if (start >= src.text.size()) src.fail("", "is empty (not a transfer function)");
     const char first = src.text[start];
-    if (first == '{' || first == '[') out = tf_detail::import_json_tf(src);
+    if (first == '{' || first == '[') {
+        try {
+            out = tf_detail::import_json_tf(src);
+        } catch (const nlohmann::json::exception&) {  // a value of an unexpected JSON type deep in a preset
+            src.fail("JSON", "a value has an unexpected type (a string or object where a number or list belongs)");
+        }
+    }
     else if (first == '<') out = tf_detail::import_xml_tf(src);
     else if (ends_with(src.path, ".vp")) out = tf_detail::import_slicer_vp(src);
     else if (ends_with(src.path, ".1dt")) out = tf_detail::import_imagevis_1dt(src);

@@ -217,6 +217,8 @@ ImportedTf import_json_tf(const TfSource& src) {
         doc = json::parse(without_trailing_commas(src.text));
     } catch (const json::parse_error& e) {
         src.fail("JSON", "is not valid JSON (syntax error near byte " + std::to_string(e.byte) + ")");
+    } catch (const json::exception&) {
+        src.fail("JSON", "is not valid JSON (a number is too large for a double)");
     }
     Reader r{src, "JSON"};
     // A list of presets (ParaView, VolView) or one object.

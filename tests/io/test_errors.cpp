@@ -100,13 +100,15 @@ TEST_F(ReaderErrors, NrrdGzipByteSkipMinusOneRejected) {
 // --- unsupported / unknown -------------------------------------------------------------------------
 
 TEST_F(ReaderErrors, NrrdUnsupportedTypes) {
-    for (const std::string t : {"double", "int32", "int", "uint", "signed char", "int64", "wibble"})
+    // double, int, uint, int8, int64 ... are read since issue 13 (converted, see stored_type.hpp)
+    for (const std::string t : {"block", "wibble", "complex"})
         expect_read_error(nrrd_lines("type: " + t + "\ndimension: 3\nsizes: 2 2 2\nendian: little\nencoding: raw\n"),
                           "unsupported type '" + t + "'");
 }
 
 TEST_F(ReaderErrors, NrrdUnsupportedEncodings) {
-    for (const std::string e : {"bzip2", "hex", "ascii", "zrl", "lzma"})
+    // bzip2, hex and ascii are read since issue 13 (io/nrrd_encodings.hpp)
+    for (const std::string e : {"zrl", "lzma"})
         expect_read_error(nrrd_lines("type: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: " + e + "\n"),
                           "unsupported encoding '" + e + "'");
 }
@@ -295,7 +297,8 @@ TEST_F(ReaderErrors, NiftiCorruptGzip) {
 }
 
 TEST_F(ReaderErrors, NiftiUnsupportedDatatypes) {
-    for (const int code : {8, 64, 256, 128, 768, 1}) {
+    // int32, float64, int8, uint32 are read since issue 13 (converted, see stored_type.hpp)
+    for (const int code : {128, 1, 32, 2304}) {
         auto o = nifti_options_for(s);
         o.datatype = static_cast<std::int16_t>(code);
         expect_read_error(file("d.nii", nifti_file(o, s.bytes(false))), "unsupported datatype");
@@ -316,8 +319,8 @@ TEST_F(ReaderErrors, NiftiBadHeader) {
     o.dim[0] = 2;
     expect_read_error(file("h.nii", nifti_file(o, s.bytes(false))), "only 3D");
     o = nifti_options_for(s);
-    o.dim[0] = 4;
-    o.dim[4] = 2;
+    o.dim[0] = 5;  // 4D files are read since issue 13 (one volume, --volume-index); 5D are not
+    o.dim[5] = 2;
     expect_read_error(file("h.nii", nifti_file(o, s.bytes(false))), "only 3D");
     o = nifti_options_for(s);
     o.dim[2] = -4;

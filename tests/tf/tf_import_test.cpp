@@ -93,7 +93,7 @@ TEST(TfImport, SlicerPresetsVpAndVpJson) {
     ASSERT_EQ(fat.tf.opacity.size(), 7u);
     EXPECT_DOUBLE_EQ(fat.tf.opacity[2].x, -99);
     EXPECT_DOUBLE_EQ(fat.tf.opacity[2].alpha, 0.15);
-    EXPECT_TRUE(has_warning(fat, "gradient opacity"));  // 6 0 1 985.12 1 988 1: starts at 1 -> not constant
+    EXPECT_FALSE(has_warning(fat, "gradient opacity"));  // 6 0 1 985.12 1 988 1: constant 1, nothing is ignored
     const ImportedTf first = import_transfer_function(data("slicer_presets_excerpt.xml"));
     EXPECT_EQ(first.format, "Slicer presets.xml preset 'CT-AAA'");
     EXPECT_TRUE(has_warning(first, "4 presets"));
