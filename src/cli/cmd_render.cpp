@@ -34,7 +34,7 @@ void run_render(const RenderOptions& o) {
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf);
     // A TF file with an exact "table" (e.g. the depth TF of `optimize --method heuristic`) renders that table.
-    if (!o.tf.empty()) settings.opacity_table = tf_table_from_json(read_json_file(o.tf, "transfer function file"), o.tf);
+    if (!o.tf.empty()) settings.opacity_table = read_tf_table_if_present(o.tf);
     ClRuntime runtime = open_runtime(o.device);
     VolumeRenderer renderer(runtime, volume, o.precision == "double");
     const RgbImage image = renderer.render(tf, settings, {o.yaw, o.pitch});

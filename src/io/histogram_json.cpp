@@ -138,8 +138,9 @@ HistogramRun histogram_run_from_json(const json& doc, const std::string& what) {
             run.views.push_back(std::move(h));
         }
         if (doc.contains("timing_ms")) run.timing_ms = doc.at("timing_ms");
-    } catch (const json::exception& e) {
-        throw InputError(what, std::string("malformed histogram file: ") + e.what());
+    } catch (const json::exception&) {  // the library's own text is not for users
+        throw InputError(what, "malformed histogram file (a key is missing or holds the wrong kind of value; "
+                               "see docs/formats.md)");
     } catch (const UsageError& e) {
         throw InputError(what, e.what());
     }

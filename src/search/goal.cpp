@@ -126,8 +126,9 @@ GoalFile read_goal_file(const std::string& path) {
         if (doc.contains("view")) g.view = {doc.at("view").value("yaw", 0.0), doc.at("view").value("pitch", 0.0)};
         g.source = doc.value("source", std::string());
         if (doc.contains("settings")) g.settings = doc.at("settings");
-    } catch (const json::exception& e) {
-        throw InputError(path, std::string("malformed goal file: ") + e.what());
+    } catch (const json::exception&) {  // the library's own text is not for users
+        throw InputError(path, "malformed goal file (a key is missing or holds the wrong kind of value; "
+                               "see docs/formats.md)");
     } catch (const UsageError& e) {
         throw InputError(path, e.what());
     }

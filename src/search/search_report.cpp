@@ -83,16 +83,23 @@ std::optional<TfTable> tf_table_from_json(const json& doc, const std::string& wh
         }
         validate(t, what);
     } catch (const json::exception& e) {
-        throw InputError(what, std::string("malformed \"table\": ") + e.what());
+        throw InputError(what, "malformed \"table\" (it needs \"entries\", \"rows\" and \"alpha\": rows of numbers)");
     } catch (const UsageError& e) {
         throw InputError(what, e.what());
     }
     return t;
 }
 
+std::optional<TfTable> read_tf_table_if_present(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return std::nullopt;
+    const json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (doc.is_discarded()) return std::nullopt;  // not JSON (or ParaView's trailing commas): a TF of control points
+    return tf_table_from_json(doc, path);
+}
+
 TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi) {
-    json doc = read_json_file(path, "transfer function file");
-    if (auto table = tf_table_from_json(doc, path)) {
+    if (auto table = read_tf_table_if_present(path)) {
         if (table->entries != entries)
             throw UsageError(path + ": its table has " + std::to_string(table->entries) +
                              " entries but --tf-entries is " + std::to_string(entries));

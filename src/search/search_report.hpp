@@ -24,6 +24,9 @@ void write_tf_table_file(const TfTable& table, const TransferFunction& colors, c
 TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi);
 // The same from parsed JSON (nullopt when it has no "table").
 std::optional<TfTable> tf_table_from_json(const nlohmann::json& doc, const std::string& what);
+// The exact "table" of a JSON TF file, or nullopt when `path` is not such a file (another TF format, FILE#NAME,
+// a JSON TF of control points); errors inside a present table are thrown.
+std::optional<TfTable> read_tf_table_if_present(const std::string& path);
 
 // Everything a search run reports (docs/search.md: the report format).
 struct SearchReport {
