@@ -15,7 +15,7 @@ nlohmann::json read_json_file(const std::string& path, const std::string& what) 
     } catch (const nlohmann::json::parse_error& e) {  // the library's own text is not for users
         throw InputError(path, "is not valid JSON (" + what + ": syntax error near byte " + std::to_string(e.byte) + ")");
     } catch (const nlohmann::json::exception&) {
-        throw InputError(path, "is not valid JSON (" + what + ": a number is out of range)");
+        throw InputError(path, "is not valid JSON (" + what + ": a number overflows a double)");
     }
 }
 

@@ -218,7 +218,7 @@ ImportedTf import_json_tf(const TfSource& src) {
     } catch (const json::parse_error& e) {
         src.fail("JSON", "is not valid JSON (syntax error near byte " + std::to_string(e.byte) + ")");
     } catch (const json::exception&) {
-        src.fail("JSON", "is not valid JSON (a number is too large for a double)");
+        src.fail("JSON", "is not valid JSON (a number overflows a double)");
     }
     Reader r{src, "JSON"};
     // A list of presets (ParaView, VolView) or one object.
