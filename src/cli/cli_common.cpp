@@ -4,15 +4,15 @@
 #include <cstdio>
 #include <unistd.h>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "tf/tf_import.hpp"
 
 namespace vh::cli {
 
 void add_volume_options(CLI::App& cmd, VolumeOptions& o) {
     cmd.add_option("volume", o.path,
-                   "Volume: .nrrd/.nhdr, .mhd/.mha, .nii/.nii.gz, .hdr/.img, .vti, .vtk, a DICOM folder or file, or "
-                   "raw with --dims/--type (docs/formats-volumes.md)")
+                   "Volume file: " + volume_suffixes(", ", "/") +
+                       ", a DICOM folder, or raw with --dims/--type (docs/formats-volumes.md)")
         ->required();
     cmd.add_option("--series", o.read.series_uid, "DICOM: Series Instance UID to read from a folder of several series");
     cmd.add_option("--array", o.read.array_name, "VTK: name of the data array to read when there are several");
@@ -63,6 +63,16 @@ HistogramSettings resolve(const SettingsOptions& o) {
     if (!o.range.empty()) s.range = std::make_pair(o.range[0], o.range[1]);
     validate(s);
     return s;
+}
+
+void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help) {
+    cmd.add_option("--precision", precision, help)->check(CLI::IsMember({"double", "float"}))->capture_default_str();
+}
+
+KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision) {
+    KernelConfig config = default_kernel_config(runtime.info().type);
+    config.double_accumulation = precision == "double";
+    return config;
 }
 
 void add_device_option(CLI::App& cmd, std::string& device) {

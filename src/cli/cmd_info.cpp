@@ -9,7 +9,7 @@
 
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh::cli {
 

@@ -4,8 +4,8 @@
 
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
-#include "common/error.hpp"
-#include "io/histogram_json.hpp"
+#include "core/error.hpp"
+#include "core/atomic_file.hpp"
 #include "tf/tf_export.hpp"
 #include "tf/tf_import.hpp"
 

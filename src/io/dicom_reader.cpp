@@ -19,7 +19,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/byte_order.hpp"
 #include "io/reader_util.hpp"
 #include "io/stored_type.hpp"

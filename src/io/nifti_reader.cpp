@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <optional>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/byte_order.hpp"
 #include "io/gzip.hpp"
 #include "io/reader_util.hpp"

@@ -3,8 +3,8 @@
 #pragma once
 #include <string>
 
+#include "core/volume.hpp"
 #include "io/read_options.hpp"
-#include "io/volume.hpp"
 
 namespace vh {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/volume.hpp"
+#include "core/volume.hpp"
 
 namespace vh::io_detail {
 

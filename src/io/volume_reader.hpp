@@ -1,12 +1,13 @@
-// Entry point for reading volumes: dispatches on the file name or content to the format's reader (or raw).
+// Entry point for reading volumes: the table of formats, dispatch on the file suffix or content, and raw data.
 #pragma once
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "core/volume.hpp"
 #include "io/read_options.hpp"
-#include "io/volume.hpp"
 
 namespace vh {
 
@@ -22,12 +23,26 @@ struct RawLayout {
 // Largest volume we agree to allocate (bytes); larger headers are rejected as absurd rather than attempted.
 inline constexpr std::uint64_t kMaxVolumeBytes = std::uint64_t{16} << 30;
 
-// By name: .nrrd/.nhdr, .mhd/.mha, .nii/.nii.gz, .hdr/.img, .vti, .vtk, .dcm or a folder (DICOM); else by content.
-// Throws InputError naming the file ("unknown volume format" lists what is supported).
+// One row of the format table (volume_reader.cpp): the format's name, the file-name suffixes it claims (lower
+// case), its reader, and optionally how to recognise its content (the file's first 1024 bytes) when the name
+// tells nothing, and whether it reads folders (DICOM). A new format is its reader's two files and one row.
+struct VolumeFormat {
+    const char* name;
+    std::vector<std::string> suffixes;
+    Volume (*read)(const std::string& path, const ReadOptions& options);
+    bool (*sniff)(const std::string& prefix) = nullptr;
+    bool reads_folders = false;
+};
+const std::vector<VolumeFormat>& volume_formats();
+// The suffixes of every format, e.g. ".nrrd/.nhdr, .mhd/.mha, .nii/.nii.gz" with (", ", "/"), for help and errors.
+std::string volume_suffixes(const std::string& between_formats, const std::string& between_suffixes);
+// "NRRD (.nrrd/.nhdr), MetaImage (.mhd/.mha), ..." for "unknown volume format" messages.
+std::string supported_volume_formats();
+
+// A file of one of volume_formats() (by its suffix, in any case; else by content; a folder is a DICOM series);
+// any other path needs `raw`. Throws InputError naming the file ("unknown volume format" lists the formats).
 Volume read_volume(const std::string& path, const std::optional<RawLayout>& raw = std::nullopt);
 // The same with the choices of multi-volume files (DICOM series, VTK array, 4D volume index).
 Volume read_volume(const std::string& path, const std::optional<RawLayout>& raw, const ReadOptions& options);
-// One line naming the supported formats (for messages and help).
-const char* supported_volume_formats();
 
 }  // namespace vh

@@ -9,7 +9,7 @@
 #include <cstring>
 #include <optional>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "io/byte_order.hpp"
 #include "io/reader_util.hpp"
 #include "io/stored_type.hpp"

@@ -3,7 +3,7 @@
 #include <string>
 
 #include "io/read_options.hpp"
-#include "io/volume.hpp"
+#include "core/volume.hpp"
 
 namespace vh {
 

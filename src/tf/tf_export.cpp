@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <pugixml.hpp>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 
 namespace vh {
 

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "tf/tf_import.hpp"
 
 namespace vh::tf_detail {

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "tf/tf_import.hpp"
 
 namespace vh::tf_detail {

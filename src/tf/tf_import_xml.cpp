@@ -6,7 +6,7 @@
 
 #include <pugixml.hpp>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "tf/tf_import.hpp"
 
 namespace vh::tf_detail {

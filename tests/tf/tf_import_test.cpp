@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "common/error.hpp"
+#include "core/error.hpp"
 #include "support/test_support.hpp"
 #include "tf/tf_export.hpp"
 #include "tf/tf_import.hpp"
