@@ -257,8 +257,9 @@ GoalFile read_goal_file(const std::string& path) {
         } else {
             g.views.push_back({g.view, g.goal, g.current});
         }
-    } catch (const json::exception& e) {
-        throw InputError(path, std::string("malformed goal file: ") + e.what());
+    } catch (const json::exception&) {  // the library's own text is not for users
+        throw InputError(path, "malformed goal file (a key is missing or holds the wrong kind of value; "
+                               "see docs/formats.md)");
     } catch (const UsageError& e) {
         throw InputError(path, e.what());
     }

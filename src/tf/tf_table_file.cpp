@@ -1,6 +1,8 @@
 // TF files holding an exact opacity table (1D or 2D) under a "table" key beside the control points.
 #include "tf/tf_table_file.hpp"
 
+#include <fstream>
+
 #include "core/atomic_file.hpp"
 #include "core/checked_number.hpp"
 #include "core/error.hpp"
@@ -77,16 +79,31 @@ std::optional<TfTable> tf_table_from_json(const json& doc, const std::string& wh
         }
         validate(t, what);
     } catch (const json::exception& e) {
-        throw InputError(what, std::string("malformed \"table\": ") + e.what());
+        throw InputError(what, "malformed \"table\" (it needs \"entries\", \"rows\" and \"alpha\": rows of numbers)");
     } catch (const UsageError& e) {
         throw InputError(what, e.what());
     }
     return t;
 }
 
+namespace {
+// The file parsed as JSON, or nullopt when it is not JSON (another tool's TF, FILE#NAME, ParaView's trailing commas).
+std::optional<json> json_if_any(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return std::nullopt;
+    json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (doc.is_discarded()) return std::nullopt;
+    return doc;
+}
+}  // namespace
+
+std::optional<TfTable> read_tf_table_if_present(const std::string& path) {
+    const auto doc = json_if_any(path);
+    return doc ? tf_table_from_json(*doc, path) : std::nullopt;
+}
+
 TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi) {
-    json doc = read_json_file(path, "transfer function file");
-    if (auto table = tf_table_from_json(doc, path)) {
+    if (auto table = read_tf_table_if_present(path)) {
         if (table->entries != entries)
             throw UsageError(path + ": its table has " + std::to_string(table->entries) +
                              " entries but --tf-entries is " + std::to_string(entries));
@@ -96,7 +113,9 @@ TfTable read_tf_table_file(const std::string& path, int entries, double lo, doub
 }
 
 TransferFunction read_tf_colours(const std::string& path) {
-    const json doc = read_json_file(path, "transfer function file");
+    const auto parsed = json_if_any(path);
+    if (!parsed) return read_transfer_function(path);  // another tool's TF file: its colours, if any
+    const json& doc = *parsed;
     const auto has_colours = [](const json& j) { return j.is_object() && (j.contains("color") || j.contains("RGBPoints")); };
     const bool colours = has_colours(doc) || (doc.is_array() && !doc.empty() && has_colours(doc.front()));
     return colours ? read_transfer_function(path) : TransferFunction{};
