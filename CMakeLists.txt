@@ -20,6 +20,7 @@ find_package(OpenImageIO REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(NLopt REQUIRED)  # bound-constrained quasi-Newton of optimize --method gradient
 
 # Kernels are embedded at build time so the installed tool runs from anywhere;
 # VISHIST_KERNEL_DIR overrides them at run time for kernel development.
@@ -40,7 +41,7 @@ target_compile_definitions(vishist_core PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
   VISHIST_SOURCE_KERNEL_DIR="${CMAKE_SOURCE_DIR}/kernels")
 target_link_libraries(vishist_core PUBLIC OpenCL::OpenCL glm::glm ZLIB::ZLIB OpenImageIO::OpenImageIO
-  nlohmann_json::nlohmann_json Threads::Threads)
+  nlohmann_json::nlohmann_json Threads::Threads NLopt::nlopt)
 target_compile_options(vishist_core PRIVATE -Wall -Wextra)
 
 file(GLOB VISHIST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

@@ -7,6 +7,8 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers
           clinfo libglm-dev libopenimageio-dev openimageio-tools zlib1g-dev nlohmann-json3-dev libcli11-dev libgtest-dev googletest
           libbenchmark-dev fonts-dejavu-core
+          # NLopt: the bound-constrained L-BFGS of optimize --method gradient
+          libnlopt-dev libnlopt-cxx-dev
           # Debian's OpenImageIO CMake target lists /usr/include/opencv4 among its include directories, so configure
           # fails without libopencv-dev; the distance bench also compares against cv::EMD with it.
           libopencv-dev "$@")

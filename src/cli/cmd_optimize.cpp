@@ -1,4 +1,5 @@
 // `vishist optimize`: search a TF whose visibility histogram is near a goal (SPEC §7), by GA or depth heuristic.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -29,11 +30,21 @@ struct OptimizeOptions {
     std::vector<double> outside;
     std::string output, report, histograms, device;
     std::string precision = "double";
+    GradientOptions gradient;
 };
 
 struct Given {
     bool scale, add, interval, goal, yaw, pitch, bins, factor;
 };
+
+// The opacity points of `tf` in normalised space (the gradient method's knots live there).
+TransferFunction normalized(TransferFunction tf, double lo, double hi) {
+    if (tf.data_space)
+        for (OpacityPoint& p : tf.opacity) p.x = hi > lo ? std::clamp((p.x - lo) / (hi - lo), 0.0, 1.0) : 0.0;
+    tf.data_space = false;
+    tf.color.clear();
+    return tf;
+}
 
 void run_optimize(OptimizeOptions o, const Given& given) {
     SearchRequest q;
@@ -100,9 +111,27 @@ void run_optimize(OptimizeOptions o, const Given& given) {
         if (!progress) progress.emplace("optimize: histograms", static_cast<int>(total));
         progress->advance(static_cast<int>(std::min(done, total)));
     };
+    if (q.method == SearchMethod::Gradient) {
+        q.gradient = o.gradient;
+        validate(q.gradient);
+        // The knots start from the start's control points (normalised); a table-only start has none.
+        if (o.tf.empty()) q.start_points = ramp_transfer_function();
+        else if (!start_tf.opacity.empty()) q.start_points = normalized(start_tf, lo, hi);
+    }
     const SearchOutcome out = run_search(engine, q);
     if (progress) progress->finish();
-    write_tf_table_file(out.result, start_tf.data_space ? TransferFunction{} : start_tf, o.output);
+    if (out.gradient) {
+        // An ordinary control-point TF in the start's space, the start's colour unchanged.
+        TransferFunction result = out.gradient->tf;
+        result.color = start_tf.color;
+        if (start_tf.data_space) {
+            result.data_space = true;
+            for (OpacityPoint& p : result.opacity) p.x = lo + p.x * (hi - lo);
+        }
+        write_transfer_function(result, o.output);
+    } else {
+        write_tf_table_file(out.result, start_tf.data_space ? TransferFunction{} : start_tf, o.output);
+    }
     SearchReport report = make_report(q, out, engine);
     report.extra["start_tf"] = o.tf.empty() ? std::string("ramp") : o.tf;
     report.extra["result_tf"] = o.output;
@@ -154,7 +183,8 @@ void add_optimize_command(CLI::App& app) {
     CLI::Option* interval = cmd->add_option("--interval", o->interval, "Instead of --goal: interval X0 X1")->expected(2);
     CLI::Option* scale = cmd->add_option("--scale", o->scale, "With --interval: goal = F * start on the interval");
     CLI::Option* add = cmd->add_option("--add", o->add, "With --interval: goal = max(0, start + D) on the interval");
-    cmd->add_option("--method", o->method, "ga or heuristic")->check(CLI::IsMember({"ga", "heuristic"}))->required();
+    cmd->add_option("--method", o->method, "ga, heuristic or gradient")
+        ->check(CLI::IsMember({"ga", "heuristic", "gradient"}))->required();
     CLI::Option* yaw = cmd->add_option("--yaw", o->yaw, "View yaw in degrees (default: the goal's, else 0)");
     CLI::Option* pitch = cmd->add_option("--pitch", o->pitch, "View pitch in degrees (default: the goal's, else 0)");
     cmd->add_option("--seed", o->ga.seed, "GA random seed")->capture_default_str();
@@ -177,6 +207,16 @@ void add_optimize_command(CLI::App& app) {
     cmd->add_flag("!--no-start", o->ga.include_start, "GA: leave the start TF itself out of the first generation");
     CLI::Option* factor = cmd->add_option("--factor", o->factor,
                                           "Heuristic: opacity factor inside the interval (default: the increase asked)");
+    cmd->add_option("--control-points", o->gradient.max_control_points,
+                    "Gradient: at most K control points of the result TF")->capture_default_str();
+    cmd->add_option("--roughness", o->gradient.roughness, "Gradient: weight of the roughness penalty (docs/search.md)")
+        ->capture_default_str();
+    cmd->add_option("--mass-weight", o->gradient.mass_weight,
+                    "Gradient: weight of the interval-mass (increase) term")->capture_default_str();
+    cmd->add_option("--max-evaluations", o->gradient.max_evaluations,
+                    "Gradient: budget in histogram evaluations (a value-and-gradient call counts 3)")->capture_default_str();
+    cmd->add_option("--algorithm", o->gradient.algorithm, "Gradient: NLopt algorithm lbfgs, mma or slsqp")
+        ->capture_default_str();
     add_settings_options(*cmd, o->settings);
     CLI::Option* bins = cmd->get_option("--bins");
     cmd->add_option("-o,--output", o->output, "Result TF JSON (with the exact table under \"table\")")->required();

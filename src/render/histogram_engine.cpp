@@ -277,6 +277,15 @@ bool HistogramEngine::run_cache_applies(const std::vector<TfTable>& tfs, const H
     return static_cast<std::uint64_t>(settings.bins) * kLanes * sizeof(cl_ulong) <= runtime_.info().local_memory / 2;
 }
 
+HistogramEngine::RunCacheBuffers HistogramEngine::run_cache_buffers(const HistogramSettings& settings,
+                                                                   const View& view) {
+    validate(settings);
+    if (!run_cache_ || !run_cache_->matches(settings, view, value_range(settings))) build_run_cache(settings, view);
+    const RunCache& c = *run_cache_;
+    return {c.runs, c.offsets, c.class_bin_buffer, c.class_bin, c.class_entry, c.counts,
+            c.info.rays, c.info.runs, c.classes, c.fixed_scale};
+}
+
 void HistogramEngine::build_run_cache(const HistogramSettings& settings, const View& view) {
     const auto t0 = Clock::now();
     auto cache = std::make_shared<RunCache>();

@@ -58,6 +58,17 @@ public:
     std::optional<RunCacheInfo> run_cache_info() const;
     // Whether compute_many can use the run cache for these settings/TFs (else it loops over compute).
     bool run_cache_applies(const std::vector<TfTable>& tfs, const HistogramSettings& settings) const;
+    // The run cache of one view for other kernels over it (kernels/gradient.cl); built when it does not match.
+    // The buffers are shared handles: they stay valid after the engine moves on to another view.
+    struct RunCacheBuffers {
+        cl::Buffer runs, offsets, class_bin;
+        std::vector<int> class_bin_host, class_entry;
+        std::vector<std::uint64_t> counts;  // C_b
+        std::uint64_t rays = 0, runs_total = 0;
+        int classes = 0;
+        double fixed_scale = 1.0;
+    };
+    RunCacheBuffers run_cache_buffers(const HistogramSettings& settings, const View& view);
 
 private:
     struct RunCache;

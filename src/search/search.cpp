@@ -7,6 +7,7 @@
 
 #include "common/error.hpp"
 #include "render/view_geometry.hpp"
+#include "search/gradient_method.hpp"
 #include "search/slice_counts.hpp"
 
 namespace vh {
@@ -14,10 +15,13 @@ namespace vh {
 SearchMethod parse_search_method(const std::string& text) {
     if (text == "ga") return SearchMethod::Genetic;
     if (text == "heuristic") return SearchMethod::Heuristic;
-    throw UsageError("--method must be ga or heuristic (got \"" + text + "\")");
+    if (text == "gradient") return SearchMethod::Gradient;
+    throw UsageError("--method must be ga, heuristic or gradient (got \"" + text + "\")");
 }
 
-std::string to_string(SearchMethod method) { return method == SearchMethod::Genetic ? "ga" : "heuristic"; }
+std::string to_string(SearchMethod method) {
+    return method == SearchMethod::Genetic ? "ga" : method == SearchMethod::Heuristic ? "heuristic" : "gradient";
+}
 
 
 SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
@@ -60,6 +64,11 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
         out.result_distance = ga.result.distance;
         out.generations = ga.generations;
         out.ga = std::move(ga);
+    } else if (q.method == SearchMethod::Gradient) {
+        out.gradient = run_gradient_method(engine, q, out.goal);
+        out.result = out.gradient->table;
+        out.result_histogram = out.gradient->histograms.front();
+        out.result_distance = distance(out.result_histogram, out.goal, q.ga.metric);
     } else {
         out.slice_counts = slice_counts(engine, q.settings, q.view, q.interval,
                                         engine.config().double_accumulation);
@@ -127,7 +136,7 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
         out.heuristic = std::move(h);
     }
     out.increase_reached = interval_increase(out.result_histogram, out.start_histogram, q.interval);
-    out.evaluations = engine.evaluations() - evaluations0;
+    out.evaluations = engine.evaluations() - evaluations0 + (out.gradient ? out.gradient->evaluations : 0);
     out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }
@@ -178,6 +187,7 @@ SearchReport make_report(const SearchRequest& q, const SearchOutcome& o, const H
         if (!std::isfinite(r.extra["best_ever"]["increase_reached"].get<double>()))
             r.extra["best_ever"]["increase_reached"] = nullptr;
     }
+    if (o.gradient) r.extra["gradient"] = gradient_report(q.gradient, *o.gradient);
     if (o.heuristic) {
         nlohmann::json tried = nlohmann::json::array();
         for (const HeuristicCandidate& c : o.heuristic_candidates)

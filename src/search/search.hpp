@@ -9,12 +9,13 @@
 #include "search/depth_heuristic.hpp"
 #include "search/genetic.hpp"
 #include "search/goal.hpp"
+#include "search/gradient_search.hpp"
 #include "search/search_report.hpp"
 
 namespace vh {
 
-enum class SearchMethod { Genetic, Heuristic };
-SearchMethod parse_search_method(const std::string& text);  // "ga" | "heuristic"; throws UsageError
+enum class SearchMethod { Genetic, Heuristic, Gradient };
+SearchMethod parse_search_method(const std::string& text);  // "ga" | "heuristic" | "gradient"; throws UsageError
 std::string to_string(SearchMethod method);
 
 struct SearchRequest {
@@ -27,6 +28,10 @@ struct SearchRequest {
     HistogramSettings settings;
     GaOptions ga;                              // ga.metric is the distance of both methods
     std::optional<double> heuristic_factor;    // default: chosen to reach the increase asked
+    GradientOptions gradient;                  // --method gradient
+    // The start's control points in normalised space (the gradient method's knots start from them); without them
+    // the table's entry centres stand in.
+    std::optional<TransferFunction> start_points;
     // Called after each batch of histogram evaluations with (evaluations so far, evaluations expected in all).
     std::function<void(std::uint64_t, std::uint64_t)> progress;
 };
@@ -52,6 +57,7 @@ struct SearchOutcome {
     std::optional<HeuristicResult> heuristic;
     std::vector<std::uint64_t> slice_counts;  // heuristic only
     std::vector<HeuristicCandidate> heuristic_candidates;
+    std::optional<GradientSearchResult> gradient;  // gradient only: the control-point TF and the run's trace
 };
 
 SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& request);

@@ -1,0 +1,82 @@
+/* Reverse-mode gradient of a loss of the visibility histogram w.r.t. the per-class transmission factors, over the
+   per-view run cache of population.cl (one TF, double precision), and the forward sums it needs.
+
+   A ray's runs r = 1..R have class c_r (TF entry x bin), length n_r and K_r = k_c^n_r (k_c = 1 - corrected alpha).
+   T_1 = 1, T_{r+1} = T_r K_r, V_r = T_r (1 - K_r); the loss sees the ray through sum_r g_{bin(r)} V_r with
+   g_b = dL/dS_b. Every run's K_r scales the transmittance of everything behind it, so with the suffix
+       B_R = 0,   B_{r-1} = g_r (1 - K_r) + K_r B_r      (= sum_{q > r-1} g_q V_q / T_r, no division)
+   the derivative is dL/dK_r = T_r (B_r - g_r) and dL/dk_c = sum_{r: c_r = c} n_r k_c^(n_r - 1) T_r (B_r - g_r).
+   One backward pass per ray writes B_r into a scratch slot per run, one forward pass reads it with T_r.
+   Per work-item sums are kept in double in local memory and written out per item; the host adds the items in a
+   fixed order, so the result does not depend on scheduling. */
+#include "vh_types.h"
+
+#ifndef VH_RAYS_PER_ITEM
+#define VH_RAYS_PER_ITEM 256 /* consecutive rays one work-item handles (same split as population.cl) */
+#endif
+
+/* S_b of one TF: per run round(V_r 2^s) in 64-bit fixed point, as evaluate_population does for each lane.
+   out_sum: bins, out_opacity: 1 (sum over rays of 1 - T_final). */
+__kernel void forward_sums(__global const uint* runs, __global const ulong* run_offset, const int rays,
+                           __global const double* log_keep, __global const int* class_bin, const int bins,
+                           const double fixed_scale, __global ulong* out_sum, __global ulong* out_opacity,
+                           __local ulong* local_sum) {
+    for (int i = 0; i < bins; ++i) local_sum[i] = 0;
+    ulong opacity = 0;
+    const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
+    const int ray1 = min(rays, ray0 + VH_RAYS_PER_ITEM);
+    for (int ray = ray0; ray < ray1; ++ray) {
+        const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
+        if (r0 == r1) continue;
+        double t = 1.0;
+        for (ulong r = r0; r < r1; ++r) {
+            const uint run = runs[r];
+            const uint c = run >> 16, n = run & 0xffffu;
+            const double exponent = (double)n * log_keep[c];
+            const double v = -t * expm1(exponent); /* T (1 - K) without cancellation at tiny alpha */
+            t *= exp(exponent);
+            local_sum[class_bin[c]] += (ulong)(v * fixed_scale + 0.5);
+        }
+        opacity += (ulong)((1.0 - t) * fixed_scale + 0.5);
+    }
+    if (ray0 >= ray1) return;
+    for (int i = 0; i < bins; ++i)
+        if (local_sum[i]) atom_add(&out_sum[i], local_sum[i]);
+    if (opacity) atom_add(out_opacity, opacity);
+}
+
+/* dL/dk_c per work-item: out_grad[item * classes + c]. keep[c] = k_c, log_keep[c] = log k_c (-inf at alpha = 1),
+   bin_weight[b] = g_b. scratch holds one double per run (B_r). */
+__kernel void backward_keep(__global const uint* runs, __global const ulong* run_offset, const int rays,
+                            __global const double* keep, __global const double* log_keep,
+                            __global const int* class_bin, __global const double* bin_weight, const int classes,
+                            __global double* scratch, __global double* out_grad, __local double* local_grad) {
+    for (int i = 0; i < classes; ++i) local_grad[i] = 0.0;
+    const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
+    const int ray1 = min(rays, ray0 + VH_RAYS_PER_ITEM);
+    for (int ray = ray0; ray < ray1; ++ray) {
+        const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
+        /* Backward: B_r for every run, from the back of the ray. */
+        double behind = 0.0;
+        for (ulong r = r1; r > r0; --r) {
+            const uint run = runs[r - 1];
+            const uint c = run >> 16, n = run & 0xffffu;
+            const double exponent = (double)n * log_keep[c];
+            scratch[r - 1] = behind;
+            behind = -expm1(exponent) * bin_weight[class_bin[c]] + exp(exponent) * behind;
+        }
+        /* Forward: T_r and the per-class sums. n k^(n-1) = n K / k; at k = 0 it is 1 for n = 1 and 0 beyond. */
+        double t = 1.0;
+        for (ulong r = r0; r < r1; ++r) {
+            const uint run = runs[r];
+            const uint c = run >> 16, n = run & 0xffffu;
+            const double k = keep[c];
+            const double through = n == 1 ? k : exp((double)n * log_keep[c]);
+            const double d_keep = n == 1 ? 1.0 : (k > 0.0 ? (double)n * (through / k) : 0.0);
+            local_grad[c] += d_keep * t * (scratch[r] - bin_weight[class_bin[c]]);
+            t *= through;
+        }
+    }
+    __global double* out = out_grad + (size_t)get_global_id(0) * classes;
+    for (int i = 0; i < classes; ++i) out[i] = local_grad[i];
+}

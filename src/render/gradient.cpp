@@ -1,0 +1,207 @@
+// Host side of kernels/gradient.cl: per-view run caches held for one optimisation, forward sums and adjoint launches.
+#include "render/gradient.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "cl/cl_error.hpp"
+#include "common/error.hpp"
+
+namespace vh {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+constexpr int kRaysPerItem = 256;  // VH_RAYS_PER_ITEM of gradient.cl (passed as -D)
+std::size_t padded_local_bytes(std::size_t bytes) { return (bytes + 4095) / 4096 * 4096; }
+}  // namespace
+
+ClassTables class_tables(const TfTable& tf, const std::vector<int>& class_entry, double step_ratio) {
+    ClassTables t;
+    t.keep.resize(class_entry.size());
+    t.log_keep.resize(class_entry.size());
+    for (std::size_t c = 0; c < class_entry.size(); ++c) {
+        const double a = tf.alpha[class_entry[c]];
+        // Same arithmetic as HistogramEngine::evaluate_runs, so forward sums match compute_many.
+        const double log_through = a >= 1.0 ? -INFINITY : step_ratio * std::log1p(-a);
+        t.log_keep[c] = log_through;
+        t.keep[c] = std::exp(log_through);
+    }
+    return t;
+}
+
+double d_keep_d_alpha(double alpha, double step_ratio) {
+    if (step_ratio == 1.0) return -1.0;
+    const double a = step_ratio < 1.0 ? std::min(alpha, 1.0 - 1e-12) : alpha;
+    if (a >= 1.0) return 0.0;  // step > 1: (1 - alpha)^(step - 1) -> 0
+    return -step_ratio * std::exp((step_ratio - 1.0) * std::log1p(-a));
+}
+
+HistogramGradient::HistogramGradient(HistogramEngine& engine, const HistogramSettings& settings,
+                                     const std::vector<View>& views)
+    : runtime_(engine.runtime()), settings_(settings) {
+    if (views.empty()) throw UsageError("the gradient needs at least one view");
+    if (!engine.run_cache_applies({}, settings))
+        throw UsageError("the gradient method needs the run cache: a device with fp64, --ert 0 and bins + entries < 65536");
+    program_ = runtime_.program("gradient.cl", "-DVH_RAYS_PER_ITEM=" + std::to_string(kRaysPerItem));
+    const auto& ctx = runtime_.context();
+    for (const View& view : views) {
+        ViewCache vc;
+        vc.view = view;
+        vc.cache = engine.run_cache_buffers(settings, view);
+        vc.counts = vc.cache.counts;
+        vc.items = (vc.cache.rays + kRaysPerItem - 1) / kRaysPerItem;
+        cl_call(runtime_, "clCreateBuffer(gradient scratch)", [&] {
+            vc.scratch = cl::Buffer(ctx, CL_MEM_READ_WRITE, std::max<std::uint64_t>(1, vc.cache.runs_total) * sizeof(double));
+            vc.item_grad = cl::Buffer(ctx, CL_MEM_READ_WRITE,
+                                      std::max<std::size_t>(1, vc.items) * vc.cache.classes * sizeof(double));
+            vc.sums = cl::Buffer(ctx, CL_MEM_READ_WRITE, settings.bins * sizeof(cl_ulong));
+            vc.opacity = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong));
+        });
+        caches_.push_back(std::move(vc));
+    }
+}
+
+std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
+    validate(tf, "transfer function");
+    if (tf.rows != 1 || tf.entries != settings_.tf_entries)
+        throw UsageError("the gradient path takes a one-row TF of " + std::to_string(settings_.tf_entries) + " entries");
+    const std::size_t bins = static_cast<std::size_t>(settings_.bins);
+    ClassTables tables = class_tables(tf, caches_.front().cache.class_entry, settings_.step);
+    std::vector<std::vector<cl_ulong>> sums(caches_.size(), std::vector<cl_ulong>(bins));
+    std::vector<cl_ulong> opacity(caches_.size());
+    const auto t0 = Clock::now();
+    cl_call(runtime_, "forward_sums", [&] {
+        const auto& ctx = runtime_.context();
+        auto& q = runtime_.queue();
+        cl::Buffer log_buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, tables.log_keep.size() * sizeof(double),
+                              tables.log_keep.data());
+        // All views enqueued before one wait: the device works through them back to back.
+        for (std::size_t v = 0; v < caches_.size(); ++v) {
+            ViewCache& vc = caches_[v];
+            q.enqueueFillBuffer(vc.sums, cl_ulong{0}, 0, bins * sizeof(cl_ulong));
+            q.enqueueFillBuffer(vc.opacity, cl_ulong{0}, 0, sizeof(cl_ulong));
+            cl::Kernel kernel(program_, "forward_sums");
+            int arg = 0;
+            kernel.setArg(arg++, vc.cache.runs);
+            kernel.setArg(arg++, vc.cache.offsets);
+            kernel.setArg(arg++, static_cast<cl_int>(vc.cache.rays));
+            kernel.setArg(arg++, log_buffer);
+            kernel.setArg(arg++, vc.cache.class_bin);
+            kernel.setArg(arg++, static_cast<cl_int>(bins));
+            kernel.setArg(arg++, vc.cache.fixed_scale);
+            kernel.setArg(arg++, vc.sums);
+            kernel.setArg(arg++, vc.opacity);
+            kernel.setArg(arg++, cl::Local(padded_local_bytes(bins * sizeof(cl_ulong))));
+            q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(std::max<std::size_t>(1, vc.items)),
+                                   cl::NDRange(1));
+            q.enqueueReadBuffer(vc.sums, CL_FALSE, 0, bins * sizeof(cl_ulong), sums[v].data());
+            q.enqueueReadBuffer(vc.opacity, CL_FALSE, 0, sizeof(cl_ulong), &opacity[v]);
+        }
+        q.finish();
+    });
+    forward_ms_ = ms_since(t0);
+    ++forward_calls_;
+    std::vector<ViewHistogram> out(caches_.size());
+    for (std::size_t v = 0; v < caches_.size(); ++v) {
+        ViewHistogram& h = out[v];
+        const ViewCache& vc = caches_[v];
+        h.view = vc.view;
+        h.count = vc.counts;
+        h.visibility_sum.resize(bins);
+        for (std::size_t b = 0; b < bins; ++b) h.visibility_sum[b] = static_cast<double>(sums[v][b]) / vc.cache.fixed_scale;
+        h.ray_opacity_sum = static_cast<double>(opacity[v]) / vc.cache.fixed_scale;
+        finish_means(h);
+    }
+    return out;
+}
+
+std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
+                                                        const std::vector<std::vector<double>>& d_sum) {
+    validate(tf, "transfer function");
+    if (tf.rows != 1 || tf.entries != settings_.tf_entries)
+        throw UsageError("the gradient path takes a one-row TF of " + std::to_string(settings_.tf_entries) + " entries");
+    if (d_sum.size() != caches_.size()) throw Error("gradient: one dL/dS row per view expected");
+    const std::size_t bins = static_cast<std::size_t>(settings_.bins);
+    for (const auto& row : d_sum)
+        if (row.size() != bins) throw Error("gradient: dL/dS has " + std::to_string(row.size()) + " bins, not " +
+                                            std::to_string(bins));
+    const std::vector<int>& class_entry = caches_.front().cache.class_entry;
+    const std::size_t classes = class_entry.size();
+    ClassTables tables = class_tables(tf, class_entry, settings_.step);
+    std::vector<std::vector<double>> item_grads(caches_.size());
+    const auto t0 = Clock::now();
+    cl_call(runtime_, "backward_keep", [&] {
+        const auto& ctx = runtime_.context();
+        auto& q = runtime_.queue();
+        auto table = [&](const std::vector<double>& v) {
+            return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(double),
+                              const_cast<double*>(v.data()));
+        };
+        cl::Buffer keep_buffer = table(tables.keep), log_buffer = table(tables.log_keep);
+        std::vector<cl::Buffer> weights;
+        for (std::size_t v = 0; v < caches_.size(); ++v) {
+            ViewCache& vc = caches_[v];
+            weights.push_back(table(d_sum[v]));
+            cl::Kernel kernel(program_, "backward_keep");
+            int arg = 0;
+            kernel.setArg(arg++, vc.cache.runs);
+            kernel.setArg(arg++, vc.cache.offsets);
+            kernel.setArg(arg++, static_cast<cl_int>(vc.cache.rays));
+            kernel.setArg(arg++, keep_buffer);
+            kernel.setArg(arg++, log_buffer);
+            kernel.setArg(arg++, vc.cache.class_bin);
+            kernel.setArg(arg++, weights.back());
+            kernel.setArg(arg++, static_cast<cl_int>(classes));
+            kernel.setArg(arg++, vc.scratch);
+            kernel.setArg(arg++, vc.item_grad);
+            kernel.setArg(arg++, cl::Local(padded_local_bytes(classes * sizeof(double))));
+            const std::size_t items = std::max<std::size_t>(1, vc.items);
+            q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(items), cl::NDRange(1));
+            item_grads[v].resize(items * classes);
+            q.enqueueReadBuffer(vc.item_grad, CL_FALSE, 0, item_grads[v].size() * sizeof(double), item_grads[v].data());
+        }
+        q.finish();
+    });
+    gradient_ms_ = ms_since(t0);
+    ++gradient_calls_;
+    // Items in a fixed order (views, then items, then classes): the same bytes on every run.
+    std::vector<double> d_keep(classes, 0.0);
+    for (const auto& g : item_grads)
+        for (std::size_t i = 0; i < g.size(); i += classes)
+            for (std::size_t c = 0; c < classes; ++c) d_keep[c] += g[i + c];
+    std::vector<double> d_alpha(static_cast<std::size_t>(tf.entries), 0.0);
+    for (std::size_t c = 0; c < classes; ++c)
+        d_alpha[class_entry[c]] += d_keep[c] * d_keep_d_alpha(tf.alpha[class_entry[c]], settings_.step);
+    return d_alpha;
+}
+
+std::vector<double> HistogramGradient::gradient_of_means(const TfTable& tf,
+                                                         const std::vector<std::vector<double>>& d_mean) {
+    std::vector<std::vector<double>> d_sum = d_mean;
+    for (std::size_t v = 0; v < d_sum.size() && v < caches_.size(); ++v)
+        for (std::size_t b = 0; b < d_sum[v].size() && b < caches_[v].counts.size(); ++b)
+            d_sum[v][b] = caches_[v].counts[b] ? d_mean[v][b] / static_cast<double>(caches_[v].counts[b]) : 0.0;
+    return gradient_of_sums(tf, d_sum);
+}
+
+HostRuns HistogramGradient::host_runs(std::size_t view) {
+    const ViewCache& vc = caches_.at(view);
+    HostRuns h;
+    h.runs.resize(vc.cache.runs_total);
+    h.offsets.resize(vc.cache.rays + 1);
+    cl_call(runtime_, "clEnqueueReadBuffer(run cache)", [&] {
+        auto& q = runtime_.queue();
+        if (!h.runs.empty())
+            q.enqueueReadBuffer(vc.cache.runs, CL_FALSE, 0, h.runs.size() * sizeof(cl_uint), h.runs.data());
+        q.enqueueReadBuffer(vc.cache.offsets, CL_TRUE, 0, h.offsets.size() * sizeof(cl_ulong), h.offsets.data());
+    });
+    h.class_bin = vc.cache.class_bin_host;
+    h.class_entry = vc.cache.class_entry;
+    h.counts = vc.counts;
+    h.fixed_scale = vc.cache.fixed_scale;
+    h.bins = settings_.bins;
+    return h;
+}
+
+}  // namespace vh
