@@ -1,5 +1,6 @@
 // The adjoint gradient kernel against the double CPU adjoint, central finite differences and closed forms.
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -66,6 +67,10 @@ TEST(Gradient, MatchesTheCpuAdjoint) {
                 const std::vector<double> ref = reference_gradient(runs, tf, step, w);
                 const double scale = max_abs(ref);
                 ASSERT_GT(scale, 0.0) << name << " " << tf_name;
+                double worst = 0.0;
+                for (std::size_t e = 0; e < ref.size(); ++e) worst = std::max(worst, std::abs(kernel[e] - ref[e]) / scale);
+                std::printf("%s step %g %s: max |kernel - CPU adjoint| / max|grad| = %.3g\n", name, step,
+                            tf_name.c_str(), worst);
                 for (std::size_t e = 0; e < ref.size(); ++e)
                     ASSERT_NEAR(kernel[e], ref[e], 1e-9 * scale) << name << " " << tf_name << " step " << step << " entry " << e;
                 // Forward sums: the cached evaluation of the engine and the sample-by-sample reference.
@@ -112,6 +117,7 @@ TEST(Gradient, AgreesWithFiniteDifferencesOfTheFullKernel) {
             const double scale = max_abs(adjoint);
             ASSERT_GT(scale, 0.0);
             const double h = 1e-4;
+            double worst = 0.0;
             for (int e = 1; e < settings.tf_entries; e += 7) {
                 auto at = [&](double delta) {
                     TfTable t = tf;
@@ -123,7 +129,9 @@ TEST(Gradient, AgreesWithFiniteDifferencesOfTheFullKernel) {
                 else if (tf.alpha[e] > 1 - h) fd = (3 * at(0) - 4 * at(-h) + at(-2 * h)) / (2 * h);
                 else fd = (at(h) - at(-h)) / (2 * h);
                 EXPECT_NEAR(adjoint[e], fd, 1e-5 * scale) << c.volume << " " << tf_name << " entry " << e;
+                worst = std::max(worst, std::abs(adjoint[e] - fd) / scale);
             }
+            std::printf("%s %s: max |adjoint - FD| / max|grad| = %.3g\n", c.volume, tf_name.c_str(), worst);
         }
     }
 }
