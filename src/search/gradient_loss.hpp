@@ -15,7 +15,7 @@ struct LossGradient {
 LossGradient l2_loss(std::span<const double> mean, std::span<const double> goal);
 // Smoothed L1: sum_b sqrt((M_b - G_b)^2 + eps^2) - eps, with eps = kSmoothL1Epsilon * max_b G_b (1e-300 for an
 // empty goal). It is within eps per bin of L1 and has a Lipschitz gradient.
-inline constexpr double kSmoothL1Epsilon = 1e-3;
+inline constexpr double kSmoothL1Epsilon = 1e-2;
 double smooth_l1_epsilon(std::span<const double> goal);
 LossGradient smooth_l1_loss(std::span<const double> mean, std::span<const double> goal);
 

@@ -12,7 +12,7 @@ GradientLossKind gradient_loss_for(const DistanceOptions& metric) {
 }
 
 GradientSearchResult run_gradient_method(HistogramEngine& engine, const SearchRequest& q,
-                                         const std::vector<double>& goal) {
+                                         const std::vector<double>& goal, double increase_asked) {
     GradientSearchInput in;
     if (q.start_points) {
         in.start = *q.start_points;
@@ -24,6 +24,7 @@ GradientSearchResult run_gradient_method(HistogramEngine& engine, const SearchRe
     in.interval = q.interval;
     in.loss = gradient_loss_for(q.ga.metric);
     in.options = q.gradient;
+    in.interval_factor = increase_asked;
     in.progress = q.progress;
     HistogramGradient gradient(engine, q.settings, {q.view});
     return run_gradient_search(gradient, q.settings, in);

@@ -182,9 +182,14 @@ GradientSearchResult run_gradient_search(HistogramGradient& gradient, const Hist
     const std::size_t k = knots.size();
     const KnotWeights interp = interpolation_of(knots, entries);
     std::vector<double> p(k);
-    for (std::size_t j = 0; j < k; ++j) p[j] = std::clamp(interpolate_start(in.start, knots[j]), 0.0, 1.0);
-
     const std::vector<int> ib = interval_bins(settings.bins, in.interval);
+    const double lo_edge = static_cast<double>(ib.front()) / settings.bins;
+    const double hi_edge = static_cast<double>(ib.back() + 1) / settings.bins;
+    const double factor = std::isfinite(in.interval_factor) && in.interval_factor >= 0.0 ? in.interval_factor : 1.0;
+    for (std::size_t j = 0; j < k; ++j) {
+        p[j] = std::clamp(interpolate_start(in.start, knots[j]), 0.0, 1.0);
+        if (knots[j] >= lo_edge && knots[j] <= hi_edge) p[j] = std::min(1.0, p[j] * factor);
+    }
     std::vector<double> goal_mass(in.goals.size(), 0.0);
     for (std::size_t v = 0; v < in.goals.size(); ++v)
         for (int b : ib) goal_mass[v] += in.goals[v][b];

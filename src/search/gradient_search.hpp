@@ -49,6 +49,9 @@ struct GradientSearchInput {
     GradientLossKind loss = GradientLossKind::SmoothL1;
     GradientAggregate aggregate = GradientAggregate::Mean;
     GradientOptions options;
+    // The first guess: the start's knots on the bins the interval meets (edges included) times this factor, clamped
+    // to 1 (the increase asked; at low opacity M grows about in proportion to alpha). The others as the start.
+    double interval_factor = 1.0;
     std::function<void(std::uint64_t, std::uint64_t)> progress;  // (evaluations so far, budget)
 };
 

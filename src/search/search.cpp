@@ -65,7 +65,7 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
         out.generations = ga.generations;
         out.ga = std::move(ga);
     } else if (q.method == SearchMethod::Gradient) {
-        out.gradient = run_gradient_method(engine, q, out.goal);
+        out.gradient = run_gradient_method(engine, q, out.goal, out.increase_asked.value_or(1.0));
         out.result = out.gradient->table;
         out.result_histogram = out.gradient->histograms.front();
         out.result_distance = distance(out.result_histogram, out.goal, q.ga.metric);
