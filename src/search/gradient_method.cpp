@@ -8,11 +8,13 @@ namespace vh {
 GradientLossKind gradient_loss_for(const DistanceOptions& metric) {
     if (metric.metric == Metric::L1) return GradientLossKind::SmoothL1;
     if (metric.metric == Metric::L2) return GradientLossKind::L2;
-    throw UsageError("--method gradient minimises --metric l1 (smoothed) or l2, not " + metric_name(metric));
+    if (metric.metric == Metric::EmdHat) return GradientLossKind::EmdHat;
+    throw UsageError("--method gradient minimises --metric l1 (smoothed), l2 or emd-hat, not " + metric_name(metric));
 }
 
 GradientSearchResult run_gradient_method(HistogramEngine& engine, const SearchRequest& q,
-                                         const std::vector<double>& goal, double increase_asked) {
+                                         const std::vector<View>& views,
+                                         const std::vector<std::vector<double>>& goals, double increase_asked) {
     GradientSearchInput in;
     if (q.start_points) {
         in.start = *q.start_points;
@@ -20,13 +22,15 @@ GradientSearchResult run_gradient_method(HistogramEngine& engine, const SearchRe
         for (int e = 0; e < q.start.entries; ++e)
             in.start.opacity.push_back({(e + 0.5) / q.start.entries, q.start.alpha[e]});
     }
-    in.goals = {goal};
+    in.goals = goals;
     in.interval = q.interval;
     in.loss = gradient_loss_for(q.ga.metric);
+    in.emd_hat = q.ga.metric;
+    in.aggregate = q.aggregate;
     in.options = q.gradient;
     in.interval_factor = increase_asked;
     in.progress = q.progress;
-    HistogramGradient gradient(engine, q.settings, {q.view});
+    HistogramGradient gradient(engine, q.settings, views);
     return run_gradient_search(gradient, q.settings, in);
 }
 

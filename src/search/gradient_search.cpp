@@ -8,6 +8,7 @@
 
 #include <nlopt.hpp>
 
+#include "analysis/emd_hat.hpp"
 #include "common/error.hpp"
 
 namespace vh {
@@ -142,8 +143,13 @@ double roughness(const std::vector<double>& x, const std::vector<double>& p, dou
     return value;
 }
 
-LossGradient view_loss(GradientLossKind kind, const std::vector<double>& m, const std::vector<double>& goal) {
-    return kind == GradientLossKind::L2 ? l2_loss(m, goal) : smooth_l1_loss(m, goal);
+LossGradient view_loss(const GradientSearchInput& in, const std::vector<double>& m, const std::vector<double>& goal) {
+    if (in.loss == GradientLossKind::L2) return l2_loss(m, goal);
+    if (in.loss == GradientLossKind::EmdHat) {
+        EmdHatResult r = emd_hat_detailed(m, goal, in.emd_hat);
+        return {r.value, std::move(r.grad_a)};
+    }
+    return smooth_l1_loss(m, goal);
 }
 
 nlopt::algorithm algorithm_of(const std::string& name) {
@@ -210,17 +216,17 @@ GradientSearchResult run_gradient_search(HistogramGradient& gradient, const Hist
         const std::vector<ViewHistogram> hs = gradient.evaluate(table);
         const std::size_t views = hs.size();
         std::vector<LossGradient> losses;
-        for (std::size_t v = 0; v < views; ++v) losses.push_back(view_loss(in.loss, hs[v].visibility, in.goals[v]));
+        for (std::size_t v = 0; v < views; ++v) losses.push_back(view_loss(in, hs[v].visibility, in.goals[v]));
         if (loss_scale == 0.0) {
             double start = 0.0;
             for (const auto& l : losses)
-                start = in.aggregate == GradientAggregate::Max ? std::max(start, l.value) : start + l.value / views;
+                start = in.aggregate == Aggregate::Max ? std::max(start, l.value) : start + l.value / views;
             loss_scale = start > 0.0 ? start : 1.0;
         }
         // Aggregate: mean over views, or the largest view (its gradient).
         std::vector<std::vector<double>> d_mean(views, std::vector<double>(settings.bins, 0.0));
         double loss = 0.0;
-        if (in.aggregate == GradientAggregate::Max) {
+        if (in.aggregate == Aggregate::Max) {
             std::size_t worst = 0;
             for (std::size_t v = 1; v < views; ++v)
                 if (losses[v].value > losses[worst].value) worst = v;
@@ -232,15 +238,18 @@ GradientSearchResult run_gradient_search(HistogramGradient& gradient, const Hist
                 for (int b = 0; b < settings.bins; ++b) d_mean[v][b] = losses[v].d_mean[b] / (loss_scale * views);
             }
         }
-        double mass = 0.0;
+        // The interval mass pooled over the views against the goal's (the increase asked).
+        double mass = 0.0, goal_total = 0.0, total = 0.0;
         for (std::size_t v = 0; v < views; ++v) {
-            if (!(goal_mass[v] > 0.0)) continue;
-            double m = 0.0;
-            for (int b : ib) m += hs[v].visibility[b];
-            const double r = m / goal_mass[v] - 1.0;
-            mass += in.options.mass_weight * r * r / views;
-            const double d = 2.0 * in.options.mass_weight * r / (goal_mass[v] * views);
-            for (int b : ib) d_mean[v][b] += d;
+            goal_total += goal_mass[v];
+            for (int b : ib) total += hs[v].visibility[b];
+        }
+        if (goal_total > 0.0) {
+            const double r = total / goal_total - 1.0;
+            mass = in.options.mass_weight * r * r;
+            const double d = 2.0 * in.options.mass_weight * r / goal_total;
+            for (std::size_t v = 0; v < views; ++v)
+                for (int b : ib) d_mean[v][b] += d;
         }
         const std::vector<double> d_alpha = gradient.gradient_of_means(table, d_mean);
         grad.assign(k, 0.0);
@@ -278,14 +287,23 @@ GradientSearchResult run_gradient_search(HistogramGradient& gradient, const Hist
     opt.set_ftol_rel(1e-9);
     opt.set_xtol_rel(1e-7);
     using Callback = decltype(evaluate);
+    // NLopt's L-BFGS may ask for one call past maxeval; the budget is a hard limit here.
     struct Context {
         Callback* evaluate;
         std::exception_ptr* failure;
         nlopt::opt* opt;
-    } context{&evaluate, &failure, &opt};
+        const int* calls;
+        int max_calls;
+        bool budget_hit;
+    } context{&evaluate, &failure, &opt, &out.calls, max_calls, false};
     opt.set_min_objective(
         [](const std::vector<double>& x, std::vector<double>& grad, void* data) -> double {
             auto* c = static_cast<Context*>(data);
+            if (*c->calls >= c->max_calls) {
+                c->budget_hit = true;
+                c->opt->force_stop();
+                return std::numeric_limits<double>::infinity();
+            }
             try {
                 std::vector<double> g;
                 const double f = (*c->evaluate)(x, g).objective;
@@ -310,11 +328,12 @@ GradientSearchResult run_gradient_search(HistogramGradient& gradient, const Hist
         out.stop_reason = std::string("nlopt: ") + e.what();
     }
     if (failure) std::rethrow_exception(failure);
+    if (context.budget_hit) out.stop_reason = result_name(nlopt::MAXEVAL_REACHED);
     if (out.calls == 0) {  // NLopt stopped before any call: report the start
         std::vector<double> g;
         evaluate(p, g);
     }
-    out.evaluations = 1 + static_cast<std::uint64_t>(kGradientCallCost) * out.calls;
+    out.evaluations = static_cast<std::uint64_t>(kGradientCallCost) * out.calls;
     return out;
 }
 

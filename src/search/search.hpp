@@ -10,6 +10,7 @@
 #include "search/genetic.hpp"
 #include "search/goal.hpp"
 #include "search/gradient_search.hpp"
+#include "search/multi_view.hpp"
 #include "search/search_report.hpp"
 
 namespace vh {
@@ -32,6 +33,11 @@ struct SearchRequest {
     // The start's control points in normalised space (the gradient method's knots start from them); without them
     // the table's entry centres stand in.
     std::optional<TransferFunction> start_points;
+    // A goal over several views (search/multi_view.hpp): with 2 or more views here, `view` and `goal` are unused,
+    // every method minimises the aggregate of the per-view distances, all views evaluated in one launch.
+    std::vector<View> views;
+    std::vector<std::vector<double>> view_goals;  // given goals of those views (else made from their starts)
+    Aggregate aggregate = Aggregate::Mean;
     // Called after each batch of histogram evaluations with (evaluations so far, evaluations expected in all).
     std::function<void(std::uint64_t, std::uint64_t)> progress;
 };
@@ -58,9 +64,16 @@ struct SearchOutcome {
     std::vector<std::uint64_t> slice_counts;  // heuristic only
     std::vector<HeuristicCandidate> heuristic_candidates;
     std::optional<GradientSearchResult> gradient;  // gradient only: the control-point TF and the run's trace
+    // Multi-view runs: each view's histograms and distances (start_histogram, goal and result_histogram are then
+    // view 0's; start_distance and result_distance the aggregates; increases pooled over the views).
+    std::vector<View> views;
+    std::vector<std::vector<double>> view_start, view_goal, view_result;
+    std::vector<double> view_start_distance, view_result_distance;
 };
 
 SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& request);
+// The multi-view search (run_search calls it when request.views has 2 or more views): search_multi_view.cpp.
+SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest& request);
 
 // The report of a run: method, seed, settings, histograms, distances, increases, evaluations, time, generations,
 // plus method details (GA options and best-ever member, or heuristic factor and slice weights).

@@ -52,9 +52,11 @@ TEST(GradientSearchTest, LayeredSceneReachesTheIncreaseWithFewKnotsDeterministic
                 o.gradient->tf.opacity.size(), o.gradient->calls, static_cast<unsigned long long>(o.evaluations),
                 o.gradient->stop_reason.c_str());
     EXPECT_NEAR(*o.increase_reached, 2.0, 0.03 * 2.0);
-    EXPECT_LT(o.result_distance, 0.5 * o.start_distance);
+    // Doubling B is out of reach by B alone ((1 - (1 - a)^20) / 20 <= 0.05 against 2 x 0.0439): A must clear, so
+    // the shape cannot match; it must not get worse.
+    EXPECT_LE(o.result_distance, o.start_distance);
     EXPECT_LE(o.gradient->tf.opacity.size(), 16u);
-    EXPECT_LE(o.evaluations, 1u + 120u);  // the start histogram + the budget
+    EXPECT_LE(o.evaluations, 120u);  // the start histogram + 3 per value-and-gradient call
     // The reported histogram is the result TF's, recomputed by the full kernel.
     const ViewHistogram full = engine.compute(sample_table(o.gradient->tf, 16, 0, 1), q.settings, {q.view}).front();
     for (int b = 0; b < q.settings.bins; ++b) EXPECT_NEAR(o.result_histogram[b], full.visibility[b], 1e-12);
@@ -64,6 +66,29 @@ TEST(GradientSearchTest, LayeredSceneReachesTheIncreaseWithFewKnotsDeterministic
     for (std::size_t j = 0; j < o.gradient->tf.opacity.size(); ++j) {
         EXPECT_EQ(again.gradient->tf.opacity[j].x, o.gradient->tf.opacity[j].x);
         EXPECT_EQ(again.gradient->tf.opacity[j].alpha, o.gradient->tf.opacity[j].alpha);
+    }
+}
+
+TEST(GradientSearchTest, FindsAKnownTfFromItsHistogram) {
+    const Volume volume = test::layered_volume();
+    HistogramEngine engine(test::runtime(), volume);
+    SearchRequest q;
+    q.method = SearchMethod::Gradient;
+    q.settings = test::layered_settings();
+    q.start = test::constant_table(16, 0.1);
+    q.start_points = TransferFunction{{{0.0, 0.1}, {1.0, 0.1}}, {}, false, "start"};
+    q.interval = test::layer_b();
+    TfTable answer = test::constant_table(16, 0.02);
+    answer.alpha[7] = answer.alpha[8] = 0.3;
+    q.goal = engine.compute(answer, q.settings, {View{}}).front().visibility;
+    for (const char* metric : {"l1", "l2", "emd-hat"}) {
+        parse_metric(metric, q.ga.metric);
+        const SearchOutcome o = run_search(engine, q);
+        std::printf("gradient (known TF, %s): distance %.6g -> %.6g, increase %.4g of %.4g, %d calls\n", metric,
+                    o.start_distance, o.result_distance, o.increase_reached.value_or(-1), o.increase_asked.value_or(-1),
+                    o.gradient->calls);
+        EXPECT_LT(o.result_distance, 0.1 * o.start_distance) << metric;
+        EXPECT_NEAR(*o.increase_reached, *o.increase_asked, 0.03 * *o.increase_asked) << metric;
     }
 }
 
