@@ -49,8 +49,10 @@ void BM_GradientForward(benchmark::State& state) {
     Scene& s = scene(static_cast<int>(state.range(0)));
     for (auto _ : state) benchmark::DoNotOptimize(s.gradient->evaluate(s.tf));
 }
+// The adjoint alone: one backward pass per ray over the T_r stored by the forward pass of the same TF.
 void BM_GradientAdjoint(benchmark::State& state) {
     Scene& s = scene(static_cast<int>(state.range(0)));
+    s.gradient->evaluate(s.tf);
     for (auto _ : state) benchmark::DoNotOptimize(s.gradient->gradient_of_means(s.tf, {s.weights}));
 }
 // One call of the optimiser: forward sums, then the adjoint.

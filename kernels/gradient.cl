@@ -6,21 +6,27 @@
    g_b = dL/dS_b. Every run's K_r scales the transmittance of everything behind it, so with the suffix
        B_R = 0,   B_{r-1} = g_r (1 - K_r) + K_r B_r      (= sum_{q > r-1} g_q V_q / T_r, no division)
    the derivative is dL/dK_r = T_r (B_r - g_r) and dL/dk_c = sum_{r: c_r = c} n_r k_c^(n_r - 1) T_r (B_r - g_r).
-   One backward pass per ray writes B_r into a scratch slot per run, one forward pass reads it with T_r.
+   The forward pass (which the loss needs anyway) stores T_r per run; one backward pass per ray then accumulates
+   the derivative while it builds B_r.
    Per work-item sums are kept in double in local memory and written out per item; the host adds the items in a
    fixed order, so the result does not depend on scheduling. */
 #include "vh_types.h"
+
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 
 #ifndef VH_RAYS_PER_ITEM
 #define VH_RAYS_PER_ITEM 256 /* consecutive rays one work-item handles (same split as population.cl) */
 #endif
 
 /* S_b of one TF: per run round(V_r 2^s) in 64-bit fixed point, as evaluate_population does for each lane.
-   out_sum: bins, out_opacity: 1 (sum over rays of 1 - T_final). */
+   out_sum: bins, out_opacity: 1 (sum over rays of 1 - T_final). transmittance[r] receives T_r, the transmittance in
+   front of run r, for the backward pass. */
 __kernel void forward_sums(__global const uint* runs, __global const ulong* run_offset, const int rays,
+                           __global const double* alpha, __global const double* keep,
                            __global const double* log_keep, __global const int* class_bin, const int bins,
                            const double fixed_scale, __global ulong* out_sum, __global ulong* out_opacity,
-                           __local ulong* local_sum) {
+                           __global double* transmittance, __local ulong* local_sum) {
     for (int i = 0; i < bins; ++i) local_sum[i] = 0;
     ulong opacity = 0;
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
@@ -32,9 +38,16 @@ __kernel void forward_sums(__global const uint* runs, __global const ulong* run_
         for (ulong r = r0; r < r1; ++r) {
             const uint run = runs[r];
             const uint c = run >> 16, n = run & 0xffffu;
-            const double exponent = (double)n * log_keep[c];
-            const double v = -t * expm1(exponent); /* T (1 - K) without cancellation at tiny alpha */
-            t *= exp(exponent);
+            transmittance[r] = t;
+            double v;
+            if (n == 1) { /* most runs: no transcendental, as evaluate_population */
+                v = t * alpha[c];
+                t *= keep[c];
+            } else {
+                const double exponent = (double)n * log_keep[c];
+                v = -t * expm1(exponent); /* T (1 - K) without cancellation at tiny alpha */
+                t *= exp(exponent);
+            }
             local_sum[class_bin[c]] += (ulong)(v * fixed_scale + 0.5);
         }
         opacity += (ulong)((1.0 - t) * fixed_scale + 0.5);
@@ -45,36 +58,34 @@ __kernel void forward_sums(__global const uint* runs, __global const ulong* run_
     if (opacity) atom_add(out_opacity, opacity);
 }
 
-/* dL/dk_c per work-item: out_grad[item * classes + c]. keep[c] = k_c, log_keep[c] = log k_c (-inf at alpha = 1),
-   bin_weight[b] = g_b. scratch holds one double per run (B_r). */
+/* dL/dk_c per work-item: out_grad[item * classes + c]. alpha[c] = 1 - k_c (corrected opacity), keep[c] = k_c,
+   log_keep[c] = log k_c (-inf at alpha = 1), bin_weight[b] = g_b, transmittance[r] = T_r from forward_sums of the
+   same TF. One backward pass per ray; runs of one sample (most of them) need no transcendental. */
 __kernel void backward_keep(__global const uint* runs, __global const ulong* run_offset, const int rays,
-                            __global const double* keep, __global const double* log_keep,
+                            __global const double* alpha, __global const double* keep, __global const double* log_keep,
                             __global const int* class_bin, __global const double* bin_weight, const int classes,
-                            __global double* scratch, __global double* out_grad, __local double* local_grad) {
+                            __global const double* transmittance, __global double* out_grad,
+                            __local double* local_grad) {
     for (int i = 0; i < classes; ++i) local_grad[i] = 0.0;
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
     const int ray1 = min(rays, ray0 + VH_RAYS_PER_ITEM);
     for (int ray = ray0; ray < ray1; ++ray) {
         const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
-        /* Backward: B_r for every run, from the back of the ray. */
-        double behind = 0.0;
+        double behind = 0.0; /* B_r: sum over the runs behind r of g V / T_{r+1} */
         for (ulong r = r1; r > r0; --r) {
             const uint run = runs[r - 1];
             const uint c = run >> 16, n = run & 0xffffu;
-            const double exponent = (double)n * log_keep[c];
-            scratch[r - 1] = behind;
-            behind = -expm1(exponent) * bin_weight[class_bin[c]] + exp(exponent) * behind;
-        }
-        /* Forward: T_r and the per-class sums. n k^(n-1) = n K / k; at k = 0 it is 1 for n = 1 and 0 beyond. */
-        double t = 1.0;
-        for (ulong r = r0; r < r1; ++r) {
-            const uint run = runs[r];
-            const uint c = run >> 16, n = run & 0xffffu;
-            const double k = keep[c];
-            const double through = n == 1 ? k : exp((double)n * log_keep[c]);
-            const double d_keep = n == 1 ? 1.0 : (k > 0.0 ? (double)n * (through / k) : 0.0);
-            local_grad[c] += d_keep * t * (scratch[r] - bin_weight[class_bin[c]]);
-            t *= through;
+            const double g = bin_weight[class_bin[c]], t = transmittance[r - 1];
+            if (n == 1) {
+                local_grad[c] += t * (behind - g);
+                behind = alpha[c] * g + keep[c] * behind;
+            } else {
+                /* n k^(n-1) = n K / k; at k = 0 it is 0 for n > 1. */
+                const double k = keep[c], exponent = (double)n * log_keep[c], through = exp(exponent);
+                const double d_keep = k > 0.0 ? (double)n * (through / k) : 0.0;
+                local_grad[c] += d_keep * t * (behind - g);
+                behind = -expm1(exponent) * g + through * behind;
+            }
         }
     }
     __global double* out = out_grad + (size_t)get_global_id(0) * classes;

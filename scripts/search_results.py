@@ -24,7 +24,7 @@ DATASETS = [
     ("engine", "engine/engine.nhdr", 0.75, 0.85),
     ("cthead", "cthead/CThead.nhdr", 0.65, 0.75),
     ("mri_colin27", "mri_colin27/ch2.nhdr", 0.35, 0.5),
-    ("lidc2_chest_ct", "lidc2_chest_ct/LIDC2.nhdr", 0.5, 0.65),
+    ("lidc2_chest_ct", "lidc2_chest_ct/LIDC2.nhdr", 0.4, 0.5),
     ("headsq_quarter_mri", "headsq_quarter_mri/headsq_quarter.nhdr", 0.3, 0.45),
 ]
 METHODS = {
@@ -79,11 +79,11 @@ def main():
         json.dump(START_TF, f)
     rows = []
     wanted = args.datasets.split(",")
-    for name, rel, x0, x1 in DATASETS:
+    for views, (name, rel, x0, x1) in [(v, d) for v in [int(x) for x in args.views.split(",")] for d in DATASETS]:
         if name not in wanted:
             continue
         vol = os.path.join(DATA, rel)
-        for views in [int(v) for v in args.views.split(",")]:
+        if True:
             hist = os.path.join(args.work, "%s.v%d.hist.json" % (name, views))
             if not os.path.exists(hist):
                 cmd = [vh, "histogram", vol, "--tf", start_tf, "--json", hist] + SETTINGS
@@ -138,7 +138,48 @@ def main():
                         "evaluations": r["evaluations"], "wall_seconds": r["wall_seconds"],
                         "views_in_report": nv,
                     })
+        write_outputs(rows, args)  # after every dataset: the table grows while the grid runs
     write_outputs(rows, args)
+    if not args.no_images:
+        images(args, start_tf)
+
+
+def images(args, start_tf):
+    """Renderings (start and each method's result) and histograms for the single-view --scale 2 rows."""
+    out = os.path.join(ROOT, "docs", "images")
+    vh = args.vishist
+    for name, rel, x0, x1 in DATASETS:
+        vol = os.path.join(DATA, rel)
+        tag = "%s.v1.s2" % name
+        pics = [("start", start_tf)] + [(m, os.path.join(args.work, "%s.%s.tf.json" % (tag, m)))
+                                        for m in ("ga-l1", "heuristic", "gradient")]
+        for label, tf in pics:
+            png = os.path.join(out, "search10_%s_render_%s.png" % (name, label))
+            if os.path.exists(tf) and not os.path.exists(png):
+                run([vh, "render", vol, "--tf", tf, "--size", "200", "200", "-o", png], png + ".log")
+        hists = [os.path.join(args.work, "%s.%s.hist" % (tag, m)) for m in ("ga-l1", "heuristic", "gradient")]
+        reports = [os.path.join(args.work, "%s.%s.report.json" % (tag, m)) for m in ("ga-l1", "heuristic", "gradient")]
+        if all(os.path.exists(r) for r in reports):
+            files, labels = [], []
+            for m, r in zip(("ga-l1", "heuristic", "gradient"), reports):
+                with open(r) as f:
+                    rep = json.load(f)
+                if not files:
+                    for key, lab in (("start", "start"), ("goal", "goal")):
+                        path = os.path.join(args.work, "%s.%s.json" % (tag, key))
+                        h = rep[key] if key == "goal" else rep[key]["histogram"]
+                        with open(path, "w") as f:
+                            json.dump({"views": [{"yaw": 0, "pitch": 0, "visibility": h}]}, f)
+                        files.append(path)
+                        labels.append(lab)
+                path = os.path.join(args.work, "%s.%s.result.json" % (tag, m))
+                with open(path, "w") as f:
+                    json.dump({"views": [{"yaw": 0, "pitch": 0, "visibility": rep["result"]["histogram"]}]}, f)
+                files.append(path)
+                labels.append(m)
+            png = os.path.join(out, "search10_%s_histograms.png" % name)
+            run([vh, "plot", "histograms"] + files + ["--labels", ",".join(labels), "--style", "line", "--interval",
+                                                     str(x0), str(x1), "-o", png], png + ".log")
 
 
 def fmt(v, spec="%.4g"):

@@ -6,6 +6,7 @@
 
 #include "cl/cl_error.hpp"
 #include "common/error.hpp"
+#include "render/cpu_reference.hpp"
 
 namespace vh {
 
@@ -18,6 +19,7 @@ std::size_t padded_local_bytes(std::size_t bytes) { return (bytes + 4095) / 4096
 
 ClassTables class_tables(const TfTable& tf, const std::vector<int>& class_entry, double step_ratio) {
     ClassTables t;
+    t.alpha.resize(class_entry.size());
     t.keep.resize(class_entry.size());
     t.log_keep.resize(class_entry.size());
     for (std::size_t c = 0; c < class_entry.size(); ++c) {
@@ -26,6 +28,7 @@ ClassTables class_tables(const TfTable& tf, const std::vector<int>& class_entry,
         const double log_through = a >= 1.0 ? -INFINITY : step_ratio * std::log1p(-a);
         t.log_keep[c] = log_through;
         t.keep[c] = std::exp(log_through);
+        t.alpha[c] = corrected_opacity(a, step_ratio);
     }
     return t;
 }
@@ -43,7 +46,7 @@ HistogramGradient::HistogramGradient(HistogramEngine& engine, const HistogramSet
     if (views.empty()) throw UsageError("the gradient needs at least one view");
     if (!engine.run_cache_applies({}, settings))
         throw UsageError("the gradient method needs the run cache: a device with fp64, --ert 0 and bins + entries < 65536");
-    program_ = runtime_.program("gradient.cl", "-DVH_RAYS_PER_ITEM=" + std::to_string(kRaysPerItem));
+    program_ = runtime_.program("gradient.cl", "-cl-std=CL1.2 -DVH_RAYS_PER_ITEM=" + std::to_string(kRaysPerItem));
     const auto& ctx = runtime_.context();
     for (const View& view : views) {
         ViewCache vc;
@@ -74,8 +77,11 @@ std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
     cl_call(runtime_, "forward_sums", [&] {
         const auto& ctx = runtime_.context();
         auto& q = runtime_.queue();
-        cl::Buffer log_buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, tables.log_keep.size() * sizeof(double),
-                              tables.log_keep.data());
+        auto table = [&](std::vector<double>& v) {
+            return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(double), v.data());
+        };
+        cl::Buffer alpha_buffer = table(tables.alpha), keep_buffer = table(tables.keep),
+                   log_buffer = table(tables.log_keep);
         // All views enqueued before one wait: the device works through them back to back.
         for (std::size_t v = 0; v < caches_.size(); ++v) {
             ViewCache& vc = caches_[v];
@@ -86,12 +92,15 @@ std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
             kernel.setArg(arg++, vc.cache.runs);
             kernel.setArg(arg++, vc.cache.offsets);
             kernel.setArg(arg++, static_cast<cl_int>(vc.cache.rays));
+            kernel.setArg(arg++, alpha_buffer);
+            kernel.setArg(arg++, keep_buffer);
             kernel.setArg(arg++, log_buffer);
             kernel.setArg(arg++, vc.cache.class_bin);
             kernel.setArg(arg++, static_cast<cl_int>(bins));
             kernel.setArg(arg++, vc.cache.fixed_scale);
             kernel.setArg(arg++, vc.sums);
             kernel.setArg(arg++, vc.opacity);
+            kernel.setArg(arg++, vc.scratch);
             kernel.setArg(arg++, cl::Local(padded_local_bytes(bins * sizeof(cl_ulong))));
             q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(std::max<std::size_t>(1, vc.items)),
                                    cl::NDRange(1));
@@ -102,6 +111,7 @@ std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
     });
     forward_ms_ = ms_since(t0);
     ++forward_calls_;
+    transmittance_of_ = tf.alpha;
     std::vector<ViewHistogram> out(caches_.size());
     for (std::size_t v = 0; v < caches_.size(); ++v) {
         ViewHistogram& h = out[v];
@@ -126,6 +136,8 @@ std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
     for (const auto& row : d_sum)
         if (row.size() != bins) throw Error("gradient: dL/dS has " + std::to_string(row.size()) + " bins, not " +
                                             std::to_string(bins));
+    // The backward pass reads T_r of this TF from the forward pass.
+    if (transmittance_of_ != tf.alpha) evaluate(tf);
     const std::vector<int>& class_entry = caches_.front().cache.class_entry;
     const std::size_t classes = class_entry.size();
     ClassTables tables = class_tables(tf, class_entry, settings_.step);
@@ -138,7 +150,8 @@ std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
             return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(double),
                               const_cast<double*>(v.data()));
         };
-        cl::Buffer keep_buffer = table(tables.keep), log_buffer = table(tables.log_keep);
+        cl::Buffer alpha_buffer = table(tables.alpha), keep_buffer = table(tables.keep),
+                   log_buffer = table(tables.log_keep);
         std::vector<cl::Buffer> weights;
         for (std::size_t v = 0; v < caches_.size(); ++v) {
             ViewCache& vc = caches_[v];
@@ -148,6 +161,7 @@ std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
             kernel.setArg(arg++, vc.cache.runs);
             kernel.setArg(arg++, vc.cache.offsets);
             kernel.setArg(arg++, static_cast<cl_int>(vc.cache.rays));
+            kernel.setArg(arg++, alpha_buffer);
             kernel.setArg(arg++, keep_buffer);
             kernel.setArg(arg++, log_buffer);
             kernel.setArg(arg++, vc.cache.class_bin);

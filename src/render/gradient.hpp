@@ -17,9 +17,9 @@ struct HostRuns {
     int bins = 0;
 };
 
-// Per-class transmission tables of a TF: keep[c] = 1 - corrected alpha = (1 - alpha)^step, log_keep = log of it.
+// Per-class tables of a TF: alpha[c] = corrected alpha, keep[c] = 1 - it = (1 - alpha)^step, log_keep = log keep.
 struct ClassTables {
-    std::vector<double> keep, log_keep;
+    std::vector<double> alpha, keep, log_keep;
 };
 ClassTables class_tables(const TfTable& tf, const std::vector<int>& class_entry, double step_ratio);
 // d keep / d alpha = -step (1 - alpha)^(step - 1); at alpha = 1 with step < 1 (an infinite slope) it is taken at
@@ -34,7 +34,8 @@ public:
 
     // Histograms (S_b, C_b, M_b, ray_opacity_sum) of every view from the caches: kernels/gradient.cl forward_sums.
     std::vector<ViewHistogram> evaluate(const TfTable& tf);
-    // d/d alpha_e of sum_v sum_b d_sum[v][b] S_vb (d_sum = dL/dS): one backward and one forward pass per ray.
+    // d/d alpha_e of sum_v sum_b d_sum[v][b] S_vb (d_sum = dL/dS): one backward pass per ray over the T_r that
+    // evaluate(tf) stored (evaluate runs first when the last evaluated TF was another).
     std::vector<double> gradient_of_sums(const TfTable& tf, const std::vector<std::vector<double>>& d_sum);
     // The same for a loss of the means: dL/dS_b = dL/dM_b / C_b (0 for empty bins, whose M_b is 0 for every TF).
     std::vector<double> gradient_of_means(const TfTable& tf, const std::vector<std::vector<double>>& d_mean);
@@ -52,13 +53,14 @@ private:
         HistogramEngine::RunCacheBuffers cache;
         std::vector<std::uint64_t> counts;
         View view;
-        cl::Buffer scratch, item_grad, sums, opacity;
+        cl::Buffer scratch, item_grad, sums, opacity;  // scratch: T_r per run
         std::size_t items = 0;
     };
     ClRuntime& runtime_;
     HistogramSettings settings_;
     std::vector<ViewCache> caches_;
     cl::Program program_;
+    std::vector<double> transmittance_of_;  // the TF whose T_r the scratch buffers hold
     double forward_ms_ = 0.0, gradient_ms_ = 0.0;
     std::uint64_t forward_calls_ = 0, gradient_calls_ = 0;
 };
