@@ -71,6 +71,7 @@ def main():
     ap.add_argument("--datasets", default=",".join(d[0] for d in DATASETS))
     ap.add_argument("--methods", default=",".join(METHODS))
     ap.add_argument("--no-images", action="store_true")
+    ap.add_argument("--collect-only", action="store_true", help="run nothing: tabulate the reports already in --work")
     args = ap.parse_args()
     os.makedirs(args.work, exist_ok=True)
     vh = args.vishist
@@ -103,6 +104,8 @@ def main():
                 for method in args.methods.split(","):
                     out_tf = os.path.join(args.work, "%s.%s.tf.json" % (tag, method))
                     report = os.path.join(args.work, "%s.%s.report.json" % (tag, method))
+                    if not os.path.exists(report) and args.collect_only:
+                        continue
                     if not os.path.exists(report):
                         cmd = [vh, "optimize", vol, "--goal", goal, "--tf", start_tf, "-o", out_tf, "--report", report,
                                "--seed", "1"] + METHODS[method] + SETTINGS
@@ -156,7 +159,8 @@ def images(args, start_tf):
         for label, tf in pics:
             png = os.path.join(out, "search10_%s_render_%s.png" % (name, label))
             if os.path.exists(tf) and not os.path.exists(png):
-                run([vh, "render", vol, "--tf", tf, "--size", "200", "200", "-o", png], png + ".log")
+                run([vh, "render", vol, "--tf", tf, "--size", "200", "200", "-o", png],
+                    os.path.join(args.work, os.path.basename(png) + ".log"))
         hists = [os.path.join(args.work, "%s.%s.hist" % (tag, m)) for m in ("ga-l1", "heuristic", "gradient")]
         reports = [os.path.join(args.work, "%s.%s.report.json" % (tag, m)) for m in ("ga-l1", "heuristic", "gradient")]
         if all(os.path.exists(r) for r in reports):
@@ -179,7 +183,8 @@ def images(args, start_tf):
                 labels.append(m)
             png = os.path.join(out, "search10_%s_histograms.png" % name)
             run([vh, "plot", "histograms"] + files + ["--labels", ",".join(labels), "--style", "line", "--interval",
-                                                     str(x0), str(x1), "-o", png], png + ".log")
+                                                     str(x0), str(x1), "-o", png],
+                os.path.join(args.work, os.path.basename(png) + ".log"))
 
 
 def fmt(v, spec="%.4g"):
@@ -207,6 +212,15 @@ def write_outputs(rows, args):
             r["wall_seconds"]))
     with open(md_path, "w") as f:
         f.write("\n".join(lines) + "\n")
+    # The same table inside docs/search.md, between its markers.
+    doc_path = os.path.join(ROOT, "docs", "search.md")
+    with open(doc_path) as f:
+        doc = f.read()
+    begin, end = "<!-- results:begin -->", "<!-- results:end -->"
+    if begin in doc and end in doc:
+        doc = doc[:doc.index(begin) + len(begin)] + "\n" + "\n".join(lines[1:]) + "\n" + doc[doc.index(end):]
+        with open(doc_path, "w") as f:
+            f.write(doc)
     print("wrote %s (%d rows) and %s" % (md_path, len(rows), csv_path))
 
 
