@@ -58,6 +58,8 @@ def interval_bins(bins, x0, x1):
 
 def view_list(report, key):
     """The per-view histograms of a report entry (a list of lists for multi-view reports)."""
+    if isinstance(report.get("views"), list) and report["views"] and key in report["views"][0]:
+        return [v[key] for v in report["views"]]  # a multi-view report: every view's histograms
     h = report[key] if key == "goal" else report[key]["histogram"]
     return h if h and isinstance(h[0], list) else [h]
 
