@@ -7,6 +7,8 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers
           clinfo libglm-dev libopenimageio-dev openimageio-tools zlib1g-dev nlohmann-json3-dev libcli11-dev libgtest-dev googletest
           libbenchmark-dev fonts-dejavu-core
+          # NLopt: the bound-constrained L-BFGS of optimize --method gradient
+          libnlopt-dev libnlopt-cxx-dev
           # test only: the exact LP (GLPK) that EMD-hat is checked against.
           libglpk-dev
           # DICOM (GDCM), VTK XML / XML TF files (pugixml), NRRD bzip2 (libbz2)

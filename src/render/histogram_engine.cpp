@@ -129,6 +129,14 @@ const RunCache& HistogramEngine::run_cache(const HistogramSettings& settings, co
     return *run_cache_;
 }
 
+HistogramEngine::RunCacheBuffers HistogramEngine::run_cache_buffers(const HistogramSettings& settings,
+                                                                   const View& view) {
+    validate(settings);
+    const RunCache& c = run_cache(settings, view);
+    return {c.runs, c.offsets, c.class_bin_buffer, c.partition.class_bin, c.partition.class_entry, c.counts,
+            c.info.rays, c.info.runs, c.partition.classes, c.fixed_scale};
+}
+
 std::vector<ViewHistogram> HistogramEngine::evaluate_runs(const std::vector<TfTable>& tfs, const View& view,
                                                           std::size_t first, std::size_t count) {
     const RunCache& cache = *run_cache_;

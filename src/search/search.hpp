@@ -9,13 +9,14 @@
 #include "search/depth_heuristic.hpp"
 #include "search/genetic.hpp"
 #include "search/goal.hpp"
+#include "search/gradient_search.hpp"
 #include "search/multi_view.hpp"
 #include "search/search_report.hpp"
 
 namespace vh {
 
-enum class SearchMethod { Genetic, Heuristic };
-SearchMethod parse_search_method(const std::string& text);  // "ga" | "heuristic"; throws UsageError
+enum class SearchMethod { Genetic, Heuristic, Gradient };
+SearchMethod parse_search_method(const std::string& text);  // "ga" | "heuristic" | "gradient"; throws UsageError
 std::string to_string(SearchMethod method);
 
 struct SearchRequest {
@@ -28,6 +29,10 @@ struct SearchRequest {
     HistogramSettings settings;
     GaOptions ga;                              // ga.metric is the distance of both methods
     std::optional<double> heuristic_factor;    // default: chosen to reach the increase asked
+    GradientOptions gradient;                  // --method gradient
+    // The start's control points in normalised space (the gradient method's knots start from them); without them
+    // the table's entry centres stand in.
+    std::optional<TransferFunction> start_points;
     // A goal over several views (search/multi_view.hpp): with 2 or more views here, `view` and `goal` are unused,
     // every method minimises the aggregate of the per-view distances, all views evaluated in one launch.
     std::vector<View> views;
@@ -58,6 +63,7 @@ struct SearchOutcome {
     std::optional<HeuristicResult> heuristic;
     std::vector<std::uint64_t> slice_counts;  // heuristic only
     std::vector<HeuristicCandidate> heuristic_candidates;
+    std::optional<GradientSearchResult> gradient;  // gradient only: the control-point TF and the run's trace
     // Multi-view runs: each view's histograms and distances (start_histogram, goal and result_histogram are then
     // view 0's; start_distance and result_distance the aggregates; increases pooled over the views).
     std::vector<View> views;

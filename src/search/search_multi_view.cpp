@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "search/gradient_method.hpp"
 #include "search/search.hpp"
 #include "render/slice_counts.hpp"
 
@@ -88,6 +89,11 @@ SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest
         out.result_distance = ga.result.distance;
         out.generations = ga.generations;
         out.ga = std::move(ga);
+    } else if (q.method == SearchMethod::Gradient) {
+        out.gradient = run_gradient_method(engine, q, views, split(goal, nv), out.increase_asked.value_or(1.0));
+        out.result = out.gradient->table;
+        for (const auto& h : out.gradient->histograms) result.insert(result.end(), h.begin(), h.end());
+        out.result_distance = score(result);
     } else {
         // The depth heuristic on the slice counts pooled over the views (slice k = the k-th sample along each
         // view's rays; views with fewer slices add nothing to the deeper ones), the factor chosen as in run_search:
@@ -159,7 +165,7 @@ SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest
     out.start_histogram = out.view_start.front();
     out.goal = out.view_goal.front();
     out.result_histogram = out.view_result.front();
-    out.evaluations = engine.evaluations() - evaluations0;
+    out.evaluations = engine.evaluations() - evaluations0 + (out.gradient ? nv * out.gradient->evaluations : 0);
     out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }
