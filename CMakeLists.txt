@@ -33,7 +33,7 @@ add_custom_command(
   COMMENT "Embedding OpenCL kernels")
 
 file(GLOB_RECURSE VISHIST_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-list(FILTER VISHIST_CORE_SOURCES EXCLUDE REGEX "/src/cli/")
+list(FILTER VISHIST_CORE_SOURCES EXCLUDE REGEX "/src/(cli|api)/")
 add_library(vishist_core STATIC ${VISHIST_CORE_SOURCES} ${VISHIST_EMBEDDED})
 target_include_directories(vishist_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/kernels)
 target_compile_definitions(vishist_core PUBLIC
@@ -48,6 +48,7 @@ add_executable(vishist ${VISHIST_CLI_SOURCES})
 target_link_libraries(vishist PRIVATE vishist_core CLI11::CLI11)
 target_compile_options(vishist PRIVATE -Wall -Wextra)
 install(TARGETS vishist)
+include(cmake/vishist_api.cmake)
 
 if(VISHIST_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,26 @@
+// The session's per-view run caches: one engine per recently used view, so a new TF re-evaluates every cached view.
+#pragma once
+#include <list>
+#include <memory>
+#include <utility>
+
+#include "api/core_includes.hpp"
+
+namespace vishist::detail {
+
+class RunCachePool {
+public:
+    RunCachePool(vh::ClRuntime& runtime, const vh::Volume& volume, vh::KernelConfig config, std::size_t capacity);
+    // The engine holding `view`'s run cache (created on first use; the least recently used is dropped at capacity).
+    vh::HistogramEngine& engine_for(const vh::View& view);
+    std::size_t size() const { return engines_.size(); }
+
+private:
+    vh::ClRuntime& runtime_;
+    const vh::Volume& volume_;
+    vh::KernelConfig config_;
+    std::size_t capacity_;
+    std::list<std::pair<std::pair<double, double>, std::unique_ptr<vh::HistogramEngine>>> engines_;  // most recent first
+};
+
+}  // namespace vishist::detail
