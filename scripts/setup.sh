@@ -9,7 +9,9 @@ packages=(build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev op
           libbenchmark-dev fonts-dejavu-core
           # Debian's OpenImageIO CMake target lists /usr/include/opencv4 among its include directories, so configure
           # fails without libopencv-dev; the distance bench also compares against cv::EMD with it.
-          libopencv-dev "$@")
+          libopencv-dev
+          # The library layer: the Python module (pybind11 on Debian's /usr/bin/python3), its tests and pip install.
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools python3-pip python3-venv "$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

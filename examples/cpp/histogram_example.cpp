@@ -45,6 +45,7 @@ int main(int argc, char** argv) {
         request.interval = {0.5, 1.0};
         request.scale = 2.0;
         request.population = 8;
+        request.excluded = 2;
         request.generations = 3;
         request.settings.ray_spacing = 2.0;
         const vishist::OptimizeResult result = session.optimize(request, [](std::uint64_t done, std::uint64_t total) {

@@ -78,7 +78,7 @@ def test_cancellation_stops_a_sweep(neghip_session):
 def test_cancellation_stops_a_search(neghip_session):
     seen = []
     with pytest.raises(vishist.Cancelled):
-        neghip_session.optimize(NEGHIP_TF, interval=(0.5, 1.0), scale=2.0, population=8, generations=50,
+        neghip_session.optimize(NEGHIP_TF, interval=(0.5, 1.0), scale=2.0, population=8, excluded=2, generations=50,
                                 ray_spacing=2, progress=lambda done, total: seen.append((done, total)) or done < 20)
     assert seen[-1][0] < seen[-1][1] == 1 + 8 * 50
 
@@ -131,7 +131,7 @@ def test_render_matches_the_cli_png(neghip_session, tmp_path):
 def test_goal_and_distance_closed_forms():
     current = np.array([1.0, 2.0, 3.0, 4.0])
     assert vishist.goal(current, (0.5, 1.0), scale=2.0).tolist() == [1.0, 2.0, 6.0, 8.0]
-    assert vishist.goal(current, (0.0, 0.25), add=-5.0).tolist() == [0.0, 2.0, 3.0, 4.0]
+    assert vishist.goal(current, (0.0, 0.2), add=-5.0).tolist() == [0.0, 2.0, 3.0, 4.0]
     assert vishist.distance([1, 0, 0], [0, 0, 1], "emd") == 2.0
     assert vishist.distance([1, 2, 3], [3, 2, 1], "l1") == 4.0
     with pytest.raises(vishist.Error, match="exactly one of scale and add"):
@@ -143,11 +143,11 @@ def test_goal_and_distance_closed_forms():
 def test_search_equals_the_cli(neghip_session, tmp_path):
     report = tmp_path / "report.json"
     run_cli("optimize", NEGHIP, "--tf", NEGHIP_TF, "--method", "ga", "--interval", 0.5, 1.0, "--scale", 2,
-            "--population", 8, "--generations", 4, "--seed", 3, "--ray-spacing", 2, "--metric", "l1",
+            "--population", 8, "--excluded", 2, "--generations", 4, "--seed", 3, "--ray-spacing", 2, "--metric", "l1",
             "-o", tmp_path / "cli_tf.json", "--report", report)
     with open(report) as f:
         cli = json.load(f)
-    result = neghip_session.optimize(NEGHIP_TF, interval=(0.5, 1.0), scale=2.0, population=8, generations=4,
+    result = neghip_session.optimize(NEGHIP_TF, interval=(0.5, 1.0), scale=2.0, population=8, excluded=2, generations=4,
                                      seed=3, ray_spacing=2, metric="l1")
     mine = json.loads(result.report_json)
     for key in ("start", "goal", "result", "evaluations", "generations"):
