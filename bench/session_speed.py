@@ -28,9 +28,13 @@ def timed(call):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if not a.startswith("--")]
-    path = args[0] if args else os.path.join(ROOT, "..", "shared", "data", "engine", "engine.nhdr")
-    out_json = sys.argv[sys.argv.index("--json") + 1] if "--json" in sys.argv else None
+    argv = sys.argv[1:]
+    out_json = None
+    if "--json" in argv:
+        at = argv.index("--json")
+        out_json = argv[at + 1]
+        del argv[at:at + 2]
+    path = argv[0] if argv else os.path.join(ROOT, "..", "shared", "data", "engine", "engine.nhdr")
     rng = np.random.default_rng(1)
     results = {"volume": path}
 

@@ -159,3 +159,15 @@ def test_search_equals_the_cli(neghip_session, tmp_path):
         assert json.load(f)["table"] == json.load(g)["table"]
     heuristic = neghip_session.optimize(NEGHIP_TF, method="heuristic", interval=(0.5, 1.0), scale=2.0, ray_spacing=2)
     assert heuristic.rows_are == "slice" and heuristic.table.shape[1] == 256
+
+
+def test_python_example_runs(tmp_path):
+    import os
+    import subprocess
+    import sys
+    from conftest import ROOT
+    p = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "histogram_plot.py"), "--out", str(tmp_path)],
+                       capture_output=True, text=True, env=dict(os.environ), timeout=600)
+    assert p.returncode == 0, p.stderr
+    for expect in ("TF 3 (peak 0.8)", "sweep (72, 32)", "render (128, 128, 4)", "search: L1 distance"):
+        assert expect in p.stdout, p.stdout
