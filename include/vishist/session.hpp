@@ -36,7 +36,8 @@ public:
     // The TF search of docs/search.md; progress counts histogram evaluations.
     OptimizeResult optimize(const OptimizeRequest& request, const ProgressFn& progress = {});
 
-    // Views whose run cache the session holds (oldest dropped beyond run_cache_capacity()).
+    // Views whose run cache the session holds: the least recently used are dropped beyond run_cache_capacity()
+    // views or 4 GiB (at most a quarter of the device's memory) of caches.
     std::size_t cached_views() const;
     static constexpr std::size_t run_cache_capacity() { return 360; }
 

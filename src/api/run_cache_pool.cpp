@@ -4,8 +4,27 @@
 namespace vishist::detail {
 
 RunCachePool::RunCachePool(vh::ClRuntime& runtime, const vh::Volume& volume, vh::KernelConfig config,
-                           std::size_t capacity)
-    : runtime_(runtime), volume_(volume), config_(config), capacity_(capacity) {}
+                           std::size_t capacity, std::uint64_t byte_budget)
+    : runtime_(runtime), volume_(volume), config_(config), capacity_(capacity), byte_budget_(byte_budget) {}
+
+namespace {
+// Device bytes one pooled engine holds: its copy of the volume and its run cache (runs, per-ray offsets).
+std::uint64_t engine_bytes(const vh::HistogramEngine& engine) {
+    std::uint64_t bytes = engine.volume().data.size();
+    if (const auto info = engine.run_cache_info()) bytes += info->runs * sizeof(cl_uint) + (info->rays + 1) * sizeof(cl_ulong);
+    return bytes;
+}
+}  // namespace
+
+std::uint64_t RunCachePool::bytes() const {
+    std::uint64_t total = 0;
+    for (const auto& entry : engines_) total += engine_bytes(*entry.second);
+    return total;
+}
+
+void RunCachePool::trim() {
+    while (engines_.size() > 1 && bytes() > byte_budget_) engines_.pop_back();
+}
 
 vh::HistogramEngine& RunCachePool::engine_for(const vh::View& view) {
     const std::pair<double, double> key{view.yaw, view.pitch};

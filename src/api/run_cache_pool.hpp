@@ -10,16 +10,22 @@ namespace vishist::detail {
 
 class RunCachePool {
 public:
-    RunCachePool(vh::ClRuntime& runtime, const vh::Volume& volume, vh::KernelConfig config, std::size_t capacity);
+    // At most `capacity` views and `byte_budget` bytes of run caches (and per-engine device buffers).
+    RunCachePool(vh::ClRuntime& runtime, const vh::Volume& volume, vh::KernelConfig config, std::size_t capacity,
+                 std::uint64_t byte_budget);
     // The engine holding `view`'s run cache (created on first use; the least recently used is dropped at capacity).
     vh::HistogramEngine& engine_for(const vh::View& view);
+    // Drops the least recently used views until the pool fits its byte budget (the most recent one always stays).
+    void trim();
     std::size_t size() const { return engines_.size(); }
+    std::uint64_t bytes() const;
 
 private:
     vh::ClRuntime& runtime_;
     const vh::Volume& volume_;
     vh::KernelConfig config_;
     std::size_t capacity_;
+    std::uint64_t byte_budget_;
     std::list<std::pair<std::pair<double, double>, std::unique_ptr<vh::HistogramEngine>>> engines_;  // most recent first
 };
 

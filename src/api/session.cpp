@@ -24,6 +24,9 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 // others in its launch, so blocks give the same histograms as one launch).
 constexpr std::size_t kViewsPerBlock = 8;
 
+// The most device memory the per-view run caches take (and at most a quarter of the device's).
+constexpr std::uint64_t kRunCacheBudget = std::uint64_t{4} << 30;
+
 // Thrown through the engine and search code by a progress callback that returned false.
 struct CancelRequest {};
 
@@ -48,7 +51,8 @@ struct Session::Impl {
     Impl(Volume v, const std::optional<std::string>& device)
         : volume(std::move(v)), host(volume.impl()->volume), runtime(device),
           engine(runtime, host, config_for(runtime, true)),
-          pool(runtime, host, config_for(runtime, true), Session::run_cache_capacity()) {}
+          pool(runtime, host, config_for(runtime, true), Session::run_cache_capacity(),
+               std::min<std::uint64_t>(runtime.info().global_memory / 4, kRunCacheBudget)) {}
 
     vh::HistogramEngine& engine_for(Precision precision) {
         if (precision == Precision::Double) return engine;
@@ -100,6 +104,7 @@ HistogramResult Session::histogram(const TransferFunction& tf, const std::vector
         if (s.use_run_cache(settings, internal, table)) {
             for (const vh::View& v : vs) {
                 out.push_back(s.pool.engine_for(v).compute_many({table}, internal, v).front());
+                s.pool.trim();
                 report(out.size());
             }
         } else {
@@ -145,6 +150,7 @@ std::vector<Histogram> Session::histograms(const std::vector<TransferFunction>& 
         if (s.use_run_cache(settings, internal, tables.front())) {
             for (const vh::ViewHistogram& h : s.pool.engine_for(v).compute_many(tables, internal, v))
                 out.push_back(from_internal(h));
+            s.pool.trim();
         } else {
             vh::HistogramEngine& engine = s.engine_for(settings.precision);
             for (const vh::TfTable& t : tables) out.push_back(from_internal(engine.compute(t, internal, {v}).front()));
@@ -250,6 +256,7 @@ OptimizeResult Session::optimize(const OptimizeRequest& r, const ProgressFn& pro
         vh::SearchReport report = vh::make_report(q, out, engine);
         report.extra["device"] = s.runtime.description();
         res.report_json = vh::to_json(report).dump(1) + "\n";
+        s.pool.trim();
         return res;
     });
 }
