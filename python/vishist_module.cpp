@@ -8,7 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include "vishist/vishist.hpp"
+#include <vishist/vishist.hpp>
 
 namespace py = pybind11;
 using namespace vishist;

@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/error.hpp"
-#include "vishist/types.hpp"
+#include "core/error.hpp"
+#include <vishist/types.hpp>
 
 namespace vishist::detail {
 

@@ -1,7 +1,7 @@
 // Conversions between the public API's value types and the engine's internal ones (one place for each mapping).
 #pragma once
 #include "core_includes.hpp"
-#include "vishist/types.hpp"
+#include <vishist/types.hpp>
 
 namespace vishist {
 

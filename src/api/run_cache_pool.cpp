@@ -1,16 +1,16 @@
-// Per-view engines for the run caches, least recently used dropped first.
+// Per-view engines for the run caches (sharing one device volume), least recently used dropped first.
 #include "api/run_cache_pool.hpp"
 
 namespace vishist::detail {
 
-RunCachePool::RunCachePool(vh::ClRuntime& runtime, const vh::Volume& volume, vh::KernelConfig config,
+RunCachePool::RunCachePool(std::shared_ptr<const vh::DeviceVolume> volume, vh::KernelConfig config,
                            std::size_t capacity, std::uint64_t byte_budget)
-    : runtime_(runtime), volume_(volume), config_(config), capacity_(capacity), byte_budget_(byte_budget) {}
+    : volume_(std::move(volume)), config_(config), capacity_(capacity), byte_budget_(byte_budget) {}
 
 namespace {
-// Device bytes one pooled engine holds: its copy of the volume and its run cache (runs, per-ray offsets).
+// Device bytes one pooled engine holds of its own: its run cache (runs, per-ray offsets); the volume is shared.
 std::uint64_t engine_bytes(const vh::HistogramEngine& engine) {
-    std::uint64_t bytes = engine.volume().data.size();
+    std::uint64_t bytes = 0;
     if (const auto info = engine.run_cache_info()) bytes += info->runs * sizeof(cl_uint) + (info->rays + 1) * sizeof(cl_ulong);
     return bytes;
 }
@@ -34,7 +34,7 @@ vh::HistogramEngine& RunCachePool::engine_for(const vh::View& view) {
             return *engines_.front().second;
         }
     if (engines_.size() >= capacity_) engines_.pop_back();
-    engines_.emplace_front(key, std::make_unique<vh::HistogramEngine>(runtime_, volume_, config_));
+    engines_.emplace_front(key, std::make_unique<vh::HistogramEngine>(volume_, config_));
     return *engines_.front().second;
 }
 

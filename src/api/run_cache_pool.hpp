@@ -1,4 +1,4 @@
-// The session's per-view run caches: one engine per recently used view, so a new TF re-evaluates every cached view.
+// The session's per-view run caches: one engine per recently used view over the session's one device volume.
 #pragma once
 #include <list>
 #include <memory>
@@ -11,7 +11,7 @@ namespace vishist::detail {
 class RunCachePool {
 public:
     // At most `capacity` views and `byte_budget` bytes of run caches (and per-engine device buffers).
-    RunCachePool(vh::ClRuntime& runtime, const vh::Volume& volume, vh::KernelConfig config, std::size_t capacity,
+    RunCachePool(std::shared_ptr<const vh::DeviceVolume> volume, vh::KernelConfig config, std::size_t capacity,
                  std::uint64_t byte_budget);
     // The engine holding `view`'s run cache (created on first use; the least recently used is dropped at capacity).
     vh::HistogramEngine& engine_for(const vh::View& view);
@@ -21,8 +21,7 @@ public:
     std::uint64_t bytes() const;
 
 private:
-    vh::ClRuntime& runtime_;
-    const vh::Volume& volume_;
+    std::shared_ptr<const vh::DeviceVolume> volume_;
     vh::KernelConfig config_;
     std::size_t capacity_;
     std::uint64_t byte_budget_;

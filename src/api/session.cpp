@@ -1,5 +1,5 @@
 // The session: one volume on one device; histograms, renders and searches reuse its engines and run caches.
-#include "vishist/session.hpp"
+#include <vishist/session.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -36,6 +36,7 @@ struct Session::Impl {
     Volume volume;
     const vh::Volume& host;
     vh::ClRuntime runtime;
+    std::shared_ptr<const vh::DeviceVolume> device_volume;  // the one device copy every engine and renderer uses
     vh::HistogramEngine engine;                         // double accumulation (the CLI's default precision)
     std::unique_ptr<vh::HistogramEngine> float_engine;  // --precision float, made on first use
     std::unique_ptr<vh::VolumeRenderer> renderer[2];    // [double, float]
@@ -50,13 +51,13 @@ struct Session::Impl {
 
     Impl(Volume v, const std::optional<std::string>& device)
         : volume(std::move(v)), host(volume.impl()->volume), runtime(device),
-          engine(runtime, host, config_for(runtime, true)),
-          pool(runtime, host, config_for(runtime, true), Session::run_cache_capacity(),
+          device_volume(vh::upload_volume(runtime, host)), engine(device_volume, config_for(runtime, true)),
+          pool(device_volume, config_for(runtime, true), Session::run_cache_capacity(),
                std::min<std::uint64_t>(runtime.info().global_memory / 4, kRunCacheBudget)) {}
 
     vh::HistogramEngine& engine_for(Precision precision) {
         if (precision == Precision::Double) return engine;
-        if (!float_engine) float_engine = std::make_unique<vh::HistogramEngine>(runtime, host, config_for(runtime, false));
+        if (!float_engine) float_engine = std::make_unique<vh::HistogramEngine>(device_volume, config_for(runtime, false));
         return *float_engine;
     }
 
@@ -168,7 +169,7 @@ Image Session::render(const TransferFunction& tf, const View& view, std::optiona
         const vh::TransferFunction itf = to_internal(tf);
         const int which = settings.precision == Precision::Double ? 0 : 1;
         if (!s.renderer[which])
-            s.renderer[which] = std::make_unique<vh::VolumeRenderer>(s.runtime, s.host, which == 0);
+            s.renderer[which] = std::make_unique<vh::VolumeRenderer>(s.device_volume, which == 0);
         vh::VolumeRenderer& renderer = *s.renderer[which];
         const vh::RgbImage over = renderer.render(itf, internal, to_internal(view));
         // Compositing is linear in the background: C = C_0 + T * background. A second image over another background

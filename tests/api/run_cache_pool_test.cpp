@@ -15,7 +15,8 @@ TEST(RunCachePool, DropsTheLeastRecentlyUsed) {
     settings.ray_spacing = 2.0;
     vh::TfTable ramp = vh::sample_table(vh::ramp_transfer_function(), 256, 0, 255);
 
-    vishist::detail::RunCachePool by_count(runtime, volume, config, 2, ~std::uint64_t{0});
+    const auto device_volume = vh::upload_volume(runtime, volume);
+    vishist::detail::RunCachePool by_count(device_volume, config, 2, ~std::uint64_t{0});
     vh::HistogramEngine* first = &by_count.engine_for({0, 0});
     by_count.engine_for({90, 0});
     EXPECT_EQ(&by_count.engine_for({0, 0}), first);  // found again, now the most recent
@@ -23,15 +24,20 @@ TEST(RunCachePool, DropsTheLeastRecentlyUsed) {
     EXPECT_EQ(by_count.size(), 2u);
     EXPECT_EQ(&by_count.engine_for({0, 0}), first);
 
-    vishist::detail::RunCachePool by_bytes(runtime, volume, config, 100, 2 * volume.data.size());
+    // A budget that holds one view's runs but not two.
+    vh::HistogramEngine probe(device_volume, config);
+    probe.compute_many({ramp}, settings, {0, 0});
+    const std::uint64_t one_view = probe.run_cache_info()->runs * 4 + (probe.run_cache_info()->rays + 1) * 8;
+    vishist::detail::RunCachePool by_bytes(device_volume, config, 100, one_view * 3 / 2);
     for (double yaw : {0.0, 45.0, 90.0}) {
         vh::HistogramEngine& e = by_bytes.engine_for({yaw, 0});
         e.compute_many({ramp}, settings, {yaw, 0});
         by_bytes.trim();
     }
-    // Each engine holds the volume and its runs (more than the volume's size): only the latest fits the budget.
+    // Each engine holds about one view's runs (the volume is shared): only the latest fits the budget.
     EXPECT_EQ(by_bytes.size(), 1u);
-    EXPECT_GT(by_bytes.bytes(), volume.data.size());
+    EXPECT_GT(by_bytes.bytes(), one_view / 2);
+    EXPECT_LE(by_bytes.bytes(), one_view * 3 / 2);
 }
 
 }  // namespace
