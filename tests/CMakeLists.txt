@@ -54,3 +54,4 @@ add_subdirectory(fuzz)
 # Reads one volume (peak-memory measurements of docs/reliability.md).
 add_executable(read_volume_probe tools/read_volume_probe.cpp)
 target_link_libraries(read_volume_probe PRIVATE vishist_core)
+include(${CMAKE_CURRENT_SOURCE_DIR}/api/api_tests.cmake)
