@@ -15,18 +15,19 @@
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 
-#ifndef VH_RAYS_PER_ITEM
-#define VH_RAYS_PER_ITEM 256 /* consecutive rays one work-item handles (same split as population.cl) */
-#endif
+/* VH_RAYS_PER_ITEM (consecutive rays one work-item handles, the split of population.cl) comes from KernelConfig
+   (gradient_build_options). */
 
 /* S_b of one TF: per run round(V_r 2^s) in 64-bit fixed point, as evaluate_population does for each lane.
    out_sum: bins, out_opacity: 1 (sum over rays of 1 - T_final). transmittance[r] receives T_r, the transmittance in
    front of run r, for the backward pass. */
-__kernel void forward_sums(__global const uint* runs, __global const ulong* run_offset, const int rays,
+__kernel void forward_sums(const VhGradientLaunch launch, __global const uint* runs, __global const ulong* run_offset,
                            __global const double* alpha, __global const double* keep,
-                           __global const double* log_keep, __global const int* class_bin, const int bins,
-                           const double fixed_scale, __global ulong* out_sum, __global ulong* out_opacity,
+                           __global const double* log_keep, __global const int* class_bin,
+                           __global ulong* out_sum, __global ulong* out_opacity,
                            __global double* transmittance, __local ulong* local_sum) {
+    const int rays = launch.rays, bins = launch.bins;
+    const double fixed_scale = (double)launch.fixed_scale;
     for (int i = 0; i < bins; ++i) local_sum[i] = 0;
     ulong opacity = 0;
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
@@ -61,11 +62,12 @@ __kernel void forward_sums(__global const uint* runs, __global const ulong* run_
 /* dL/dk_c per work-item: out_grad[item * classes + c]. alpha[c] = 1 - k_c (corrected opacity), keep[c] = k_c,
    log_keep[c] = log k_c (-inf at alpha = 1), bin_weight[b] = g_b, transmittance[r] = T_r from forward_sums of the
    same TF. One backward pass per ray; runs of one sample (most of them) need no transcendental. */
-__kernel void backward_keep(__global const uint* runs, __global const ulong* run_offset, const int rays,
+__kernel void backward_keep(const VhGradientLaunch launch, __global const uint* runs, __global const ulong* run_offset,
                             __global const double* alpha, __global const double* keep, __global const double* log_keep,
-                            __global const int* class_bin, __global const double* bin_weight, const int classes,
+                            __global const int* class_bin, __global const double* bin_weight,
                             __global const double* transmittance, __global double* out_grad,
                             __local double* local_grad) {
+    const int rays = launch.rays, classes = launch.classes;
     for (int i = 0; i < classes; ++i) local_grad[i] = 0.0;
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
     const int ray1 = min(rays, ray0 + VH_RAYS_PER_ITEM);

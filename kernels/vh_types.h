@@ -84,6 +84,15 @@ typedef struct VhPopulationViewsLaunch {
     vh_int unused;
 } VhPopulationViewsLaunch;
 
+/* forward_sums and backward_keep (gradient.cl): the rays of one view's run cache, its bins and classes, and the
+   fixed-point scale of the sums (2^s, exact in float; the kernel works in double). */
+typedef struct VhGradientLaunch {
+    vh_int rays;
+    vh_int bins;
+    vh_int classes;
+    vh_float fixed_scale;
+} VhGradientLaunch;
+
 #define VH_TF_SINGLE 0
 #define VH_TF_PER_SLICE 1
 #define VH_TF_PER_VIEW 2
@@ -111,6 +120,8 @@ static_assert(sizeof(VhPopulationLaunch) == 16 && offsetof(VhPopulationLaunch, f
               "VhPopulationLaunch layout must match OpenCL C");
 static_assert(sizeof(VhPopulationViewsLaunch) == 16 && offsetof(VhPopulationViewsLaunch, bins) == 8,
               "VhPopulationViewsLaunch layout must match OpenCL C");
+static_assert(sizeof(VhGradientLaunch) == 16 && offsetof(VhGradientLaunch, fixed_scale) == 12,
+              "VhGradientLaunch layout must match OpenCL C");
 #endif
 
 #endif /* VH_TYPES_H */

@@ -78,6 +78,10 @@ LaunchRange population_range(const KernelConfig& config, std::uint64_t rays) {
     return r;
 }
 
+std::string gradient_build_options(const KernelConfig& config) {
+    return "-cl-std=CL1.2 -DVH_RAYS_PER_ITEM=" + std::to_string(config.population_rays_per_item);
+}
+
 std::size_t population_per_launch(const KernelConfig& config, int bins, std::size_t local_budget) {
     const std::size_t lanes = static_cast<std::size_t>(config.population_lanes);
     const std::size_t most = static_cast<std::size_t>(config.population_max_chunks) * lanes;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "cl/cl_error.hpp"
+#include "cl/kernel_launch.hpp"
 #include "core/error.hpp"
 #include "render/cpu_reference.hpp"
 
@@ -13,8 +14,16 @@ namespace vh {
 namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-constexpr int kRaysPerItem = 256;  // VH_RAYS_PER_ITEM of gradient.cl (passed as -D)
-std::size_t padded_local_bytes(std::size_t bytes) { return (bytes + 4095) / 4096 * 4096; }
+// The launch constants of one view's cache; fixed_scale is 2^s, exact in float.
+VhGradientLaunch gradient_launch(const HistogramEngine::RunCacheBuffers& cache, int bins) {
+    return {static_cast<vh_int>(cache.rays), static_cast<vh_int>(bins), static_cast<vh_int>(cache.classes),
+            static_cast<vh_float>(cache.fixed_scale)};
+}
+LaunchRange item_range(std::size_t items) {
+    LaunchRange range;
+    range.global[0] = std::max<std::size_t>(1, items);
+    return range;
+}
 }  // namespace
 
 ClassTables class_tables(const TfTable& tf, const std::vector<int>& class_entry, double step_ratio) {
@@ -42,18 +51,18 @@ double d_keep_d_alpha(double alpha, double step_ratio) {
 
 HistogramGradient::HistogramGradient(HistogramEngine& engine, const HistogramSettings& settings,
                                      const std::vector<View>& views)
-    : runtime_(engine.runtime()), settings_(settings) {
+    : runtime_(engine.runtime()), config_(engine.config()), settings_(settings) {
     if (views.empty()) throw UsageError("the gradient needs at least one view");
     if (!engine.run_cache_applies({}, settings))
         throw UsageError("the gradient method needs the run cache: a device with fp64, --ert 0 and bins + entries < 65536");
-    program_ = runtime_.program("gradient.cl", "-cl-std=CL1.2 -DVH_RAYS_PER_ITEM=" + std::to_string(kRaysPerItem));
+    program_ = runtime_.program("gradient.cl", gradient_build_options(config_));
     const auto& ctx = runtime_.context();
     for (const View& view : views) {
         ViewCache vc;
         vc.view = view;
         vc.cache = engine.run_cache_buffers(settings, view);
         vc.counts = vc.cache.counts;
-        vc.items = (vc.cache.rays + kRaysPerItem - 1) / kRaysPerItem;
+        vc.items = population_range(config_, vc.cache.rays).global[0];
         cl_call(runtime_, "clCreateBuffer(gradient scratch)", [&] {
             vc.scratch = cl::Buffer(ctx, CL_MEM_READ_WRITE, std::max<std::uint64_t>(1, vc.cache.runs_total) * sizeof(double));
             vc.item_grad = cl::Buffer(ctx, CL_MEM_READ_WRITE,
@@ -87,23 +96,11 @@ std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
             ViewCache& vc = caches_[v];
             q.enqueueFillBuffer(vc.sums, cl_ulong{0}, 0, bins * sizeof(cl_ulong));
             q.enqueueFillBuffer(vc.opacity, cl_ulong{0}, 0, sizeof(cl_ulong));
-            cl::Kernel kernel(program_, "forward_sums");
-            int arg = 0;
-            kernel.setArg(arg++, vc.cache.runs);
-            kernel.setArg(arg++, vc.cache.offsets);
-            kernel.setArg(arg++, static_cast<cl_int>(vc.cache.rays));
-            kernel.setArg(arg++, alpha_buffer);
-            kernel.setArg(arg++, keep_buffer);
-            kernel.setArg(arg++, log_buffer);
-            kernel.setArg(arg++, vc.cache.class_bin);
-            kernel.setArg(arg++, static_cast<cl_int>(bins));
-            kernel.setArg(arg++, vc.cache.fixed_scale);
-            kernel.setArg(arg++, vc.sums);
-            kernel.setArg(arg++, vc.opacity);
-            kernel.setArg(arg++, vc.scratch);
-            kernel.setArg(arg++, cl::Local(padded_local_bytes(bins * sizeof(cl_ulong))));
-            q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(std::max<std::size_t>(1, vc.items)),
-                                   cl::NDRange(1));
+            KernelLaunch(runtime_, program_, "forward_sums")
+                .args(gradient_launch(vc.cache, static_cast<int>(bins)), vc.cache.runs, vc.cache.offsets, alpha_buffer,
+                      keep_buffer, log_buffer, vc.cache.class_bin, vc.sums, vc.opacity, vc.scratch,
+                      LocalMemory{page_padded(bins * sizeof(cl_ulong))})
+                .run(item_range(vc.items));
             q.enqueueReadBuffer(vc.sums, CL_FALSE, 0, bins * sizeof(cl_ulong), sums[v].data());
             q.enqueueReadBuffer(vc.opacity, CL_FALSE, 0, sizeof(cl_ulong), &opacity[v]);
         }
@@ -156,22 +153,12 @@ std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
         for (std::size_t v = 0; v < caches_.size(); ++v) {
             ViewCache& vc = caches_[v];
             weights.push_back(table(d_sum[v]));
-            cl::Kernel kernel(program_, "backward_keep");
-            int arg = 0;
-            kernel.setArg(arg++, vc.cache.runs);
-            kernel.setArg(arg++, vc.cache.offsets);
-            kernel.setArg(arg++, static_cast<cl_int>(vc.cache.rays));
-            kernel.setArg(arg++, alpha_buffer);
-            kernel.setArg(arg++, keep_buffer);
-            kernel.setArg(arg++, log_buffer);
-            kernel.setArg(arg++, vc.cache.class_bin);
-            kernel.setArg(arg++, weights.back());
-            kernel.setArg(arg++, static_cast<cl_int>(classes));
-            kernel.setArg(arg++, vc.scratch);
-            kernel.setArg(arg++, vc.item_grad);
-            kernel.setArg(arg++, cl::Local(padded_local_bytes(classes * sizeof(double))));
+            KernelLaunch(runtime_, program_, "backward_keep")
+                .args(gradient_launch(vc.cache, static_cast<int>(bins)), vc.cache.runs, vc.cache.offsets, alpha_buffer,
+                      keep_buffer, log_buffer, vc.cache.class_bin, weights.back(), vc.scratch, vc.item_grad,
+                      LocalMemory{page_padded(classes * sizeof(double))})
+                .run(item_range(vc.items));
             const std::size_t items = std::max<std::size_t>(1, vc.items);
-            q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(items), cl::NDRange(1));
             item_grads[v].resize(items * classes);
             q.enqueueReadBuffer(vc.item_grad, CL_FALSE, 0, item_grads[v].size() * sizeof(double), item_grads[v].data());
         }

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "cl/kernel_config.hpp"
 #include "render/histogram_engine.hpp"
 
 namespace vh {
@@ -57,6 +58,7 @@ private:
         std::size_t items = 0;
     };
     ClRuntime& runtime_;
+    KernelConfig config_;  // the engine's: rays per work-item and the launch range
     HistogramSettings settings_;
     std::vector<ViewCache> caches_;
     cl::Program program_;

@@ -49,8 +49,11 @@ struct Reader {
 
     [[noreturn]] void fail(const std::string& problem) const { src.fail(format, problem); }
     double number(const json& v, const std::string& where) const {
-        if (!v.is_number()) fail(where + " is not a number");
-        return v.get<double>();
+        // The wording of checked_finite (core/checked_number.hpp): the key, the kind of value found.
+        if (!v.is_number()) fail("\"" + where + "\" is " + std::string(v.type_name()) + ", not a number");
+        const double x = v.get<double>();
+        if (!std::isfinite(x)) fail("\"" + where + "\" is NaN or infinite, must be a finite number");
+        return x;
     }
     const json& member(const json& obj, const char* key, const std::string& where) const {
         if (!obj.is_object() || !obj.contains(key)) fail(where + " has no \"" + key + "\"");

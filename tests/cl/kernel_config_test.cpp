@@ -137,4 +137,12 @@ TEST(KernelConfig, WideVolumesIndexWithLong) {
 }
 
 }  // namespace
+TEST(KernelConfig, GradientSharesThePopulationSplitOfRays) {
+    KernelConfig c;
+    EXPECT_TRUE(has(gradient_build_options(c), "-DVH_RAYS_PER_ITEM=256")) << gradient_build_options(c);
+    c.population_rays_per_item = 64;
+    EXPECT_TRUE(has(gradient_build_options(c), "-DVH_RAYS_PER_ITEM=64")) << gradient_build_options(c);
+    EXPECT_EQ(population_range(c, 1000).global[0], 16u);  // ceil(1000 / 64): the gradient's work-items
+}
+
 }  // namespace vh

@@ -105,7 +105,7 @@ TEST_F(GoalCli, CurveGoalByClosedForm) {
 }
 
 TEST_F(GoalCli, OptimizeSearchesEveryViewOfAMultiViewGoal) {
-    const std::string vol = test::shared_data("neghip/neghip.nhdr").string();
+    const std::string vol = (test::project_dir() / "data/neghip.nhdr").string();
     const std::string h = path("h.json"), g = path("g.json"), out = path("r.json"), rep = path("rep.json");
     ASSERT_EQ(run("histogram " + quote(vol) + " --views 2 --bins 16 --ray-spacing 3 --json " + quote(h)).code, 0);
     ASSERT_EQ(run("goal " + quote(h) + " --interval 0.3 0.5 --scale 2 --all-views -o " + quote(g)).code, 0);

@@ -51,5 +51,7 @@ def neghip_session():
 
 def shared(relative):
     path = os.path.join(SHARED, relative)
-    assert os.path.exists(path), "shared data missing: " + path
+    # The larger datasets are optional (as the C++ tests labelled `datasets`): reported as skipped without them.
+    if not os.path.exists(path):
+        pytest.skip("datasets folder not found (" + path + "): set VISHIST_SHARED_DATA to run this test")
     return path

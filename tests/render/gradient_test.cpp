@@ -51,8 +51,8 @@ double max_abs(const std::vector<double>& v) {
 // Kernel = CPU adjoint (double, sample by sample) to 1e-9 of the largest entry, on two datasets, two views,
 // four TFs and two step ratios.
 TEST(Gradient, MatchesTheCpuAdjoint) {
-    for (const char* name : {"engine/engine.nhdr", "neghip/neghip.nhdr"}) {
-        const Volume volume = read_volume(test::shared_data(name).string());
+    for (const char* name : {"data/engine_crop.nhdr", "data/neghip.nhdr"}) {
+        const Volume volume = read_volume((test::project_dir() / name).string());
         HistogramEngine engine(test::runtime(), volume);
         for (double step : {1.0, 0.5}) {
             HistogramSettings settings;
@@ -95,8 +95,8 @@ TEST(Gradient, AgreesWithFiniteDifferencesOfTheFullKernel) {
         const char* volume;
         double spacing;
     };
-    for (const Case& c : {Case{"engine/engine.nhdr", 4.0}, Case{"cthead/CThead.nhdr", 4.0}, Case{"neghip/neghip.nhdr", 2.0}}) {
-        const Volume volume = read_volume(test::shared_data(c.volume).string());
+    for (const Case& c : {Case{"data/engine_crop.nhdr", 2.0}, Case{"data/headsq_quarter.nhdr", 2.0}, Case{"data/neghip.nhdr", 2.0}}) {
+        const Volume volume = read_volume((test::project_dir() / c.volume).string());
         HistogramEngine engine(test::runtime(), volume);
         HistogramSettings settings;
         settings.ray_spacing = c.spacing;
@@ -188,7 +188,7 @@ TEST(Gradient, ClosedFormsAtTheExtremes) {
 }
 
 TEST(Gradient, IsDeterministicAndAddsOverViews) {
-    const Volume volume = read_volume(test::shared_data("neghip/neghip.nhdr").string());
+    const Volume volume = read_volume((test::project_dir() / "data/neghip.nhdr").string());
     HistogramEngine engine(test::runtime(), volume);
     HistogramSettings settings;
     settings.ray_spacing = 2.0;

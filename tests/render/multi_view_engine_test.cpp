@@ -36,7 +36,7 @@ void expect_identical(const ViewHistogram& a, const ViewHistogram& b, const std:
 }
 
 TEST(MultiViewEngine, EqualsComputeManyPerViewBitForBit) {
-    const Volume volume = read_volume(test::shared_data("engine/engine.nhdr").string());
+    const Volume volume = read_volume((test::project_dir() / "data/engine_crop.nhdr").string());
     HistogramEngine engine(test::runtime(), volume);
     HistogramSettings settings;
     settings.ray_spacing = 3.0;
@@ -68,7 +68,7 @@ TEST(MultiViewEngine, EqualsComputeManyPerViewBitForBit) {
 }
 
 TEST(MultiViewEngine, FallsBackToOneLaunchPerTfWithoutTheRunCache) {
-    const Volume volume = read_volume(test::shared_data("engine/engine.nhdr").string());
+    const Volume volume = read_volume((test::project_dir() / "data/engine_crop.nhdr").string());
     HistogramEngine engine(test::runtime(), volume);
     HistogramSettings settings;
     settings.ray_spacing = 4.0;
