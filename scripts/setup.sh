@@ -12,7 +12,8 @@ packages=(build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev op
           # test only: the exact LP (GLPK) that EMD-hat is checked against.
           libglpk-dev
           # DICOM (GDCM), VTK XML / XML TF files (pugixml), NRRD bzip2 (libbz2)
-          libgdcm-dev libpugixml-dev libbz2-dev
+          # (Debian's GDCM CMake package checks that the gdcm tools of libgdcm-tools exist, so configure needs them.)
+          libgdcm-dev libgdcm-tools libpugixml-dev libbz2-dev
           # Debian's OpenImageIO CMake target lists /usr/include/opencv4 among its include directories, so configure
           # fails without libopencv-dev; the distance bench also compares against cv::EMD with it.
           libopencv-dev
