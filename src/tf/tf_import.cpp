@@ -1,6 +1,7 @@
 // TF import dispatch: splits FILE#NAME, reads the file and picks the importer by content (see tf_import.hpp).
 #include "tf/tf_import.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +16,20 @@ namespace tf_detail {
 
 void TfSource::fail(const std::string& format, const std::string& problem) const {
     throw InputError(path, format.empty() ? problem : format + ": " + problem);
+}
+
+std::vector<double> whitespace_numbers(const TfSource& src, const std::string& format, const std::string& text,
+                                       const std::string& what) {
+    std::istringstream in(text);
+    std::vector<double> out;
+    std::string word;
+    while (in >> word) {
+        char* end = nullptr;
+        const double v = std::strtod(word.c_str(), &end);
+        if (end == word.c_str() || *end != '\0') src.fail(format, what + " holds '" + word + "', not a number");
+        out.push_back(v);
+    }
+    return out;
 }
 
 }  // namespace tf_detail

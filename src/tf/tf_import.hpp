@@ -30,6 +30,11 @@ struct TfSource {
     [[noreturn]] void fail(const std::string& format, const std::string& problem) const;
 };
 
+// The numbers of a whitespace-separated list (text files, XML attribute/element text); a word that is not a whole
+// number literal fails through `src`, naming `what`.
+std::vector<double> whitespace_numbers(const TfSource& src, const std::string& format, const std::string& text,
+                                       const std::string& what);
+
 // Piecewise segments with VTK's midpoint/sharpness, sampled as vtkPiecewiseFunction does (SPEC-free; see
 // docs/formats.md): returns the value between nodes (x0,y0,m0,s0) and (x1,y1) at t in [0,1].
 double vtk_segment_value(double y0, double y1, double midpoint, double sharpness, double t);

@@ -21,23 +21,9 @@ std::vector<std::string> lines_of(const std::string& text) {
     return out;
 }
 
-std::vector<double> numbers(const TfSource& src, const std::string& format, const std::string& text,
-                            const std::string& what) {
-    std::istringstream in(text);
-    std::vector<double> out;
-    std::string word;
-    while (in >> word) {
-        char* end = nullptr;
-        const double v = std::strtod(word.c_str(), &end);
-        if (end == word.c_str() || *end != '\0') src.fail(format, what + " holds '" + word + "', not a number");
-        out.push_back(v);
-    }
-    return out;
-}
-
 std::vector<double> counted(const TfSource& src, const std::string& format, const std::string& line, std::size_t group,
                             const std::string& what) {
-    auto v = numbers(src, format, line, what);
+    auto v = whitespace_numbers(src, format, line, what);
     if (v.empty()) src.fail(format, what + " is empty");
     const auto n = static_cast<std::size_t>(v[0]);
     if (v[0] != static_cast<double>(n) || n + 1 != v.size() || n % group != 0)
@@ -56,7 +42,7 @@ ImportedTf import_slicer_vp(const TfSource& src) {
         src.fail(format, "has " + std::to_string(lines.size()) + " lines; a .vp file has 9 (interpolation, shade, "
                          "ambient, diffuse, specular, specular power, scalar opacity, gradient opacity, colour)");
     for (int i = 0; i < 6; ++i)
-        if (numbers(src, format, lines[i], "line " + std::to_string(i + 1)).size() != 1)
+        if (whitespace_numbers(src, format, lines[i], "line " + std::to_string(i + 1)).size() != 1)
             src.fail(format, "line " + std::to_string(i + 1) + " must hold one number");
     ImportedTf out;
     const auto o = counted(src, format, lines[6], 2, "line 7 (scalar opacity)");
@@ -75,7 +61,7 @@ ImportedTf import_slicer_vp(const TfSource& src) {
 
 ImportedTf import_imagevis_1dt(const TfSource& src) {
     const std::string format = "ImageVis3D 1D transfer function (.1dt)";
-    const auto v = numbers(src, format, src.text, "the file");
+    const auto v = whitespace_numbers(src, format, src.text, "the file");
     if (v.empty()) src.fail(format, "is empty");
     const auto n = static_cast<std::size_t>(v[0]);
     if (v[0] != static_cast<double>(n) || n < 2)

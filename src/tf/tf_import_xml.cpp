@@ -13,24 +13,10 @@ namespace vh::tf_detail {
 
 namespace {
 
-std::vector<double> numbers_of(const TfSource& src, const std::string& format, const std::string& text,
-                               const std::string& what) {
-    std::istringstream in(text);
-    std::vector<double> out;
-    std::string word;
-    while (in >> word) {
-        char* end = nullptr;
-        const double v = std::strtod(word.c_str(), &end);
-        if (end == word.c_str() || *end != '\0') src.fail(format, what + " holds '" + word + "', not a number");
-        out.push_back(v);
-    }
-    return out;
-}
-
 // Slicer's "N v1 v2 ..." lists: N values follow, in groups of `group`.
 std::vector<double> slicer_list(const TfSource& src, const std::string& format, const std::string& text,
                                 std::size_t group, const std::string& what) {
-    auto v = numbers_of(src, format, text, what);
+    auto v = whitespace_numbers(src, format, text, what);
     if (v.empty()) src.fail(format, what + " is empty");
     const auto n = static_cast<std::size_t>(v[0]);
     if (v[0] != static_cast<double>(n) || n + 1 != v.size() || n % group != 0)
