@@ -3,6 +3,7 @@
 #include "io/nifti_reader.hpp"
 
 #include <fstream>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -264,6 +265,9 @@ Volume read_nifti(const std::string& path, const ReadOptions& options) {
             hsrc.fail("truncated data: " + std::to_string(size) + " compressed bytes cannot hold the " +
                       std::to_string(all_bytes) + " bytes the header says");
         inflater->skip(vox_offset - hsize + skip);
+        // Room for a float32 result up front: a conversion (scl_slope, wider types) then works in place
+        // (io/stored_type.cpp) without a second buffer.
+        bytes.reserve(static_cast<std::size_t>(std::max<std::uint64_t>(volume_bytes, count * 4)));
         bytes.resize(static_cast<std::size_t>(volume_bytes));
         inflater->read(bytes.data(), bytes.size());
         inflater->skip(all_bytes - skip - volume_bytes);

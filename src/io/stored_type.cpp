@@ -102,12 +102,25 @@ double element(const std::byte* p, StoredType t) {
     return 0.0;
 }
 
+// Rewrites the `count` stored elements of `bytes` as T in the same buffer, so that a conversion never holds a
+// second copy of the volume (docs/reliability.md, memory). Growing types run from the last voxel down, shrinking
+// ones from the first up: either way every write lands on bytes whose voxel has already been read.
 template <typename T>
-void store_all(const std::vector<double>& values, std::vector<std::byte>& out) {
-    out.resize(values.size() * sizeof(T));
-    for (std::size_t i = 0; i < values.size(); ++i) {
-        const T v = static_cast<T>(values[i]);
-        std::memcpy(out.data() + i * sizeof(T), &v, sizeof(T));
+void store_all_in_place(std::vector<std::byte>& bytes, std::size_t count, StoredType stored, const Rescale& rescale) {
+    const std::size_t size = stored_size(stored);
+    auto convert = [&](std::size_t i) {
+        double v = element(bytes.data() + i * size, stored);
+        if (!rescale.identity()) v = rescale.slope * v + rescale.intercept;
+        const T x = static_cast<T>(v);
+        std::memcpy(bytes.data() + i * sizeof(T), &x, sizeof(T));
+    };
+    if (sizeof(T) >= size) {
+        bytes.resize(count * sizeof(T));
+        for (std::size_t i = count; i-- > 0;) convert(i);
+    } else {
+        for (std::size_t i = 0; i < count; ++i) convert(i);
+        bytes.resize(count * sizeof(T));
+        bytes.shrink_to_fit();
     }
 }
 
@@ -142,18 +155,18 @@ Converted convert_stored(std::vector<std::byte> bytes, std::size_t count, Stored
         return out;
     }
 
-    std::vector<double> values(count);
+    // Pass 1: the range and whether every value is whole; pass 2 (store_all_in_place) converts in the same buffer.
+    auto value_at = [&](std::size_t i) {
+        const double v = element(bytes.data() + i * size, stored);
+        return rescale.identity() ? v : rescale.slope * v + rescale.intercept;
+    };
     bool whole = is_integer(stored) && !(scaled_to_float && !rescale.identity());
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (std::size_t i = 0; i < count; ++i) {
-        double v = element(bytes.data() + i * size, stored);
-        if (!rescale.identity()) v = rescale.slope * v + rescale.intercept;
+        const double v = value_at(i);
         if (whole && v != std::floor(v)) whole = false;
-        values[i] = v;
         if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
     }
-    bytes.clear();
-    bytes.shrink_to_fit();
     const std::string scaling = rescale.identity()
                                     ? std::string()
                                     : " after scaling (slope " + number_text(rescale.slope) + ", intercept " +
@@ -162,13 +175,16 @@ Converted convert_stored(std::vector<std::byte> bytes, std::size_t count, Stored
     if (whole) {
         if (lo >= 0 && hi <= 255) {
             out.type = VoxelType::UInt8;
-            store_all<std::uint8_t>(values, out.data);
+            store_all_in_place<std::uint8_t>(bytes, count, stored, rescale);
+            out.data = std::move(bytes);
         } else if (lo >= -32768 && hi <= 32767) {
             out.type = VoxelType::Int16;
-            store_all<std::int16_t>(values, out.data);
+            store_all_in_place<std::int16_t>(bytes, count, stored, rescale);
+            out.data = std::move(bytes);
         } else if (lo >= 0 && hi <= 65535) {
             out.type = VoxelType::UInt16;
-            store_all<std::uint16_t>(values, out.data);
+            store_all_in_place<std::uint16_t>(bytes, count, stored, rescale);
+            out.data = std::move(bytes);
         }
         if (!out.data.empty() || count == 0) {
             if (count == 0) out.type = VoxelType::Int16;
@@ -180,13 +196,14 @@ Converted convert_stored(std::vector<std::byte> bytes, std::size_t count, Stored
     // float32: range checked; integers beyond 2^24 are rounded (warned).
     constexpr double kFloatMax = std::numeric_limits<float>::max();
     for (std::size_t i = 0; i < count; ++i) {
-        const double v = values[i];
+        const double v = value_at(i);
         if (std::isfinite(v) && std::fabs(v) > kFloatMax)
             fail("voxel " + std::to_string(i) + " is " + number_text(v) + scaling +
                  ", beyond the float32 range the engine holds (it would be infinite)");
     }
     out.type = VoxelType::Float32;
-    store_all<float>(values, out.data);
+    store_all_in_place<float>(bytes, count, stored, rescale);
+    out.data = std::move(bytes);
     out.note = "stored " + to_string(stored) + scaling + ", held as float32 (range " + number_text(lo) + " .. " +
                number_text(hi) + ")";
     if (is_integer(stored) && std::max(std::fabs(lo), std::fabs(hi)) > 16777216.0)
