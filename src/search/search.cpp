@@ -12,6 +12,24 @@
 
 namespace vh {
 
+std::vector<double> heuristic_factors(std::optional<double> fixed_factor) {
+    if (fixed_factor) return {*fixed_factor};
+    std::vector<double> factors;
+    for (int j = kHeuristicGridLow; j <= kHeuristicGridHigh; ++j) factors.push_back(std::exp2(j / 2.0));
+    return factors;
+}
+
+double increase_gap(const std::optional<double>& increase, double asked) {
+    if (!increase) return std::numeric_limits<double>::infinity();
+    if (asked > 0.0 && *increase > 0.0) return std::abs(std::log(*increase / asked));
+    return *increase == asked ? 0.0 : std::numeric_limits<double>::infinity();
+}
+
+bool better_candidate(const HeuristicCandidate& candidate, const HeuristicCandidate& best, double asked) {
+    const double gap = increase_gap(candidate.increase, asked), best_gap = increase_gap(best.increase, asked);
+    return gap < best_gap || (gap == best_gap && fitness(candidate.distance) > fitness(best.distance));
+}
+
 SearchMethod parse_search_method(const std::string& text) {
     if (text == "ga") return SearchMethod::Genetic;
     if (text == "heuristic") return SearchMethod::Heuristic;
@@ -79,15 +97,8 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
         // 0 whenever one histogram lies under the other bin by bin, as F * M does over M.
         const double asked = out.increase_asked.value_or(1.0);
         const bool more = !(asked < 1.0);
-        auto gap_of = [&](const std::optional<double>& inc) {
-            if (!inc) return std::numeric_limits<double>::infinity();
-            if (asked > 0.0 && *inc > 0.0) return std::abs(std::log(*inc / asked));
-            return *inc == asked ? 0.0 : std::numeric_limits<double>::infinity();
-        };
-        std::vector<double> factors;
-        if (q.heuristic_factor) factors.push_back(*q.heuristic_factor);
-        else
-            for (int j = kHeuristicGridLow; j <= kHeuristicGridHigh; ++j) factors.push_back(std::exp2(j / 2.0));
+        auto gap_of = [&](const std::optional<double>& inc) { return increase_gap(inc, asked); };
+        std::vector<double> factors = heuristic_factors(q.heuristic_factor);
         std::vector<HeuristicResult> candidates;
         std::vector<TfTable> tables;
         for (double f : factors) {
@@ -106,9 +117,7 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
             add_candidate(i);
             const auto& c = out.heuristic_candidates[i];
             const auto& b = out.heuristic_candidates[best];
-            if (gap_of(c.increase) < gap_of(b.increase) ||
-                (gap_of(c.increase) == gap_of(b.increase) && fitness(c.distance) > fitness(b.distance)))
-                best = i;
+            if (better_candidate(c, b, asked)) best = i;
         }
         if (!q.heuristic_factor && hs.size() > 1) {
             // Bracket: the neighbour on the other side of the asked increase, if any.

@@ -51,6 +51,13 @@ struct HeuristicCandidate {
     std::optional<double> increase;
 };
 
+// The heuristic's choice of factor, shared by the single- and multi-view searches (docs/search.md): the grid
+// 2^(j/2) (or the one fixed factor), the gap |log(reached / asked)| of an increase, and the better of two candidates
+// (smaller gap, then higher fitness).
+std::vector<double> heuristic_factors(std::optional<double> fixed_factor);
+double increase_gap(const std::optional<double>& increase, double asked);
+bool better_candidate(const HeuristicCandidate& candidate, const HeuristicCandidate& best, double asked);
+
 struct SearchOutcome {
     TfTable result;
     std::vector<double> start_histogram, goal, result_histogram;

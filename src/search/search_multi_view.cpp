@@ -106,15 +106,8 @@ SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest
         }
         const double asked = out.increase_asked.value_or(1.0);
         const bool more = !(asked < 1.0);
-        auto gap_of = [&](const std::optional<double>& inc) {
-            if (!inc) return std::numeric_limits<double>::infinity();
-            if (asked > 0.0 && *inc > 0.0) return std::abs(std::log(*inc / asked));
-            return *inc == asked ? 0.0 : std::numeric_limits<double>::infinity();
-        };
-        std::vector<double> factors;
-        if (q.heuristic_factor) factors.push_back(*q.heuristic_factor);
-        else
-            for (int j = kHeuristicGridLow; j <= kHeuristicGridHigh; ++j) factors.push_back(std::exp2(j / 2.0));
+        auto gap_of = [&](const std::optional<double>& inc) { return increase_gap(inc, asked); };
+        std::vector<double> factors = heuristic_factors(q.heuristic_factor);
         const std::uint64_t expected = nv * (1 + factors.size() + (q.heuristic_factor ? 0 : kHeuristicBisections));
         std::vector<HeuristicResult> candidates;
         std::vector<std::vector<double>> hs;
@@ -130,9 +123,7 @@ SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest
             evaluate_candidate(factors[i]);
             const auto& c = out.heuristic_candidates[i];
             const auto& b = out.heuristic_candidates[best];
-            if (gap_of(c.increase) < gap_of(b.increase) ||
-                (gap_of(c.increase) == gap_of(b.increase) && fitness(c.distance) > fitness(b.distance)))
-                best = i;
+            if (better_candidate(c, b, asked)) best = i;
         }
         if (!q.heuristic_factor && factors.size() > 1) {
             const double inc_best = out.heuristic_candidates[best].increase.value_or(asked);
