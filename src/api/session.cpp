@@ -44,7 +44,7 @@ struct Session::Impl {
     std::mutex mutex;  // one call at a time: the runtime's queue and program cache are not thread-safe
 
     static vh::KernelConfig config_for(const vh::ClRuntime& runtime, bool double_accumulation) {
-        vh::KernelConfig config = vh::default_kernel_config(runtime.info().type);
+        vh::KernelConfig config = vh::device_kernel_config(runtime.info().type);
         config.double_accumulation = double_accumulation;
         return config;
     }

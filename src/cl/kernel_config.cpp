@@ -2,6 +2,9 @@
 #include "cl/kernel_config.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+
+#include "core/error.hpp"
 
 namespace vh {
 
@@ -52,6 +55,36 @@ LaunchRange visibility_range(const KernelConfig& config, int width, int height, 
                 whole_groups(tiles(height, config.tile_height), config.group_height), views};
     r.local = {static_cast<std::size_t>(config.group_width), static_cast<std::size_t>(config.group_height), 1};
     return r;
+}
+
+int visibility_row_granule(const KernelConfig& config) { return config.tile_height * config.group_height; }
+
+LaunchRange visibility_chunk_range(const KernelConfig& config, int width, int height, const LaunchChunk& chunk) {
+    // Rows past `height` in the last chunk's padding are skipped by the kernel (b < height), as in one launch.
+    LaunchRange r = visibility_range(config, width, std::min(chunk.rows, height - chunk.first_row), chunk.views);
+    r.offset = {0, static_cast<std::size_t>(chunk.first_row / config.tile_height), chunk.first_view};
+    return r;
+}
+
+std::vector<LaunchChunk> launch_chunks(const KernelConfig& config, int width, int height, int samples,
+                                       std::size_t views, int row_granule) {
+    std::vector<LaunchChunk> out;
+    if (views == 0 || width <= 0 || height <= 0) return out;
+    const std::uint64_t target = std::max<std::uint64_t>(config.chunk_samples, 1);
+    const std::uint64_t row_samples = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(std::max(samples, 1));
+    const std::uint64_t view_samples = row_samples * static_cast<std::uint64_t>(height);
+    if (view_samples <= target) {
+        const std::size_t per_chunk = static_cast<std::size_t>(std::max<std::uint64_t>(target / view_samples, 1));
+        for (std::size_t first = 0; first < views; first += per_chunk)
+            out.push_back({first, std::min(per_chunk, views - first), 0, height});
+        return out;
+    }
+    const int granule = std::max(row_granule, 1);
+    const std::uint64_t granules = std::max<std::uint64_t>(target / (row_samples * granule), 1);
+    const int rows = static_cast<int>(std::min<std::uint64_t>(granules * granule, static_cast<std::uint64_t>(height)));
+    for (std::size_t v = 0; v < views; ++v)
+        for (int first = 0; first < height; first += rows) out.push_back({v, 1, first, std::min(rows, height - first)});
+    return out;
 }
 
 std::string run_cache_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config) {
@@ -113,6 +146,12 @@ LaunchRange image_range(const KernelConfig& config, int width, int height) {
     return r;
 }
 
+LaunchRange image_chunk_range(const KernelConfig& config, int width, int height, const LaunchChunk& chunk) {
+    LaunchRange r = image_range(config, width, std::min(chunk.rows, height - chunk.first_row));
+    r.offset = {0, static_cast<std::size_t>(chunk.first_row), 0};
+    return r;
+}
+
 KernelConfig default_kernel_config(const std::string& device_type) {
     KernelConfig config;
     if (device_type == "CPU") {
@@ -120,6 +159,19 @@ KernelConfig default_kernel_config(const std::string& device_type) {
         config.tile_width = config.tile_height = 8;
     }
     return config;
+}
+
+std::string kernel_config_kind(const std::string& device_type) {
+    const char* forced = std::getenv(kKernelConfigVariable);
+    if (forced == nullptr || *forced == '\0') return device_type;
+    const std::string value = forced;
+    if (value == "cpu") return "CPU";
+    if (value == "gpu") return "GPU";
+    throw UsageError(std::string(kKernelConfigVariable) + " is '" + value + "': expected cpu or gpu (or unset)");
+}
+
+KernelConfig device_kernel_config(const std::string& device_type) {
+    return default_kernel_config(kernel_config_kind(device_type));
 }
 
 }  // namespace vh

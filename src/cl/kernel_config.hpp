@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/histogram_types.hpp"
 #include "core/volume.hpp"
@@ -32,14 +33,34 @@ struct KernelConfig {
     int population_rays_per_item = 256;
     // volume_renderer.cl and slice_counts.cl: one ray per work-item, image_group x image_group work-groups.
     int image_group = 8;
+    // Launches of visibility.cl and volume_renderer.cl are split into chunks of about this many samples (rays x
+    // samples per ray): whole views while a view is smaller, else rows of one view. Progress is reported and an
+    // interrupt lands between chunks; about 0.3 s of trilinear marching on a 2-core CPU, milliseconds on a GPU.
+    std::uint64_t chunk_samples = std::uint64_t{1} << 25;
 };
 
-// Global and local sizes of one launch (dimensions 1..3; unused axes are 1).
+// Global and local sizes of one launch (dimensions 1..3; unused axes are 1), and the global offset of a chunk
+// (get_global_id includes it, so a chunked kernel needs no change).
 struct LaunchRange {
     std::array<std::size_t, 3> global{1, 1, 1};
     std::array<std::size_t, 3> local{1, 1, 1};
+    std::array<std::size_t, 3> offset{0, 0, 0};
     int dimensions = 1;
 };
+
+// One chunk of a launch over views x rows of rays: views [first_view, first_view + views), ray rows
+// [first_row, first_row + rows) of each.
+struct LaunchChunk {
+    std::size_t first_view = 0, views = 1;
+    int first_row = 0, rows = 0;
+};
+
+// The chunks of a launch of `views` views of width x height rays of `samples` samples each, about
+// config.chunk_samples samples each: whole views while one view is smaller than that, else row ranges of one view,
+// starting on multiples of `row_granule` rows (the rows one row of work-groups covers). Every ray lies in exactly
+// one chunk, in order.
+std::vector<LaunchChunk> launch_chunks(const KernelConfig& config, int width, int height, int samples,
+                                       std::size_t views, int row_granule);
 
 // Whether a launch with these settings classifies through the value table (VH_CLASS_LUT).
 bool uses_class_table(VoxelType type, Interpolation interpolation, const KernelConfig& config);
@@ -56,6 +77,9 @@ std::string sampling_build_options(const Volume& volume, Interpolation interpola
 // to whole work-groups).
 std::string visibility_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);
 LaunchRange visibility_range(const KernelConfig& config, int width, int height, std::size_t views);
+// The rows one row of visibility work-groups covers (tile_height x group_height), and the range of one chunk.
+int visibility_row_granule(const KernelConfig& config);
+LaunchRange visibility_chunk_range(const KernelConfig& config, int width, int height, const LaunchChunk& chunk);
 
 // run_cache.cl (count_runs, write_runs): a run_tile x run_tile tile per work-item, in double.
 std::string run_cache_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);
@@ -77,8 +101,19 @@ std::string render_build_options(const Volume& volume, Interpolation interpolati
 std::string slice_counts_build_options(const Volume& volume, Interpolation interpolation, bool double_precision,
                                        bool local_counts);
 LaunchRange image_range(const KernelConfig& config, int width, int height);
+// A row chunk of image_range (launch_chunks with row_granule image_group, one view).
+LaunchRange image_chunk_range(const KernelConfig& config, int width, int height, const LaunchChunk& chunk);
 
 // The configuration suited to a device type ("CPU", "GPU", ... as DeviceInfo::type).
 KernelConfig default_kernel_config(const std::string& device_type);
+
+// The environment variable that forces a configuration whatever the device ("cpu" or "gpu"; unset or empty: the
+// device's own), so the GPU configuration runs on PoCL's CPU device in the tests (docs/performance.md).
+inline constexpr const char* kKernelConfigVariable = "VISHIST_KERNEL_CONFIG";
+// The device type whose configuration runs: `device_type`, or the one VISHIST_KERNEL_CONFIG forces. Throws
+// UsageError naming the variable for another value.
+std::string kernel_config_kind(const std::string& device_type);
+// default_kernel_config(kernel_config_kind(device_type)): what every engine, renderer and the CLI start from.
+KernelConfig device_kernel_config(const std::string& device_type);
 
 }  // namespace vh

@@ -70,7 +70,7 @@ void add_precision_option(CLI::App& cmd, std::string& precision, const std::stri
 }
 
 KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision) {
-    KernelConfig config = default_kernel_config(runtime.info().type);
+    KernelConfig config = device_kernel_config(runtime.info().type);
     config.double_accumulation = precision == "double";
     return config;
 }
@@ -92,24 +92,20 @@ TransferFunction load_tf(const std::string& path) {
     return std::move(imported.tf);
 }
 
-Progress::Progress(std::string what, int total) : what_(std::move(what)), total_(total) {}
-
-void Progress::advance(int done) {
-    if (total_ <= 1) return;
-    if (::isatty(2)) {
-        std::fprintf(stderr, "\r%s: %d/%d", what_.c_str(), done, total_);
-        std::fflush(stderr);
-        return;
-    }
-    const int decile = done * 10 / total_;
-    if (decile != last_decile_) {
-        last_decile_ = decile;
-        std::fprintf(stderr, "%s: %d/%d\n", what_.c_str(), done, total_);
-    }
+void add_progress_options(CLI::App& cmd, ProgressOptions& o) {
+    CLI::Option* on = cmd.add_flag("--progress", o.on,
+                                   "Show progress (done/total, time left) on stderr even when it is not a terminal");
+    CLI::Option* off = cmd.add_flag("--no-progress", o.off, "Never show progress (default: only on a terminal)");
+    on->excludes(off);
 }
 
-void Progress::finish() {
-    if (total_ > 1 && ::isatty(2)) std::fprintf(stderr, "\n");
+std::unique_ptr<ProgressReporter> make_progress(const ProgressOptions& o, const std::string& what,
+                                                const std::string& items, std::uint64_t units_per_item) {
+    if (o.off) return nullptr;
+    const bool terminal = ::isatty(2) != 0;
+    if (!terminal && !o.on) return nullptr;
+    return std::make_unique<ProgressReporter>(stderr, terminal ? ProgressStyle::Terminal : ProgressStyle::Lines, what,
+                                              items, units_per_item);
 }
 
 }  // namespace vh::cli

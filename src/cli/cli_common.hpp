@@ -1,5 +1,6 @@
 // Options shared by several subcommands: volume (with raw layout), TF, histogram settings, device.
 #pragma once
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 #include "cl/kernel_config.hpp"
 #include "io/volume_reader.hpp"
 #include "core/histogram_types.hpp"
+#include "core/progress.hpp"
 #include "tf/transfer_function.hpp"
 
 namespace vh::cli {
@@ -48,17 +50,16 @@ KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& prec
 // The TF file (or the ramp alpha = x when empty) sampled into a table over the volume's value range.
 TransferFunction load_tf(const std::string& path);
 
-// Prints "what: [done/total]" progress to stderr when stderr is a terminal, or every 10% otherwise.
-class Progress {
-public:
-    Progress(std::string what, int total);
-    void advance(int done);
-    void finish();
-
-private:
-    std::string what_;
-    int total_;
-    int last_decile_ = -1;
+// --progress / --no-progress: the progress line on stderr (docs/cli.md, "Progress"). By default it is drawn when
+// stderr is a terminal, rewritten in place; --progress writes it also into a file or pipe, one line per update;
+// --no-progress never.
+struct ProgressOptions {
+    bool on = false, off = false;
 };
+void add_progress_options(CLI::App& cmd, ProgressOptions& options);
+// The reporter the options ask for, or null: "vishist: WHAT: P% (D/T ITEMS), S s left", one item being
+// `units_per_item` units of what the work reports (a view is its rays).
+std::unique_ptr<ProgressReporter> make_progress(const ProgressOptions& options, const std::string& what,
+                                                const std::string& items, std::uint64_t units_per_item = 1);
 
 }  // namespace vh::cli

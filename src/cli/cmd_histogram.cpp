@@ -10,6 +10,7 @@
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/histogram_run.hpp"
+#include "render/view_geometry.hpp"
 
 namespace vh::cli {
 
@@ -23,6 +24,7 @@ struct HistogramOptions {
     int views = 1;
     std::string json, csv, device;
     std::string precision = "double";
+    ProgressOptions progress;
 };
 
 void run_histogram(const HistogramOptions& o) {
@@ -36,10 +38,16 @@ void run_histogram(const HistogramOptions& o) {
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
     const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
+    const ViewGeometry g = make_view_geometry(volume, views.front(), settings.step, settings.ray_spacing);
+    const std::unique_ptr<ProgressReporter> progress = make_progress(
+        o.progress, "histogram", "views", static_cast<std::uint64_t>(g.width) * static_cast<std::uint64_t>(g.height));
+    engine.set_progress(progress.get());
     const auto t_compute = std::chrono::steady_clock::now();
     HistogramRun run = make_histogram_run(volume, settings, {lo, hi}, runtime.description(), tf.source,
                                           engine.compute(table, settings, views));
     const double compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compute).count();
+    engine.set_progress(nullptr);
+    if (progress) progress->finish();
     const EngineTiming& t = engine.last_timing();
     run.timing_ms = {{"kernel", t.kernel_ms},
                      {"compute", compute_ms},
@@ -73,6 +81,7 @@ void add_histogram_command(CLI::App& app) {
     cmd->add_option("--csv", options->csv, "Write the histograms as CSV here");
     add_device_option(*cmd, options->device);
     add_precision_option(*cmd, options->precision, "Accumulation precision of T and visibility on the device");
+    add_progress_options(*cmd, options->progress);
     cmd->callback([options] { run_histogram(*options); });
 }
 

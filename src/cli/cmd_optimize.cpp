@@ -34,6 +34,7 @@ struct OptimizeOptions {
     std::string precision = "double";
     GradientOptions gradient;
     std::string aggregate = "mean";
+    ProgressOptions progress;
 };
 
 struct Given {
@@ -121,11 +122,11 @@ void run_optimize(OptimizeOptions o, const Given& given) {
                      o.method.c_str(), volume.path.c_str(), q.view.yaw, q.view.pitch, g.width, g.height,
                      g.samples_per_ray, q.settings.bins);
 
-    std::optional<Progress> progress;
-    q.progress = [&progress](std::uint64_t done, std::uint64_t total) {
-        if (!progress) progress.emplace("optimize: histograms", static_cast<int>(total));
-        progress->advance(static_cast<int>(std::min(done, total)));
-    };
+    const std::unique_ptr<ProgressReporter> progress = make_progress(o.progress, "optimize", "histograms");
+    if (progress) {
+        progress->advance(0, 1);  // starts the clock before the first evaluation
+        q.progress = [&progress](std::uint64_t done, std::uint64_t total) { progress->advance(std::min(done, total), total); };
+    }
     if (q.method == SearchMethod::Gradient) {
         q.gradient = o.gradient;
         validate(q.gradient);
@@ -245,6 +246,7 @@ void add_optimize_command(CLI::App& app) {
                     "With a multi-view --goal: minimise the mean or the max of the views' distances")
         ->check(CLI::IsMember({"mean", "max"}))->capture_default_str();
     add_precision_option(*cmd, o->precision, "Accumulation precision of T and visibility on the device");
+    add_progress_options(*cmd, o->progress);
     cmd->callback([o, goal, interval, scale, add, yaw, pitch, bins, factor] {
         const Given given{scale->count() > 0, add->count() > 0, interval->count() > 0, goal->count() > 0,
                           yaw->count() > 0,   pitch->count() > 0, bins->count() > 0,   factor->count() > 0};

@@ -21,6 +21,7 @@ struct RenderOptions {
     RenderSettings settings;
     std::vector<int> size;
     std::vector<double> background{0.0, 0.0, 0.0}, range;
+    ProgressOptions progress;
 };
 
 void run_render(const RenderOptions& o) {
@@ -37,7 +38,11 @@ void run_render(const RenderOptions& o) {
     if (!o.tf.empty()) settings.opacity_table = read_tf_table_if_present(o.tf);
     ClRuntime runtime = open_runtime(o.device);
     VolumeRenderer renderer(runtime, volume, o.precision == "double");
+    const std::unique_ptr<ProgressReporter> progress = make_progress(o.progress, "render", "rows");
+    renderer.set_progress(progress.get());
     const RgbImage image = renderer.render(tf, settings, {o.yaw, o.pitch});
+    renderer.set_progress(nullptr);
+    if (progress) progress->finish();
     write_png(image, o.output);
     std::fprintf(stderr, "vishist: rendered %dx%d in %.1f ms, wrote %s\n", image.width(), image.height(),
                  renderer.last_kernel_ms(), o.output.c_str());
@@ -73,6 +78,7 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("-o,--output", options->output, "PNG file to write")->required();
     add_device_option(*cmd, options->device);
     add_precision_option(*cmd, options->precision, "Ray positions and compositing precision on the device");
+    add_progress_options(*cmd, options->progress);
     cmd->callback([options] { run_render(*options); });
 }
 

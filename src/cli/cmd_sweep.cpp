@@ -30,6 +30,7 @@ struct SweepOptions {
     int figure_size = 1000;
     bool linear = false, shading = false;
     std::vector<double> background{0.08, 0.08, 0.09};  // the figure's background
+    ProgressOptions progress;
 };
 
 void run_sweep(const SweepOptions& o) {
@@ -45,11 +46,17 @@ void run_sweep(const SweepOptions& o) {
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
 
-    // All V views in one launch.
+    // All V views in one computation (launched in chunks, KernelConfig::chunk_samples).
+    const ViewGeometry g = make_view_geometry(volume, views.front(), settings.step, settings.ray_spacing);
+    std::unique_ptr<ProgressReporter> progress = make_progress(
+        o.progress, "sweep", "views", static_cast<std::uint64_t>(g.width) * static_cast<std::uint64_t>(g.height));
+    engine.set_progress(progress.get());
     const auto t_compute = Clock::now();
     HistogramRun run = make_histogram_run(volume, settings, {lo, hi}, runtime.description(), tf.source,
                                           engine.compute(table, settings, views));
     const double compute_ms = ms_since(t_compute);
+    engine.set_progress(nullptr);
+    progress.reset();
     const double per_second = compute_ms > 0 ? views.size() / (compute_ms / 1000.0) : 0.0;
 
     // The centre rendering, sized to the ring's inner circle.
@@ -70,7 +77,11 @@ void run_sweep(const SweepOptions& o) {
     for (int c = 0; c < 3; ++c) render.background[c] = o.background[c];
     const auto t_render = Clock::now();
     VolumeRenderer renderer(device_volume, o.precision == "double");
+    progress = make_progress(o.progress, "sweep: centre image", "rows");
+    renderer.set_progress(progress.get());
     const RgbImage center = renderer.render(tf, render, {o.yaw, o.pitch});
+    renderer.set_progress(nullptr);
+    progress.reset();
     const double render_ms = ms_since(t_render);
     const auto t_figure = Clock::now();
     write_png(draw_ring_figure(run, center, figure), o.output);
@@ -88,9 +99,10 @@ void run_sweep(const SweepOptions& o) {
                      {"histograms_per_second_kernel", t.kernel_ms > 0 ? views.size() / (t.kernel_ms / 1000.0) : 0.0}};
     if (!o.json.empty()) write_histogram_json(run, o.json);
     std::fprintf(stderr,
-                 "vishist: %zu views, %d bins, image %dx%d, %d samples/ray: %.1f ms in one launch = %.1f histograms/s "
+                 "vishist: %zu views, %d bins, image %dx%d, %d samples/ray: %.1f ms in %d launch%s = %.1f histograms/s "
                  "(kernel %.1f ms, %.1f M samples/s)\n",
-                 views.size(), settings.bins, run.image_width, run.image_height, run.samples_per_ray, compute_ms, per_second, t.kernel_ms,
+                 views.size(), settings.bins, run.image_width, run.image_height, run.samples_per_ray, compute_ms,
+                 t.launches, t.launches == 1 ? "" : "es", per_second, t.kernel_ms,
                  t.kernel_ms > 0 ? t.samples / (t.kernel_ms * 1000.0) : 0.0);
     std::fprintf(stderr, "vishist: wrote %s\n", o.output.c_str());
     if (!o.json.empty()) std::fprintf(stderr, "vishist: wrote %s\n", o.json.c_str());
@@ -118,6 +130,7 @@ void add_sweep_command(CLI::App& app) {
     add_device_option(*cmd, options->device);
     add_precision_option(*cmd, options->precision,
                          "Accumulation precision of T and visibility on the device, and of the centre rendering");
+    add_progress_options(*cmd, options->progress);
     cmd->callback([options] { run_sweep(*options); });
 }
 

@@ -13,6 +13,7 @@ namespace {
 // Process-wide by nature: a signal handler can reach nothing else. Written only by set_pending_temp_file().
 char g_pending[4096];
 std::atomic<bool> g_has_pending{false};
+std::atomic<bool> g_progress_line_open{false};
 
 void write_all(const char* text) {
     std::size_t left = std::strlen(text);
@@ -26,6 +27,7 @@ void write_all(const char* text) {
 
 extern "C" void on_interrupt(int sig) {
     if (g_has_pending.load()) ::unlink(g_pending);
+    if (g_progress_line_open.load()) write_all("\n");
     write_all(sig == SIGINT ? "vishist: error: interrupted (SIGINT); unfinished outputs were not written\n"
                             : "vishist: error: terminated (SIGTERM); unfinished outputs were not written\n");
     ::_exit(128 + sig);
@@ -51,5 +53,7 @@ void set_pending_temp_file(const char* path) {
     std::memcpy(g_pending, path, std::strlen(path) + 1);
     g_has_pending.store(true);
 }
+
+void set_open_progress_line(bool open) { g_progress_line_open.store(open); }
 
 }  // namespace vh

@@ -11,4 +11,7 @@ void install_interrupt_handlers();
 // (nullptr: none). The path is copied into a fixed buffer, so the handler only calls async-signal-safe functions.
 void set_pending_temp_file(const char* path);
 
+// Whether a progress line (core/progress.hpp) is open on a terminal: the handler then ends it before its message.
+void set_open_progress_line(bool open);
+
 }  // namespace vh

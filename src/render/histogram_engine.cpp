@@ -14,7 +14,7 @@ namespace vh {
 namespace {
 
 KernelConfig config_for(const DeviceVolume& volume, std::optional<KernelConfig> config) {
-    KernelConfig out = config ? *config : default_kernel_config(volume.runtime().info().type);
+    KernelConfig out = config ? *config : device_kernel_config(volume.runtime().info().type);
     if (!volume.runtime().info().fp64) out.double_accumulation = false;
     return out;
 }
@@ -67,10 +67,11 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     in.tf_pairs = corrected_tf_pairs(tf, settings.step);
     in.class_table = value_class_table(vol, settings, range, config_);
 
-    const VisibilitySums sums = run_visibility_histogram(*device_volume_, config_, settings.interpolation, in);
+    const VisibilitySums sums = run_visibility_histogram(*device_volume_, config_, settings.interpolation, in, progress_);
     timing_.upload_ms = sums.upload_ms;
     timing_.kernel_ms = sums.kernel_ms;
     timing_.readback_ms = sums.readback_ms;
+    timing_.launches = sums.launches;
     return histograms_from_sums(sums, views, settings, fixed_scale);
 }
 

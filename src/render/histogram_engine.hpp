@@ -7,6 +7,7 @@
 #include "cl/cl_runtime.hpp"
 #include "cl/kernel_config.hpp"
 #include "core/histogram_types.hpp"
+#include "core/progress.hpp"
 #include "core/tf_table.hpp"
 #include "core/volume.hpp"
 #include "render/cpu_reference.hpp"
@@ -25,6 +26,7 @@ struct EngineTiming {
     double kernel_ms = 0.0;
     double readback_ms = 0.0;
     std::uint64_t samples = 0;  // samples inside the box, summed over the views
+    int launches = 0;           // kernel launches of the last compute (its chunks, KernelConfig::chunk_samples)
 };
 
 class HistogramEngine {
@@ -48,6 +50,10 @@ public:
     std::vector<std::vector<ViewHistogram>> compute_many_views(const std::vector<TfTable>& tfs,
                                                                const HistogramSettings& settings,
                                                                const std::vector<View>& views);
+    // Where compute reports rays done of views x W x H after each launch chunk (null: nowhere). Not owned; it must
+    // outlive the computations, or be reset to null.
+    void set_progress(ProgressSink* sink) { progress_ = sink; }
+
     // Number of histogram evaluations since construction (for search reports).
     std::uint64_t evaluations() const { return evaluations_; }
 
@@ -95,6 +101,7 @@ private:
     KernelConfig config_;
     EngineTiming timing_;
     std::uint64_t evaluations_ = 0;
+    ProgressSink* progress_ = nullptr;
     std::shared_ptr<const RunCache> run_cache_;
     std::shared_ptr<const MultiViewRunCache> multi_view_cache_;  // compute_many_views
 };

@@ -20,7 +20,8 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 }  // namespace
 
 VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const KernelConfig& config,
-                                        Interpolation interpolation, const VisibilityInputs& in) {
+                                        Interpolation interpolation, const VisibilityInputs& in,
+                                        ProgressSink* progress) {
     ClRuntime& runtime = volume.runtime();
     const std::size_t views = in.views.size(), bins = static_cast<std::size_t>(in.launch.bins);
     VisibilitySums out;
@@ -43,12 +44,24 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     const cl::Program program =
         runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, config));
     const auto t_kernel = Clock::now();
-    KernelLaunch(runtime, program, "visibility_histogram")
-        .args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras,
-              LocalMemory{page_padded(bins * sizeof(cl_ulong))},
-              LocalMemory{page_padded(bins * sizeof(cl_uint))},
-              LocalMemory{page_padded(VH_EXTRA_COUNT * sizeof(cl_ulong))})
-        .run(visibility_range(config, in.launch.width, in.launch.height, views));
+    KernelLaunch kernel(runtime, program, "visibility_histogram");
+    kernel.args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras,
+                LocalMemory{page_padded(bins * sizeof(cl_ulong))}, LocalMemory{page_padded(bins * sizeof(cl_uint))},
+                LocalMemory{page_padded(VH_EXTRA_COUNT * sizeof(cl_ulong))});
+    // In chunks (KernelConfig::chunk_samples) so that progress is real and an interrupt lands between them; each
+    // ray is marched by exactly one chunk and the sums are integer atomics, so the result is that of one launch.
+    const int width = in.launch.width, height = in.launch.height;
+    const std::uint64_t rays_per_view = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
+    const std::uint64_t total_rays = rays_per_view * views;
+    std::uint64_t done_rays = 0;
+    if (progress) progress->advance(0, total_rays);
+    for (const LaunchChunk& chunk :
+         launch_chunks(config, width, height, in.launch.samples, views, visibility_row_granule(config))) {
+        kernel.run(visibility_chunk_range(config, width, height, chunk));
+        ++out.launches;
+        done_rays += static_cast<std::uint64_t>(chunk.rows) * static_cast<std::uint64_t>(width) * chunk.views;
+        if (progress) progress->advance(done_rays, total_rays);
+    }
     out.kernel_ms = ms_since(t_kernel);
 
     const auto t_read = Clock::now();

@@ -5,6 +5,7 @@
 
 #include "cl/kernel_config.hpp"
 #include "core/histogram_types.hpp"
+#include "core/progress.hpp"
 #include "render/device_volume.hpp"
 #include "vh_types.h"
 
@@ -22,10 +23,13 @@ struct VisibilityInputs {
 struct VisibilitySums {
     std::vector<std::uint64_t> sums, counts, extras;
     double upload_ms = 0.0, kernel_ms = 0.0, readback_ms = 0.0;
+    int launches = 0;  // the chunks the work was split into (KernelConfig::chunk_samples)
 };
 
+// Launched in chunks (launch_chunks); `progress` (may be null) hears rays done of views x width x height after each.
 VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const KernelConfig& config,
-                                        Interpolation interpolation, const VisibilityInputs& inputs);
+                                        Interpolation interpolation, const VisibilityInputs& inputs,
+                                        ProgressSink* progress = nullptr);
 
 // The same rays and sampling with no histogram (a benchmark ceiling); milliseconds of the kernel.
 double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,

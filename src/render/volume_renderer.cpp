@@ -21,9 +21,10 @@ void copy4(float out[4], double x, double y, double z, double w) {
 VolumeRenderer::VolumeRenderer(ClRuntime& runtime, const Volume& volume, bool double_precision)
     : VolumeRenderer(upload_volume(runtime, volume), double_precision) {}
 
-VolumeRenderer::VolumeRenderer(std::shared_ptr<const DeviceVolume> volume, bool double_precision)
+VolumeRenderer::VolumeRenderer(std::shared_ptr<const DeviceVolume> volume, bool double_precision,
+                               std::optional<KernelConfig> config)
     : volume_(std::move(volume)), double_precision_(double_precision && volume_->runtime().info().fp64),
-      config_(default_kernel_config(volume_->runtime().info().type)) {}
+      config_(config ? *config : device_kernel_config(volume_->runtime().info().type)) {}
 
 RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings& settings, const View& view) {
     validate(settings);
@@ -70,9 +71,18 @@ RgbImage VolumeRenderer::render(const TransferFunction& tf, const RenderSettings
     const cl::Buffer view_buffer = input_value(runtime, kernel_view(g, vol, 0), "view");
     const cl::Buffer out_buffer = output_buffer(runtime, pixels * 3 * sizeof(float), "image");
     RgbImage image(g.width, g.height);
-    kernel_ms_ = KernelLaunch(runtime, program, "render_image")
-                     .args(volume_->buffer(), color_buffer, alpha_buffer, view_buffer, launch, out_buffer)
-                     .run(image_range(config_, g.width, g.height));
+    KernelLaunch kernel(runtime, program, "render_image");
+    kernel.args(volume_->buffer(), color_buffer, alpha_buffer, view_buffer, launch, out_buffer);
+    // Rows in chunks (KernelConfig::chunk_samples): each pixel is written by one chunk, so the image is that of one
+    // launch, and progress and interrupts land between chunks.
+    kernel_ms_ = 0.0;
+    const auto height = static_cast<std::uint64_t>(g.height);
+    if (progress_) progress_->advance(0, height);
+    for (const LaunchChunk& chunk :
+         launch_chunks(config_, g.width, g.height, g.samples_per_ray, 1, config_.image_group)) {
+        kernel_ms_ += kernel.run(image_chunk_range(config_, g.width, g.height, chunk));
+        if (progress_) progress_->advance(static_cast<std::uint64_t>(chunk.first_row + chunk.rows), height);
+    }
     read_buffer(runtime, out_buffer, image.data().data(), pixels * 3 * sizeof(float), "image");
     return image;
 }
