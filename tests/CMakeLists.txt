@@ -43,6 +43,15 @@ if(TARGET vishist AND TARGET test_cli)
   add_dependencies(test_cli vishist)
   target_compile_definitions(test_cli PRIVATE VISHIST_BINARY="$<TARGET_FILE:vishist>")
 endif()
+# The GPU configuration (8 x 8 work-groups of one ray each, local atomics, VH_SHARED_LOCAL=1) on PoCL's CPU device:
+# the kernel tests against the CPU reference and the closed forms again, with VISHIST_KERNEL_CONFIG=gpu forcing it
+# into every engine and renderer that takes the device's configuration (docs/performance.md).
+if(TARGET test_render)
+  add_test(NAME GpuConfiguration.RenderTestsAgainstTheReference
+    COMMAND test_render "--gtest_filter=KernelInvariants.*:SlabTest.*:*/SlabTest.*:*TwoLayerTest.*:ExactTies.*:SweepTest.*:RenderTest.*:*RenderSlabTest.*:DeviceVolume.*:GpuConfigOnPocl.*")
+  set_tests_properties(GpuConfiguration.RenderTestsAgainstTheReference PROPERTIES
+    ENVIRONMENT VISHIST_KERNEL_CONFIG=gpu WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} TIMEOUT 900)
+endif()
 # EMD-hat is checked against GLPK's exact LP (a test-only dependency: libglpk-dev, scripts/setup.sh).
 if(TARGET test_analysis)
   find_library(GLPK_LIBRARY glpk REQUIRED)

@@ -50,7 +50,7 @@ KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& prec
 // The TF file (or the ramp alpha = x when empty) sampled into a table over the volume's value range.
 TransferFunction load_tf(const std::string& path);
 
-// --progress / --no-progress: the progress line on stderr (docs/cli.md, "Progress"). By default it is drawn when
+// --progress / --no-progress: the progress line on stderr (docs/reliability.md, "Progress and Ctrl-C"). By default it is drawn when
 // stderr is a terminal, rewritten in place; --progress writes it also into a file or pipe, one line per update;
 // --no-progress never.
 struct ProgressOptions {

@@ -33,7 +33,7 @@ private:
 // elsewhere (--progress into a file or pipe).
 enum class ProgressStyle { Terminal, Lines };
 
-// The CLI's progress line (docs/cli.md, "Progress"):
+// The CLI's progress line (docs/reliability.md, "Progress and Ctrl-C"):
 //   vishist: WHAT: P% (D/T ITEMS), S s left
 // and on the last unit "vishist: WHAT: 100% (T/T ITEMS) in S s". One item is `units_per_item` units of work (a view
 // is its rays), so the percentage moves within an item and D counts finished items. Updates are drawn at most every

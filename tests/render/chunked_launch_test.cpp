@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <map>
 
 #include "io/volume_reader.hpp"
@@ -157,6 +158,23 @@ TEST(GpuConfigOnPocl, HistogramsEqualTheCpuConfigurationBitForBit) {
             if (c.ert > 0) EXPECT_GT(a[1].terminated_rays, 0u);
         }
     }
+}
+
+TEST(GpuConfigOnPocl, EnginesTakeTheConfigurationTheEnvironmentForces) {
+    const char* before = std::getenv(kKernelConfigVariable);
+    const std::string saved = before ? before : "";
+    const Volume& volume = shipped("data/neghip.nhdr");
+    ::setenv(kKernelConfigVariable, "gpu", 1);
+    HistogramEngine forced(test::runtime(), volume);
+    EXPECT_EQ(forced.config().group_width, 8);
+    EXPECT_EQ(forced.config().group_height, 8);
+    EXPECT_EQ(forced.config().tile_width, 1);
+    ::setenv(kKernelConfigVariable, "cpu", 1);
+    HistogramEngine cpu(forced.device_volume());
+    EXPECT_EQ(cpu.config().group_width, 1);
+    EXPECT_EQ(cpu.config().tile_width, 8);
+    if (before) ::setenv(kKernelConfigVariable, saved.c_str(), 1);
+    else ::unsetenv(kKernelConfigVariable);
 }
 
 TEST(ChunkedLaunch, RenderedRowChunksEqualOneLaunch) {
