@@ -77,7 +77,7 @@ void run_sweep(const SweepOptions& o) {
     for (int c = 0; c < 3; ++c) render.background[c] = o.background[c];
     const auto t_render = Clock::now();
     VolumeRenderer renderer(device_volume, o.precision == "double");
-    progress = make_progress(o.progress, "sweep: centre image", "rows");
+    progress = make_progress(o.progress, "centre image", "rows");
     renderer.set_progress(progress.get());
     const RgbImage center = renderer.render(tf, render, {o.yaw, o.pitch});
     renderer.set_progress(nullptr);

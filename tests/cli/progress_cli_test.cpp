@@ -110,7 +110,7 @@ TEST(ProgressCli, SweepRenderAndOptimizeReportProgress) {
                                  (dir / "s.png").string(), dir);
     ASSERT_EQ(sweep.status, 0) << sweep.err;
     expect_progress_lines(sweep.err, "sweep", "views", 6);
-    EXPECT_FALSE(lines_starting(sweep.err, "vishist: sweep: centre image: 100%").empty()) << sweep.err;
+    EXPECT_FALSE(lines_starting(sweep.err, "vishist: centre image: 100% (").empty()) << sweep.err;
     EXPECT_NE(sweep.err.find(" in 1 launch = "), std::string::npos) << sweep.err;
     const Result render = run("render data/neghip.nhdr --size 64 40 --progress -o " + (dir / "r.png").string(), dir);
     ASSERT_EQ(render.status, 0) << render.err;
@@ -119,7 +119,7 @@ TEST(ProgressCli, SweepRenderAndOptimizeReportProgress) {
     ASSERT_EQ(quiet.status, 0) << quiet.err;
     EXPECT_TRUE(lines_starting(quiet.err, "vishist: render:").empty()) << quiet.err;
     EXPECT_EQ(slurp(dir / "r.png"), slurp(dir / "q.png"));
-    const Result optimize = run("optimize data/neghip.nhdr --method ga --interval 0.2 0.4 --scale 2 --population 8 "
+    const Result optimize = run("optimize data/neghip.nhdr --method ga --interval 0.2 0.4 --scale 2 --population 8 --excluded 2 "
                                 "--generations 3 --ray-spacing 3 --progress -o " + (dir / "t.json").string(), dir);
     ASSERT_EQ(optimize.status, 0) << optimize.err;
     const auto lines = lines_starting(optimize.err, "vishist: optimize: ");
