@@ -23,8 +23,8 @@ public:
     const Volume& volume() const;
     Device device() const;
 
-    // Visibility histograms of `views` (all in one launch without `progress`; in blocks of views with it, so that
-    // returning false cancels between blocks; same numbers either way).
+    // Visibility histograms of `views` (all in one computation without `progress`, launched in chunks of about 2^25
+    // samples; in blocks of views with it, so that returning false cancels between blocks; same numbers either way).
     HistogramResult histogram(const TransferFunction& tf, const std::vector<View>& views,
                               const HistogramSettings& settings = {}, const ProgressFn& progress = {});
     // Many TFs at one view (an editor's or a search's loop): through the run cache when settings.run_cache.
