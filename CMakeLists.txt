@@ -53,7 +53,7 @@ add_custom_command(
   COMMENT "Embedding OpenCL kernels")
 
 file(GLOB_RECURSE VISHIST_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-list(FILTER VISHIST_CORE_SOURCES EXCLUDE REGEX "/src/(cli|api)/")
+list(FILTER VISHIST_CORE_SOURCES EXCLUDE REGEX "/src/(cli|api|dist)/")
 add_library(vishist_core STATIC ${VISHIST_CORE_SOURCES} ${VISHIST_EMBEDDED})
 target_include_directories(vishist_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/kernels)
 target_compile_definitions(vishist_core PUBLIC
@@ -63,9 +63,28 @@ target_link_libraries(vishist_core PUBLIC OpenCL::OpenCL glm::glm ZLIB::ZLIB Ope
   nlohmann_json::nlohmann_json Threads::Threads gdcmMSFF pugixml::pugixml BZip2::BZip2 NLopt::nlopt)
 target_compile_options(vishist_core PRIVATE -Wall -Wextra)
 
+# src/dist: work split across MPI ranks (docs/scale-out.md), the only code that calls MPI. Open MPI is optional:
+# VISHIST_MPI defaults to ON when found; without it the same code runs as a world of one process.
+# (The CXX component without the deprecated C++ bindings: the project enables no C compiler, and src/dist calls the C API.)
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+option(VISHIST_MPI "Split histogram, sweep and optimize across MPI ranks (needs MPI, e.g. libopenmpi-dev)" ${MPI_CXX_FOUND})
+file(GLOB VISHIST_DIST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/dist/*.cpp)
+add_library(vishist_dist STATIC ${VISHIST_DIST_SOURCES})
+target_link_libraries(vishist_dist PUBLIC vishist_core)
+target_compile_options(vishist_dist PRIVATE -Wall -Wextra)
+if(VISHIST_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "VISHIST_MPI is ON but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+  target_link_libraries(vishist_dist PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(vishist_dist PRIVATE VISHIST_HAVE_MPI)
+  message(STATUS "vishist: MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE}): histogram, sweep and optimize run across ranks")
+endif()
+
 file(GLOB VISHIST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(vishist ${VISHIST_CLI_SOURCES})
-target_link_libraries(vishist PRIVATE vishist_core CLI11::CLI11)
+target_link_libraries(vishist PRIVATE vishist_dist CLI11::CLI11)
 target_compile_options(vishist PRIVATE -Wall -Wextra)
 install(TARGETS vishist)
 include(cmake/vishist_api.cmake)

@@ -124,4 +124,22 @@ static_assert(sizeof(VhGradientLaunch) == 16 && offsetof(VhGradientLaunch, fixed
               "VhGradientLaunch layout must match OpenCL C");
 #endif
 
+/* slab_histogram (slab_visibility.cl): the whole volume's ray grid in `grid` (dims are the whole volume's), and the
+   slab: the dims of its buffer (its voxels plus ghost layers), the z of the buffer's first layer, the sample range
+   [z_lo, z_hi) it owns (unbounded below for the first slab, above for the last), whether runs carry over. */
+typedef struct VhSlabLaunch {
+    VhLaunch grid;
+    vh_int slab_dims[4];
+    vh_int z0;
+    vh_float z_lo;
+    vh_float z_hi;
+    vh_int first;       /* 1: the slab holding z = 0 (no bound below) */
+    vh_int last;        /* 1: the slab holding z = nz - 1 (no bound above) */
+    vh_int carry_runs;  /* 1: runs and all ray state carry to the next slab; 0: runs end at the slab (two passes) */
+    vh_int pad[2];
+} VhSlabLaunch;
+#ifndef __OPENCL_VERSION__
+static_assert(sizeof(VhSlabLaunch) == 112 && offsetof(VhSlabLaunch, z0) == 80 && offsetof(VhSlabLaunch, carry_runs) == 100,
+              "VhSlabLaunch layout must match OpenCL C");
+#endif
 #endif /* VH_TYPES_H */

@@ -17,6 +17,8 @@ packages=(build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev op
           # Debian's OpenImageIO CMake target lists /usr/include/opencv4 among its include directories, so configure
           # fails without libopencv-dev; the distance bench also compares against cv::EMD with it.
           libopencv-dev
+          # MPI (Open MPI): histogram, sweep and optimize split across ranks under mpirun (docs/scale-out.md)
+          libopenmpi-dev openmpi-bin
           # The library layer: the Python module (pybind11 on Debian's /usr/bin/python3), its tests and pip install.
           pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools python3-pip python3-venv "$@")
 missing=()

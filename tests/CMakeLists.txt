@@ -55,3 +55,12 @@ add_subdirectory(fuzz)
 add_executable(read_volume_probe tools/read_volume_probe.cpp)
 target_link_libraries(read_volume_probe PRIVATE vishist_core)
 include(${CMAKE_CURRENT_SOURCE_DIR}/api/api_tests.cmake)
+# src/dist: the split across MPI ranks; with MPI, the mpirun runs of tests/dist/mpi_cli_test.cpp.
+if(TARGET test_dist)
+  target_link_libraries(test_dist PRIVATE vishist_dist)
+  if(VISHIST_MPI AND TARGET vishist)
+    add_dependencies(test_dist vishist)
+    target_compile_definitions(test_dist PRIVATE VISHIST_BINARY="$<TARGET_FILE:vishist>"
+                                                 VISHIST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
+endif()

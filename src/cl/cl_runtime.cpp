@@ -77,7 +77,7 @@ std::vector<DeviceInfo> list_devices() {
     return out;
 }
 
-ClRuntime::ClRuntime(const std::optional<std::string>& device_filter) {
+ClRuntime::ClRuntime(const std::optional<std::string>& device_filter, std::size_t local_slot) {
     const auto devices = all_devices();
     if (devices.empty())
         throw Error("no OpenCL device found (install an OpenCL driver, e.g. `apt-get install pocl-opencl-icd`)");
@@ -89,9 +89,10 @@ ClRuntime::ClRuntime(const std::optional<std::string>& device_filter) {
         }
         if (!chosen) throw UsageError("no OpenCL device matches --device '" + *device_filter + "' (see `vishist devices`)");
     } else {
-        for (std::size_t i = 0; i < devices.size() && !chosen; ++i)
-            if (devices[i].second.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_GPU) chosen = i;
-        if (!chosen) chosen = 0;
+        std::vector<std::size_t> gpus;
+        for (std::size_t i = 0; i < devices.size(); ++i)
+            if (devices[i].second.getInfo<CL_DEVICE_TYPE>() & CL_DEVICE_TYPE_GPU) gpus.push_back(i);
+        chosen = gpus.empty() ? local_slot % devices.size() : gpus[local_slot % gpus.size()];
     }
     device_ = devices[*chosen].second;
     info_ = describe(devices[*chosen].first, device_);

@@ -29,8 +29,9 @@ std::vector<DeviceInfo> list_devices();
 class ClRuntime {
 public:
     // Picks the first device whose "platform: name" contains `device_filter` (case-insensitive), else the first
-    // GPU, else the first device. Throws Error when there is no OpenCL device or none matches.
-    explicit ClRuntime(const std::optional<std::string>& device_filter = std::nullopt);
+    // GPU, else the first device. Throws Error when there is no OpenCL device or none matches. Without a filter,
+    // `local_slot` (an MPI rank's rank on its machine) picks the (local_slot mod n)-th of the n GPUs (else devices).
+    explicit ClRuntime(const std::optional<std::string>& device_filter = std::nullopt, std::size_t local_slot = 0);
 
     const cl::Context& context() const { return context_; }
     const cl::Device& device() const { return device_; }

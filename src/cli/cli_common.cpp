@@ -79,8 +79,8 @@ void add_device_option(CLI::App& cmd, std::string& device) {
     cmd.add_option("--device", device, "OpenCL device: a substring of 'platform: name' (see `devices`)");
 }
 
-ClRuntime open_runtime(const std::string& device) {
-    ClRuntime runtime(device.empty() ? std::nullopt : std::optional<std::string>(device));
+ClRuntime open_runtime(const std::string& device, std::size_t local_slot) {
+    ClRuntime runtime(device.empty() ? std::nullopt : std::optional<std::string>(device), local_slot);
     std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
     return runtime;
 }

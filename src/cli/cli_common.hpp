@@ -38,7 +38,8 @@ HistogramSettings resolve(const SettingsOptions& options);
 // --device: a substring of "platform: name" choosing the OpenCL device.
 void add_device_option(CLI::App& cmd, std::string& device);
 // The OpenCL runtime on `device` (empty: the default choice); prints which device runs to stderr.
-ClRuntime open_runtime(const std::string& device);
+// `local_slot`: an MPI rank's rank on its machine, spreading ranks over the machine's devices (ClRuntime).
+ClRuntime open_runtime(const std::string& device, std::size_t local_slot = 0);
 
 // --precision double|float (default double), described by `help`.
 void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help);

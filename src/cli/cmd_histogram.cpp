@@ -7,9 +7,11 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "dist/view_split.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/histogram_run.hpp"
+#include "render/slab_visibility.hpp"
 
 namespace vh::cli {
 
@@ -23,24 +25,64 @@ struct HistogramOptions {
     int views = 1;
     std::string json, csv, device;
     std::string precision = "double";
+    int slabs = 0;  // 0: 1 when the volume fits the device, else the fewest that fit
 };
 
-void run_histogram(const HistogramOptions& o) {
+// The views' histograms over depth slabs uploaded in turn (render/slab_visibility.hpp); with MPI each rank takes a
+// block of the views. The same histograms as the single-volume engine, bit for bit.
+std::vector<ViewHistogram> slab_histograms(const dist::World& world, ClRuntime& runtime, const Volume& volume,
+                                           const KernelConfig& config, const TfTable& table,
+                                           const HistogramSettings& settings, const std::vector<View>& views,
+                                           int slabs) {
+    const auto [first, last] = dist::block(views.size(), world.size(), world.rank());
+    const std::vector<View> mine(views.begin() + static_cast<std::ptrdiff_t>(first),
+                                 views.begin() + static_cast<std::ptrdiff_t>(last));
+    std::fprintf(stderr, "vishist: %s in %d depth slabs of at most %lld layers (out of core)\n", volume.path.c_str(),
+                 slabs, static_cast<long long>((volume.dims[2] + slabs - 1) / slabs));
+    std::vector<ViewHistogram> part;
+    if (!mine.empty())
+        part = compute_in_slabs(runtime, volume, config, dist::rows_for_views(table, first, last), settings, mine, slabs)
+                   .views;
+    if (world.size() == 1) return part;
+    std::vector<ViewHistogram> out;
+    for (const std::vector<std::byte>& bytes : world.all_gather(dist::serialize(part)))
+        for (ViewHistogram& h : dist::deserialize(bytes)) out.push_back(std::move(h));
+    return out;
+}
+
+void run_histogram(const HistogramOptions& o, const dist::World& world) {
     const auto t0 = std::chrono::steady_clock::now();
     const HistogramSettings settings = resolve(o.settings);
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf);
-    ClRuntime runtime = open_runtime(o.device);
+    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
     const KernelConfig config = kernel_config_for(runtime, o.precision);
+    if (const int slabs = o.slabs > 0 ? o.slabs : slabs_for_device(runtime, volume); slabs > 1) {
+        const auto range = settings.range ? *settings.range : volume.min_max();
+        const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
+        HistogramRun run = make_histogram_run(
+            volume, settings, range, runtime.description(), tf.source,
+            slab_histograms(world, runtime, volume, config, sample_table(tf, settings.tf_entries, range.first, range.second),
+                            settings, views, slabs));
+        if (!world.is_root()) return;
+        if (!o.json.empty()) write_histogram_json(run, o.json);
+        if (!o.csv.empty()) write_histogram_csv(run, o.csv);
+        if (o.json.empty() && o.csv.empty()) std::cout << to_json(run).dump(1) << "\n";
+        return;
+    }
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
     const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
     const auto t_compute = std::chrono::steady_clock::now();
+    dist::SplitTiming split;  // the views split across MPI ranks (one rank: engine.compute)
     HistogramRun run = make_histogram_run(volume, settings, {lo, hi}, runtime.description(), tf.source,
-                                          engine.compute(table, settings, views));
+                                          dist::compute_views(world, engine, table, settings, views, &split));
     const double compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compute).count();
-    const EngineTiming& t = engine.last_timing();
+    if (!world.is_root()) return;  // rank 0 alone writes
+    EngineTiming t = engine.last_timing();
+    t.kernel_ms = split.kernel_ms;
+    t.samples = split.samples;
     run.timing_ms = {{"kernel", t.kernel_ms},
                      {"compute", compute_ms},
                      {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()},
@@ -59,7 +101,7 @@ void run_histogram(const HistogramOptions& o) {
 
 }  // namespace
 
-void add_histogram_command(CLI::App& app) {
+void add_histogram_command(CLI::App& app, const dist::World& world) {
     auto options = std::make_shared<HistogramOptions>();
     CLI::App* cmd = app.add_subcommand("histogram", "Compute visibility histograms (docs/semantics.md) for one view or a sweep");
     add_volume_options(*cmd, options->volume);
@@ -73,7 +115,11 @@ void add_histogram_command(CLI::App& app) {
     cmd->add_option("--csv", options->csv, "Write the histograms as CSV here");
     add_device_option(*cmd, options->device);
     add_precision_option(*cmd, options->precision, "Accumulation precision of T and visibility on the device");
-    cmd->callback([options] { run_histogram(*options); });
+    cmd->add_option("--slabs", options->slabs,
+                    "Depth slabs along z uploaded in turn, for volumes larger than the device (0 = 1 when the volume "
+                    "fits, else the fewest that fit; docs/scale-out.md)")
+        ->check(CLI::Range(0, 1 << 20))->capture_default_str();
+    cmd->callback([options, &world] { run_histogram(*options, world); });
 }
 
 }  // namespace vh::cli

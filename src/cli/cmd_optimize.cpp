@@ -9,6 +9,7 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "dist/view_split.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/histogram_run.hpp"
@@ -49,7 +50,7 @@ TransferFunction normalized(TransferFunction tf, double lo, double hi) {
     return tf;
 }
 
-void run_optimize(OptimizeOptions o, const Given& given) {
+void run_optimize(OptimizeOptions o, const Given& given, const dist::World& world) {
     SearchRequest q;
     q.method = parse_search_method(o.method);
     q.ga = o.ga;
@@ -100,7 +101,7 @@ void run_optimize(OptimizeOptions o, const Given& given) {
     if (q.method == SearchMethod::Genetic) validate(q.ga, q.settings.tf_entries);
 
     const Volume volume = load_volume(o.volume);
-    ClRuntime runtime = open_runtime(o.device);
+    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
     const KernelConfig config = kernel_config_for(runtime, o.precision);
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(q.settings);
@@ -133,7 +134,16 @@ void run_optimize(OptimizeOptions o, const Given& given) {
         if (o.tf.empty()) q.start_points = ramp_transfer_function();
         else if (!start_tf.opacity.empty()) q.start_points = normalized(start_tf, lo, hi);
     }
+    if (world.size() > 1) {
+        // Each batch of TFs (a GA generation, the heuristic's factor grid) split across the ranks; every rank runs
+        // the same search on the gathered histograms, rank 0 alone reports and writes.
+        q.evaluate_batch = [&world, &engine, &q](const std::vector<TfTable>& tables, const std::vector<View>& views) {
+            return dist::evaluate_batch(world, engine, tables, q.settings, views);
+        };
+        if (!world.is_root()) q.progress = nullptr;
+    }
     const SearchOutcome out = run_search(engine, q);
+    if (!world.is_root()) return;
     if (progress) progress->finish();
     if (out.gradient) {
         // An ordinary control-point TF in the start's space, the start's colour unchanged.
@@ -192,7 +202,7 @@ void run_optimize(OptimizeOptions o, const Given& given) {
 
 }  // namespace
 
-void add_optimize_command(CLI::App& app) {
+void add_optimize_command(CLI::App& app, const dist::World& world) {
     auto o = std::make_shared<OptimizeOptions>();
     CLI::App* cmd = app.add_subcommand("optimize", "Search a TF whose visibility histogram is near a goal (docs/semantics.md, TF search)");
     add_volume_options(*cmd, o->volume);
@@ -245,10 +255,10 @@ void add_optimize_command(CLI::App& app) {
                     "With a multi-view --goal: minimise the mean or the max of the views' distances")
         ->check(CLI::IsMember({"mean", "max"}))->capture_default_str();
     add_precision_option(*cmd, o->precision, "Accumulation precision of T and visibility on the device");
-    cmd->callback([o, goal, interval, scale, add, yaw, pitch, bins, factor] {
+    cmd->callback([o, goal, interval, scale, add, yaw, pitch, bins, factor, &world] {
         const Given given{scale->count() > 0, add->count() > 0, interval->count() > 0, goal->count() > 0,
                           yaw->count() > 0,   pitch->count() > 0, bins->count() > 0,   factor->count() > 0};
-        run_optimize(*o, given);
+        run_optimize(*o, given, world);
     });
 }
 

@@ -7,6 +7,7 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "dist/view_split.hpp"
 #include "image/ring_figure.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
@@ -32,13 +33,13 @@ struct SweepOptions {
     std::vector<double> background{0.08, 0.08, 0.09};  // the figure's background
 };
 
-void run_sweep(const SweepOptions& o) {
+void run_sweep(const SweepOptions& o, const dist::World& world) {
     const auto t0 = Clock::now();
     const HistogramSettings settings = resolve(o.settings);
     const std::vector<View> views = view_sweep(o.views, o.pitch);
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf);
-    ClRuntime runtime = open_runtime(o.device);
+    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
     // One upload of the volume serves the histograms and the centre rendering.
     const std::shared_ptr<const DeviceVolume> device_volume = upload_volume(runtime, volume);
     HistogramEngine engine(device_volume, kernel_config_for(runtime, o.precision));
@@ -47,9 +48,11 @@ void run_sweep(const SweepOptions& o) {
 
     // All V views in one launch.
     const auto t_compute = Clock::now();
+    dist::SplitTiming split;  // the views split across MPI ranks (one rank: engine.compute)
     HistogramRun run = make_histogram_run(volume, settings, {lo, hi}, runtime.description(), tf.source,
-                                          engine.compute(table, settings, views));
+                                          dist::compute_views(world, engine, table, settings, views, &split));
     const double compute_ms = ms_since(t_compute);
+    if (!world.is_root()) return;  // rank 0 alone renders the centre and writes
     const double per_second = compute_ms > 0 ? views.size() / (compute_ms / 1000.0) : 0.0;
 
     // The centre rendering, sized to the ring's inner circle.
@@ -76,7 +79,9 @@ void run_sweep(const SweepOptions& o) {
     write_png(draw_ring_figure(run, center, figure), o.output);
     const double figure_ms = ms_since(t_figure);
 
-    const EngineTiming& t = engine.last_timing();
+    EngineTiming t = engine.last_timing();
+    t.kernel_ms = split.kernel_ms;
+    t.samples = split.samples;
     run.timing_ms = {{"kernel", t.kernel_ms},
                      {"compute", compute_ms},
                      {"render", render_ms},
@@ -98,7 +103,7 @@ void run_sweep(const SweepOptions& o) {
 
 }  // namespace
 
-void add_sweep_command(CLI::App& app) {
+void add_sweep_command(CLI::App& app, const dist::World& world) {
     auto options = std::make_shared<SweepOptions>();
     CLI::App* cmd = app.add_subcommand("sweep", "Visibility histograms of a V-view sweep drawn on a ring around a rendering");
     add_volume_options(*cmd, options->volume);
@@ -118,7 +123,7 @@ void add_sweep_command(CLI::App& app) {
     add_device_option(*cmd, options->device);
     add_precision_option(*cmd, options->precision,
                          "Accumulation precision of T and visibility on the device, and of the centre rendering");
-    cmd->callback([options] { run_sweep(*options); });
+    cmd->callback([options, &world] { run_sweep(*options, world); });
 }
 
 }  // namespace vh::cli

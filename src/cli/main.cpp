@@ -6,31 +6,42 @@
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
+#include "dist/world.hpp"
 
 int main(int argc, char** argv) {
+    // Under mpirun every rank runs this; an error on any rank ends all of them with its message (dist/world.hpp).
+    const vh::dist::World world(argc, argv);
     vh::install_interrupt_handlers();  // Ctrl-C: one line, exit 130, no temporary file left
     CLI::App app{"vishist: visibility histograms for direct volume rendering, computed with OpenCL"};
     app.require_subcommand(1);
     app.set_version_flag("--version", "vishist 0.1.0");
     vh::cli::add_devices_command(app);
-    vh::cli::add_histogram_command(app);
+    vh::cli::add_histogram_command(app, world);
     vh::cli::add_distance_command(app);
     vh::cli::add_render_command(app);
-    vh::cli::add_sweep_command(app);
+    vh::cli::add_sweep_command(app, world);
     vh::cli::add_plot_command(app);
     vh::cli::add_goal_command(app);
-    vh::cli::add_optimize_command(app);
+    vh::cli::add_optimize_command(app, world);
     vh::cli::add_info_command(app);
     vh::cli::add_tf_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-        std::fprintf(stderr, "vishist: error: %s (see --help)\n", e.what());
+        if (e.get_exit_code() == 0) {  // --help, --version
+            const int status = world.is_root() ? app.exit(e) : 0;
+            return world.finish() ? 1 : status;
+        }
+        if (!world.uses_mpi()) {
+            std::fprintf(stderr, "vishist: error: %s (see --help)\n", e.what());
+            return e.get_exit_code();
+        }
+        world.fail(std::string(e.what()) + " (see --help)");
         return e.get_exit_code();
+    } catch (const vh::dist::PeerFailed&) {
+        return 1;  // the failing rank printed its message
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "vishist: error: %s\n", e.what());
-        return 1;
+        return world.fail(e.what());
     }
-    return 0;
+    return world.finish();
 }

@@ -50,6 +50,8 @@ public:
                                                                const std::vector<View>& views);
     // Number of histogram evaluations since construction (for search reports).
     std::uint64_t evaluations() const { return evaluations_; }
+    // Counts evaluations done elsewhere for this run (other MPI ranks' share of a batch: src/dist).
+    void add_evaluations(std::uint64_t count) { evaluations_ += count; }
 
     const EngineTiming& last_timing() const { return timing_; }
     const KernelConfig& config() const { return config_; }

@@ -12,6 +12,17 @@
 
 namespace vh {
 
+namespace {
+// compute_many(tables, settings, view), through the request's evaluate_batch when it has one.
+std::vector<ViewHistogram> evaluate_tables(HistogramEngine& engine, const SearchRequest& q,
+                                           const std::vector<TfTable>& tables) {
+    if (!q.evaluate_batch) return engine.compute_many(tables, q.settings, q.view);
+    std::vector<ViewHistogram> out;
+    for (std::vector<ViewHistogram>& per_tf : q.evaluate_batch(tables, {q.view})) out.push_back(std::move(per_tf.at(0)));
+    return out;
+}
+}  // namespace
+
 std::vector<double> heuristic_factors(std::optional<double> fixed_factor) {
     if (fixed_factor) return {*fixed_factor};
     std::vector<double> factors;
@@ -69,7 +80,7 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
         const std::uint64_t expected = 1 + static_cast<std::uint64_t>(q.ga.population) * q.ga.generations;
         std::uint64_t done = 1;
         EvaluateFn evaluate = [&](const std::vector<TfTable>& tables) {
-            std::vector<ViewHistogram> hs = engine.compute_many(tables, q.settings, q.view);
+            std::vector<ViewHistogram> hs = evaluate_tables(engine, q, tables);
             done += hs.size();
             if (q.progress) q.progress(done, expected);
             std::vector<std::vector<double>> ms;
@@ -106,7 +117,7 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
             tables.push_back(candidates.back().table);
         }
         const std::uint64_t expected = 1 + factors.size() + (q.heuristic_factor ? 0 : kHeuristicBisections);
-        std::vector<ViewHistogram> hs = engine.compute_many(tables, q.settings, q.view);
+        std::vector<ViewHistogram> hs = evaluate_tables(engine, q, tables);
         if (q.progress) q.progress(1 + hs.size(), expected);
         auto add_candidate = [&](std::size_t i) {
             out.heuristic_candidates.push_back({candidates[i].factor, distance(hs[i].visibility, out.goal, q.ga.metric),

@@ -40,6 +40,11 @@ struct SearchRequest {
     Aggregate aggregate = Aggregate::Mean;
     // Called after each batch of histogram evaluations with (evaluations so far, evaluations expected in all).
     std::function<void(std::uint64_t, std::uint64_t)> progress;
+    // Evaluates a batch of TFs at `views` (result[t][v], as HistogramEngine::compute_many_views) in place of the
+    // engine's compute_many / compute_many_views, for the GA's generations and the heuristic's factor grid; the
+    // same bits and evaluation count (src/dist splits the batch across MPI ranks).
+    std::function<std::vector<std::vector<ViewHistogram>>(const std::vector<TfTable>&, const std::vector<View>&)>
+        evaluate_batch;
 };
 
 // Heuristic factors tried when --factor is not given: 2^(j/2) for j in [low, high], then bisection steps.

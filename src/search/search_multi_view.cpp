@@ -75,7 +75,8 @@ SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest
         const std::uint64_t expected = nv * (1 + static_cast<std::uint64_t>(q.ga.population) * q.ga.generations);
         std::uint64_t done = nv;
         EvaluateFn evaluate = [&](const std::vector<TfTable>& tables) {
-            const auto hs = engine.compute_many_views(tables, q.settings, views);
+            const auto hs = q.evaluate_batch ? q.evaluate_batch(tables, views)
+                                            : engine.compute_many_views(tables, q.settings, views);
             done += hs.size() * nv;
             if (q.progress) q.progress(done, expected);
             std::vector<std::vector<double>> ms;

@@ -12,8 +12,8 @@ namespace {
 
 // The allowed order, bottom first (also in README.md, "Layout"): a file in folder i may include folders 0..i.
 // core holds the value types every layer shares and includes nothing above it; cli is the top.
-const std::vector<std::string> kFolderOrder = {"core", "cl", "io", "analysis", "tf", "image", "render", "search", "api",
-                                                "cli"};
+const std::vector<std::string> kFolderOrder = {"core", "cl", "io", "analysis", "tf", "image", "render", "search",
+                                                "dist", "api", "cli"};
 
 struct IncludeEdge {
     std::string file;    // src-relative path of the including file

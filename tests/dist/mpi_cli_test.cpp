@@ -1,0 +1,164 @@
+// `mpirun --oversubscribe -np N vishist histogram | sweep | optimize` (N = 1, 2, 3) against one process: the outputs
+// byte for byte (JSON compared with its timing_ms, the only run-dependent field, removed), and an error on one rank
+// ending every rank with that rank's message. Built only with MPI (VISHIST_MPI), where these runs must pass.
+#ifdef VISHIST_MPIEXEC
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/test_support.hpp"
+
+namespace vh {
+namespace {
+
+std::string slurp(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::string quote(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
+
+struct Result {
+    int status;
+    std::string err;
+};
+
+// Runs `vishist ARGS` in the project folder, under mpirun with `ranks` processes (0: no mpirun). `launch` replaces
+// the whole launcher part (for MPMD runs). Running as root needs Open MPI's two opt-in variables.
+Result run(int ranks, const std::string& args, const std::filesystem::path& dir, const std::string& launch = "") {
+    const std::string mpi_env =
+        "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none ";
+    std::string prefix;
+    if (!launch.empty()) prefix = mpi_env + launch;
+    else if (ranks > 0)
+        prefix = mpi_env + "'" VISHIST_MPIEXEC "' --oversubscribe --bind-to none -np " + std::to_string(ranks) + " '" +
+                 VISHIST_BINARY + "' ";
+    else prefix = "'" VISHIST_BINARY "' ";
+    const auto err_path = dir / "stderr.txt";
+    const std::string command = "cd " + quote(test::project_dir()) + " && " + prefix + args + " > " +
+                                quote(dir / "stdout.txt") + " 2> " + quote(err_path);
+    const int status = std::system(command.c_str());
+    return {status, slurp(err_path)};
+}
+
+// A histogram JSON without its timings (wall clock, differs between any two runs), dumped again: every number
+// prints in its shortest round-trip form, so equal text means equal bits.
+std::string without_timing(const std::filesystem::path& path) {
+    nlohmann::json doc = nlohmann::json::parse(slurp(path));
+    doc.erase("timing_ms");
+    doc.erase("wall_seconds");
+    return doc.dump(1);
+}
+
+class MpiCli : public ::testing::Test {
+protected:
+    std::filesystem::path dir = test::temp_dir("mpi-cli");
+};
+
+TEST_F(MpiCli, HistogramOfEveryShippedVolumeIsByteIdenticalForOneTwoAndThreeRanks) {
+    for (const std::string volume : {"data/neghip.nhdr", "data/engine_crop.nhdr", "data/headsq_quarter.nhdr"}) {
+        const std::string args = "histogram " + volume + " --views 5 --pitch 20 --bins 32 --step 1.5 --ray-spacing 2";
+        ASSERT_EQ(run(0, args + " --json " + quote(dir / "one.json") + " --csv " + quote(dir / "one.csv"), dir).status, 0);
+        const std::string json = without_timing(dir / "one.json"), csv = slurp(dir / "one.csv");
+        ASSERT_GT(csv.size(), 100u);
+        for (int n = 1; n <= 3; ++n) {
+            const std::filesystem::path j = dir / ("n" + std::to_string(n) + ".json"),
+                                        c = dir / ("n" + std::to_string(n) + ".csv");
+            const Result r = run(n, args + " --json " + quote(j) + " --csv " + quote(c), dir);
+            ASSERT_EQ(r.status, 0) << volume << " -np " << n << ": " << r.err;
+            EXPECT_EQ(without_timing(j), json) << volume << " -np " << n;
+            EXPECT_EQ(slurp(c), csv) << volume << " -np " << n;
+        }
+    }
+}
+
+TEST_F(MpiCli, StdoutJsonAndMoreRanksThanViewsAndFloatPrecision) {
+    // JSON to stdout comes from rank 0 alone; 4 ranks for 3 views leave one rank without a view.
+    const std::string args = "histogram data/neghip.nhdr --views 3 --yaw 10 --bins 16 --ray-spacing 3 --precision float";
+    ASSERT_EQ(run(0, args, dir).status, 0);
+    const std::string one = slurp(dir / "stdout.txt");
+    test::write_file(dir / "one.json", one);
+    const Result r = run(4, args, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    test::write_file(dir / "four.json", slurp(dir / "stdout.txt"));
+    EXPECT_EQ(without_timing(dir / "four.json"), without_timing(dir / "one.json"));
+}
+
+TEST_F(MpiCli, SweepFigureAndJsonAreByteIdentical) {
+    const std::string args = "sweep data/neghip.nhdr --tf data/neghip.tf.json --views 7 --bins 16 --ray-spacing 3 "
+                             "--figure-size 300";
+    ASSERT_EQ(run(0, args + " -o " + quote(dir / "one.png") + " --json " + quote(dir / "one.json"), dir).status, 0);
+    for (int n = 2; n <= 3; ++n) {
+        const std::filesystem::path png = dir / ("n" + std::to_string(n) + ".png"),
+                                    json = dir / ("n" + std::to_string(n) + ".json");
+        const Result r = run(n, args + " -o " + quote(png) + " --json " + quote(json), dir);
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_EQ(slurp(png), slurp(dir / "one.png")) << "-np " << n;
+        EXPECT_EQ(without_timing(json), without_timing(dir / "one.json")) << "-np " << n;
+    }
+}
+
+// The GA's generations split across ranks by TFs: result TF, report (less wall time) and histograms the same bytes.
+TEST_F(MpiCli, OptimizeGaSingleAndMultiViewIsByteIdentical) {
+    const std::string vol = "data/neghip.nhdr";
+    ASSERT_EQ(run(0, "histogram " + vol + " --views 3 --pitch 15 --bins 16 --ray-spacing 3 --json " +
+                         quote(dir / "h.json"), dir).status, 0);
+    ASSERT_EQ(run(0, "goal " + quote(dir / "h.json") + " --interval 0.3 0.5 --scale 2 --all-views -o " +
+                         quote(dir / "g.json"), dir).status, 0);
+    const std::vector<std::string> searches = {
+        "optimize " + vol + " --interval 0.3 0.6 --scale 2 --yaw 30 --pitch 10 --method ga --population 10 "
+        "--excluded 2 --generations 3 --bins 16 --ray-spacing 3",
+        "optimize " + vol + " --goal " + quote(dir / "g.json") + " --method ga --population 8 --excluded 2 "
+        "--generations 3 --ray-spacing 3",
+        "optimize " + vol + " --interval 0.3 0.6 --scale 2 --method heuristic --bins 16 --ray-spacing 3"};
+    for (std::size_t s = 0; s < searches.size(); ++s) {
+        auto outputs = [&](const std::string& tag) {
+            return " -o " + quote(dir / (tag + ".tf.json")) + " --report " + quote(dir / (tag + ".report.json")) +
+                   " --histograms " + quote(dir / tag);
+        };
+        const Result one = run(0, searches[s] + outputs("one"), dir);
+        ASSERT_EQ(one.status, 0) << one.err;
+        for (int n = 2; n <= 3; ++n) {
+            const std::string tag = "n" + std::to_string(n);
+            const Result r = run(n, searches[s] + outputs(tag), dir);
+            ASSERT_EQ(r.status, 0) << r.err;
+            const std::string what = "search " + std::to_string(s) + ", -np " + std::to_string(n);
+            EXPECT_EQ(slurp(dir / (tag + ".tf.json")), slurp(dir / "one.tf.json")) << what;
+            EXPECT_EQ(without_timing(dir / (tag + ".report.json")), without_timing(dir / "one.report.json")) << what;
+            for (const char* h : {".start.json", ".goal.json", ".result.json"})
+                EXPECT_EQ(slurp(dir / (tag + h)), slurp(dir / ("one" + std::string(h)))) << what << h;
+        }
+    }
+}
+
+// An error on rank 1 only (its kernels cannot be read) ends both ranks: non-zero exit, that rank's one line, no
+// output written, and no rank left waiting.
+TEST_F(MpiCli, AnErrorOnOneRankEndsAllRanksWithItsMessage) {
+    const std::string args = " histogram data/neghip.nhdr --views 4 --bins 16 --ray-spacing 3 --json " +
+                             quote(dir / "out.json");
+    const std::string launch = "timeout 120 '" VISHIST_MPIEXEC "' --oversubscribe --bind-to none -np 1 '" VISHIST_BINARY
+                               "'" + args + " : -np 1 env VISHIST_KERNEL_DIR=/nonexistent-kernels '" VISHIST_BINARY "'";
+    const Result r = run(2, args, dir, launch);
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(WEXITSTATUS(r.status), 124) << "ranks left waiting: " << r.err;
+    EXPECT_NE(r.err.find("vishist: error: rank 1: /nonexistent-kernels"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.json"));
+    // A bad option fails on every rank: one line, from rank 0.
+    const Result bad = run(2, "histogram data/neghip.nhdr --bins 0", dir);
+    EXPECT_NE(bad.status, 0);
+    EXPECT_NE(bad.err.find("vishist: error: rank 0: --bins"), std::string::npos) << bad.err;
+    EXPECT_EQ(bad.err.find("rank 1:"), std::string::npos) << bad.err;
+    // An error on rank 0 after the gather (its output folder is missing) ends rank 1 at its last agreement.
+    const Result late = run(3, "histogram data/neghip.nhdr --views 4 --bins 16 --ray-spacing 3 --json " +
+                                   quote(dir / "missing" / "out.json"), dir);
+    EXPECT_NE(late.status, 0);
+    EXPECT_NE(late.err.find("vishist: error: rank 0: "), std::string::npos) << late.err;
+}
+
+}  // namespace
+}  // namespace vh
+#endif
