@@ -150,7 +150,6 @@ SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig 
     const std::size_t bins = static_cast<std::size_t>(settings.bins);
     const std::size_t rays_per_view = static_cast<std::size_t>(launch.width) * static_cast<std::size_t>(launch.height);
     const bool dbl = config.double_accumulation;
-    const std::size_t real_size = dbl ? sizeof(double) : sizeof(float);
 
     // Views grouped by the direction they cross the slabs (z step up or flat, down): one sequence of launches each.
     std::vector<VhView> all;
