@@ -112,12 +112,12 @@ __kernel void slab_histogram(__global const VOXEL_T* volume, __global const real
         bool live = si[2] != 0, terminated = si[3] != 0;
         real3 position = start + ((real)k0 + (real)0.5) * step;
         for (int k = k0; k <= k1; ++k, position = start + ((real)k + (real)0.5) * step) {
-            const real3 local = position - shift;
+            const real3 at = position - shift;  /* exact: z0 is an integer below |z| */
 #if VH_CLASS_LUT
-            const ushort2 value_class = class_lut[(int)volume[nearest_index(local, local_dims)] + VH_LUT_OFFSET];
+            const ushort2 value_class = class_lut[(int)volume[nearest_index(at, local_dims)] + VH_LUT_OFFSET];
             const int entry = value_class.x, bin = value_class.y;
 #else
-            const float rel = sample_field(volume, local, local_dims) - lo;
+            const float rel = sample_field(volume, at, local_dims) - lo;
             const int entry = classify(rel, entry_factor, span, inverse_span, entries - 1);
             const int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift
                                                    : classify(rel, bin_factor, span, inverse_span, bins - 1);

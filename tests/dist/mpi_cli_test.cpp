@@ -116,16 +116,21 @@ TEST_F(MpiCli, OptimizeGaSingleAndMultiViewIsByteIdentical) {
         "--generations 3 --ray-spacing 3",
         "optimize " + vol + " --interval 0.3 0.6 --scale 2 --method heuristic --bins 16 --ray-spacing 3"};
     for (std::size_t s = 0; s < searches.size(); ++s) {
-        auto outputs = [&](const std::string& tag) {
-            return " -o " + quote(dir / (tag + ".tf.json")) + " --report " + quote(dir / (tag + ".report.json")) +
-                   " --histograms " + quote(dir / tag);
+        // The same output paths in every run (the report names them), each run's files renamed after it.
+        const std::string outputs = " -o " + quote(dir / "out.tf.json") + " --report " +
+                                    quote(dir / "out.report.json") + " --histograms " + quote(dir / "out");
+        auto keep = [&](const std::string& tag) {
+            for (const char* f : {".tf.json", ".report.json", ".start.json", ".goal.json", ".result.json"})
+                std::filesystem::rename(dir / ("out" + std::string(f)), dir / (tag + f));
         };
-        const Result one = run(0, searches[s] + outputs("one"), dir);
+        const Result one = run(0, searches[s] + outputs, dir);
         ASSERT_EQ(one.status, 0) << one.err;
+        keep("one");
         for (int n = 2; n <= 3; ++n) {
             const std::string tag = "n" + std::to_string(n);
-            const Result r = run(n, searches[s] + outputs(tag), dir);
+            const Result r = run(n, searches[s] + outputs, dir);
             ASSERT_EQ(r.status, 0) << r.err;
+            keep(tag);
             const std::string what = "search " + std::to_string(s) + ", -np " + std::to_string(n);
             EXPECT_EQ(slurp(dir / (tag + ".tf.json")), slurp(dir / "one.tf.json")) << what;
             EXPECT_EQ(without_timing(dir / (tag + ".report.json")), without_timing(dir / "one.report.json")) << what;
