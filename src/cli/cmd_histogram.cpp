@@ -25,7 +25,7 @@ struct HistogramOptions {
     int views = 1;
     std::string json, csv, device;
     std::string precision = "double";
-    int slabs = 0;  // 0: 1 when the volume fits the device, else the fewest that fit
+    int slabs = 1;  // 0: 1 when the volume fits the device, else the fewest that fit
 };
 
 // The views' histograms over depth slabs uploaded in turn (render/slab_visibility.hpp); with MPI each rank takes a
@@ -116,8 +116,8 @@ void add_histogram_command(CLI::App& app, const dist::World& world) {
     add_device_option(*cmd, options->device);
     add_precision_option(*cmd, options->precision, "Accumulation precision of T and visibility on the device");
     cmd->add_option("--slabs", options->slabs,
-                    "Depth slabs along z uploaded in turn, for volumes larger than the device (0 = 1 when the volume "
-                    "fits, else the fewest that fit; docs/scale-out.md)")
+                    "Depth slabs along z uploaded in turn, for volumes larger than the device (0: chosen from the "
+                    "device's memory, 1 when the volume fits; docs/scale-out.md)")
         ->check(CLI::Range(0, 1 << 20))->capture_default_str();
     cmd->callback([options, &world] { run_histogram(*options, world); });
 }

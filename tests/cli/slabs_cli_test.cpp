@@ -35,14 +35,14 @@ TEST(SlabsCli, SlabRunsWriteTheWholeVolumesBytes) {
         EXPECT_EQ(slurp(csv), one) << "--slabs " << k;
         EXPECT_NE(slurp(dir / "stderr.txt").find(std::to_string(k) + " depth slabs"), std::string::npos);
     }
-    // A device limit below the volume's size: the default --slabs 0 picks slabs by itself.
+    // A device limit below the volume's size: --slabs 0 picks slabs from the device's memory.
     const auto limited = dir / "limited.csv";
-    ASSERT_EQ(run("VISHIST_DEVICE_MEMORY_LIMIT=200K", args + "'" + limited.string() + "'", dir), 0)
+    ASSERT_EQ(run("VISHIST_DEVICE_MEMORY_LIMIT=200K", args + "'" + limited.string() + "' --slabs 0", dir), 0)
         << slurp(dir / "stderr.txt");
     EXPECT_NE(slurp(dir / "stderr.txt").find("depth slabs"), std::string::npos);
     EXPECT_EQ(slurp(limited), one);
-    // Without slabs the same limit is an error naming the volume.
-    EXPECT_NE(run("VISHIST_DEVICE_MEMORY_LIMIT=200K", args + "'" + limited.string() + "' --slabs 1", dir), 0);
+    // Without slabs (the default) the same limit is an error naming the volume.
+    EXPECT_NE(run("VISHIST_DEVICE_MEMORY_LIMIT=200K", args + "'" + limited.string() + "'", dir), 0);
     EXPECT_EQ(run("", args + "'" + limited.string() + "' --slabs 100000", dir) == 0, false);
     EXPECT_NE(slurp(dir / "stderr.txt").find("--slabs"), std::string::npos);
 }
