@@ -172,13 +172,14 @@ def images(args, start_tf):
                     rep = json.load(f)
                 if not files:
                     for key, lab in (("start", "start"), ("goal", "goal")):
-                        path = os.path.join(args.work, "%s.%s.json" % (tag, key))
+                        # plot_*: not tag.goal.json, which is the goal file the rows read
+                        path = os.path.join(args.work, "%s.plot_%s.json" % (tag, key))
                         h = rep[key] if key == "goal" else rep[key]["histogram"]
                         with open(path, "w") as f:
                             json.dump({"views": [{"yaw": 0, "pitch": 0, "visibility": h}]}, f)
                         files.append(path)
                         labels.append(lab)
-                path = os.path.join(args.work, "%s.%s.result.json" % (tag, m))
+                path = os.path.join(args.work, "%s.plot_%s.result.json" % (tag, m))
                 with open(path, "w") as f:
                     json.dump({"views": [{"yaw": 0, "pitch": 0, "visibility": rep["result"]["histogram"]}]}, f)
                 files.append(path)
