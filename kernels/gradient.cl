@@ -19,13 +19,12 @@
    (gradient_build_options). */
 
 /* S_b of one TF: per run round(V_r 2^s) in 64-bit fixed point, as evaluate_population does for each lane.
-   out_sum: bins, out_opacity: 1 (sum over rays of 1 - T_final). transmittance[r] receives T_r, the transmittance in
-   front of run r, for the backward pass. */
+   out_sum: bins, out_opacity: 1 (sum over rays of 1 - T_final). Reads 4 bytes per run and writes nothing per run
+   (the backward pass recomputes T_r itself, so the value pass stores no T). */
 __kernel void forward_sums(const VhGradientLaunch launch, __global const uint* runs, __global const ulong* run_offset,
                            __global const double* alpha, __global const double* keep,
                            __global const double* log_keep, __global const int* class_bin,
-                           __global ulong* out_sum, __global ulong* out_opacity,
-                           __global double* transmittance, __local ulong* local_sum) {
+                           __global ulong* out_sum, __global ulong* out_opacity, __local ulong* local_sum) {
     const int rays = launch.rays, bins = launch.bins;
     const double fixed_scale = (double)launch.fixed_scale;
     for (int i = 0; i < bins; ++i) local_sum[i] = 0;
@@ -39,7 +38,6 @@ __kernel void forward_sums(const VhGradientLaunch launch, __global const uint* r
         for (ulong r = r0; r < r1; ++r) {
             const uint run = runs[r];
             const uint c = run >> 16, n = run & 0xffffu;
-            transmittance[r] = t;
             double v;
             if (n == 1) { /* most runs: no transcendental, as evaluate_population */
                 v = t * alpha[c];
@@ -60,24 +58,34 @@ __kernel void forward_sums(const VhGradientLaunch launch, __global const uint* r
 }
 
 /* dL/dk_c per work-item: out_grad[item * classes + c]. alpha[c] = 1 - k_c (corrected opacity), keep[c] = k_c,
-   log_keep[c] = log k_c (-inf at alpha = 1), bin_weight[b] = g_b, transmittance[r] = T_r from forward_sums of the
-   same TF. One backward pass per ray; runs of one sample (most of them) need no transcendental. */
+   log_keep[c] = log k_c (-inf at alpha = 1), bin_weight[b] = g_b. Per ray: a forward sweep writes T_r (the same
+   arithmetic as forward_sums, so the same bits) into this work-item's slice of ray_scratch (launch.scratch_stride
+   doubles, at least the longest ray's runs; reused ray after ray, so it stays in cache and costs no memory traffic),
+   then one backward pass builds B_r and accumulates the derivative. The runs of the ray are read twice, the second
+   time from cache. Runs of one sample (most of them) need no transcendental. */
 __kernel void backward_keep(const VhGradientLaunch launch, __global const uint* runs, __global const ulong* run_offset,
                             __global const double* alpha, __global const double* keep, __global const double* log_keep,
                             __global const int* class_bin, __global const double* bin_weight,
-                            __global const double* transmittance, __global double* out_grad,
-                            __local double* local_grad) {
+                            __global double* ray_scratch, __global double* out_grad, __local double* local_grad) {
     const int rays = launch.rays, classes = launch.classes;
     for (int i = 0; i < classes; ++i) local_grad[i] = 0.0;
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
     const int ray1 = min(rays, ray0 + VH_RAYS_PER_ITEM);
+    __global double* transmittance = ray_scratch + (size_t)get_global_id(0) * launch.scratch_stride;
     for (int ray = ray0; ray < ray1; ++ray) {
         const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
+        double t = 1.0;
+        for (ulong r = r0; r < r1; ++r) { /* T_r, as forward_sums */
+            const uint run = runs[r];
+            const uint c = run >> 16, n = run & 0xffffu;
+            transmittance[r - r0] = t;
+            t *= n == 1 ? keep[c] : exp((double)n * log_keep[c]);
+        }
         double behind = 0.0; /* B_r: sum over the runs behind r of g V / T_{r+1} */
         for (ulong r = r1; r > r0; --r) {
             const uint run = runs[r - 1];
             const uint c = run >> 16, n = run & 0xffffu;
-            const double g = bin_weight[class_bin[c]], t = transmittance[r - 1];
+            const double g = bin_weight[class_bin[c]], t = transmittance[r - 1 - r0];
             if (n == 1) {
                 local_grad[c] += t * (behind - g);
                 behind = alpha[c] * g + keep[c] * behind;

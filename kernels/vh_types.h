@@ -84,13 +84,15 @@ typedef struct VhPopulationViewsLaunch {
     vh_int unused;
 } VhPopulationViewsLaunch;
 
-/* forward_sums and backward_keep (gradient.cl): the rays of one view's run cache, its bins and classes, and the
-   fixed-point scale of the sums (2^s, exact in float; the kernel works in double). */
+/* forward_sums and backward_keep (gradient.cl): the rays of one view's run cache, its bins and classes, the
+   fixed-point scale of the sums (2^s, exact in float; the kernel works in double) and the doubles of T_r scratch
+   per work-item of backward_keep (at least the longest ray's runs). */
 typedef struct VhGradientLaunch {
     vh_int rays;
     vh_int bins;
     vh_int classes;
     vh_float fixed_scale;
+    vh_int scratch_stride;
 } VhGradientLaunch;
 
 #define VH_TF_SINGLE 0
@@ -120,7 +122,8 @@ static_assert(sizeof(VhPopulationLaunch) == 16 && offsetof(VhPopulationLaunch, f
               "VhPopulationLaunch layout must match OpenCL C");
 static_assert(sizeof(VhPopulationViewsLaunch) == 16 && offsetof(VhPopulationViewsLaunch, bins) == 8,
               "VhPopulationViewsLaunch layout must match OpenCL C");
-static_assert(sizeof(VhGradientLaunch) == 16 && offsetof(VhGradientLaunch, fixed_scale) == 12,
+static_assert(sizeof(VhGradientLaunch) == 20 && offsetof(VhGradientLaunch, fixed_scale) == 12 &&
+                  offsetof(VhGradientLaunch, scratch_stride) == 16,
               "VhGradientLaunch layout must match OpenCL C");
 #endif
 

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "cl/cl_error.hpp"
 #include "cl/kernel_launch.hpp"
@@ -15,9 +16,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 // The launch constants of one view's cache; fixed_scale is 2^s, exact in float.
-VhGradientLaunch gradient_launch(const HistogramEngine::RunCacheBuffers& cache, int bins) {
+VhGradientLaunch gradient_launch(const HistogramEngine::RunCacheBuffers& cache, int bins, std::uint64_t scratch_stride) {
     return {static_cast<vh_int>(cache.rays), static_cast<vh_int>(bins), static_cast<vh_int>(cache.classes),
-            static_cast<vh_float>(cache.fixed_scale)};
+            static_cast<vh_float>(cache.fixed_scale), static_cast<vh_int>(scratch_stride)};
 }
 LaunchRange item_range(std::size_t items) {
     LaunchRange range;
@@ -63,8 +64,20 @@ HistogramGradient::HistogramGradient(HistogramEngine& engine, const HistogramSet
         vc.cache = engine.run_cache_buffers(settings, view);
         vc.counts = vc.cache.counts;
         vc.items = population_range(config_, vc.cache.rays).global[0];
+        // backward_keep keeps T_r of one ray at a time per work-item: the longest ray's runs (offsets read once).
+        std::vector<std::uint64_t> offsets(vc.cache.rays + 1);
+        cl_call(runtime_, "clEnqueueReadBuffer(run offsets)", [&] {
+            runtime_.queue().enqueueReadBuffer(vc.cache.offsets, CL_TRUE, 0, offsets.size() * sizeof(cl_ulong),
+                                               offsets.data());
+        });
+        for (std::size_t r = 0; r + 1 < offsets.size(); ++r)
+            vc.scratch_stride = std::max(vc.scratch_stride, offsets[r + 1] - offsets[r]);
+        vc.scratch_stride = std::max<std::uint64_t>(1, vc.scratch_stride);
+        if (vc.scratch_stride > static_cast<std::uint64_t>(std::numeric_limits<vh_int>::max()))
+            throw Error("gradient: a ray of " + std::to_string(vc.scratch_stride) + " runs is too long");
         cl_call(runtime_, "clCreateBuffer(gradient scratch)", [&] {
-            vc.scratch = cl::Buffer(ctx, CL_MEM_READ_WRITE, std::max<std::uint64_t>(1, vc.cache.runs_total) * sizeof(double));
+            vc.scratch = cl::Buffer(ctx, CL_MEM_READ_WRITE,
+                                    std::max<std::size_t>(1, vc.items) * vc.scratch_stride * sizeof(double));
             vc.item_grad = cl::Buffer(ctx, CL_MEM_READ_WRITE,
                                       std::max<std::size_t>(1, vc.items) * vc.cache.classes * sizeof(double));
             vc.sums = cl::Buffer(ctx, CL_MEM_READ_WRITE, settings.bins * sizeof(cl_ulong));
@@ -97,8 +110,8 @@ std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
             q.enqueueFillBuffer(vc.sums, cl_ulong{0}, 0, bins * sizeof(cl_ulong));
             q.enqueueFillBuffer(vc.opacity, cl_ulong{0}, 0, sizeof(cl_ulong));
             KernelLaunch(runtime_, program_, "forward_sums")
-                .args(gradient_launch(vc.cache, static_cast<int>(bins)), vc.cache.runs, vc.cache.offsets, alpha_buffer,
-                      keep_buffer, log_buffer, vc.cache.class_bin, vc.sums, vc.opacity, vc.scratch,
+                .args(gradient_launch(vc.cache, static_cast<int>(bins), vc.scratch_stride), vc.cache.runs,
+                      vc.cache.offsets, alpha_buffer, keep_buffer, log_buffer, vc.cache.class_bin, vc.sums, vc.opacity,
                       LocalMemory{page_padded(bins * sizeof(cl_ulong))})
                 .run(item_range(vc.items));
             q.enqueueReadBuffer(vc.sums, CL_FALSE, 0, bins * sizeof(cl_ulong), sums[v].data());
@@ -108,7 +121,6 @@ std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
     });
     forward_ms_ = ms_since(t0);
     ++forward_calls_;
-    transmittance_of_ = tf.alpha;
     std::vector<ViewHistogram> out(caches_.size());
     for (std::size_t v = 0; v < caches_.size(); ++v) {
         ViewHistogram& h = out[v];
@@ -133,8 +145,6 @@ std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
     for (const auto& row : d_sum)
         if (row.size() != bins) throw Error("gradient: dL/dS has " + std::to_string(row.size()) + " bins, not " +
                                             std::to_string(bins));
-    // The backward pass reads T_r of this TF from the forward pass.
-    if (transmittance_of_ != tf.alpha) evaluate(tf);
     const std::vector<int>& class_entry = caches_.front().cache.class_entry;
     const std::size_t classes = class_entry.size();
     ClassTables tables = class_tables(tf, class_entry, settings_.step);
@@ -154,8 +164,9 @@ std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
             ViewCache& vc = caches_[v];
             weights.push_back(table(d_sum[v]));
             KernelLaunch(runtime_, program_, "backward_keep")
-                .args(gradient_launch(vc.cache, static_cast<int>(bins)), vc.cache.runs, vc.cache.offsets, alpha_buffer,
-                      keep_buffer, log_buffer, vc.cache.class_bin, weights.back(), vc.scratch, vc.item_grad,
+                .args(gradient_launch(vc.cache, static_cast<int>(bins), vc.scratch_stride), vc.cache.runs,
+                      vc.cache.offsets, alpha_buffer, keep_buffer, log_buffer, vc.cache.class_bin, weights.back(),
+                      vc.scratch, vc.item_grad,
                       LocalMemory{page_padded(classes * sizeof(double))})
                 .run(item_range(vc.items));
             const std::size_t items = std::max<std::size_t>(1, vc.items);

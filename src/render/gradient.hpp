@@ -35,8 +35,8 @@ public:
 
     // Histograms (S_b, C_b, M_b, ray_opacity_sum) of every view from the caches: kernels/gradient.cl forward_sums.
     std::vector<ViewHistogram> evaluate(const TfTable& tf);
-    // d/d alpha_e of sum_v sum_b d_sum[v][b] S_vb (d_sum = dL/dS): one backward pass per ray over the T_r that
-    // evaluate(tf) stored (evaluate runs first when the last evaluated TF was another).
+    // d/d alpha_e of sum_v sum_b d_sum[v][b] S_vb (d_sum = dL/dS): kernels/gradient.cl backward_keep, per ray a
+    // forward sweep of T_r into cache-resident scratch and one backward pass (independent of evaluate).
     std::vector<double> gradient_of_sums(const TfTable& tf, const std::vector<std::vector<double>>& d_sum);
     // The same for a loss of the means: dL/dS_b = dL/dM_b / C_b (0 for empty bins, whose M_b is 0 for every TF).
     std::vector<double> gradient_of_means(const TfTable& tf, const std::vector<std::vector<double>>& d_mean);
@@ -54,15 +54,15 @@ private:
         HistogramEngine::RunCacheBuffers cache;
         std::vector<std::uint64_t> counts;
         View view;
-        cl::Buffer scratch, item_grad, sums, opacity;  // scratch: T_r per run
+        cl::Buffer scratch, item_grad, sums, opacity;  // scratch: T_r of one ray per work-item
         std::size_t items = 0;
+        std::uint64_t scratch_stride = 0;  // doubles of scratch per work-item: the longest ray's runs
     };
     ClRuntime& runtime_;
     KernelConfig config_;  // the engine's: rays per work-item and the launch range
     HistogramSettings settings_;
     std::vector<ViewCache> caches_;
     cl::Program program_;
-    std::vector<double> transmittance_of_;  // the TF whose T_r the scratch buffers hold
     double forward_ms_ = 0.0, gradient_ms_ = 0.0;
     std::uint64_t forward_calls_ = 0, gradient_calls_ = 0;
 };
