@@ -31,8 +31,12 @@ std::vector<double> control_positions(const std::vector<double>& start_x, const 
     const double merge = 0.5 / entries;
     const std::vector<int> ib = interval_bins(bins, interval);
     const double lo_edge = static_cast<double>(ib.front()) / bins, hi_edge = static_cast<double>(ib.back() + 1) / bins;
+    // The TF is sampled at entry centres (e + 1/2) / entries: a knot on the centre of the last entry below the
+    // interval's bins and one on the first above them, beside the knots on the edges, let the opacity step at the
+    // bin edge instead of ramping across the neighbour bin (which then overshot its goal: cthead x2 L1 0.031 ->
+    // 0.019, engine x2 0.022 -> 0.003, docs/search.md).
     std::vector<double> required{0.0, 1.0, interval.x0, interval.x1, lo_edge, hi_edge, lo_edge - 1.0 / bins,
-                                 hi_edge + 1.0 / bins};
+                                 hi_edge + 1.0 / bins, lo_edge - 0.5 / entries, hi_edge + 0.5 / entries};
     auto add_unique = [&](std::vector<double>& xs, double x) {
         x = std::clamp(x, 0.0, 1.0);
         for (double y : xs)

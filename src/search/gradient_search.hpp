@@ -37,7 +37,8 @@ struct GradientOptions {
 void validate(const GradientOptions& options);
 
 // Knot positions in [0, 1]: 0 and 1; the interval's ends x0, x1 and the edges of the bins it meets (the goal changes
-// there) with one shoulder a bin width outside each; the start's points (evenly thinned when they do not fit); then
+// there) with one shoulder a bin width outside each and the centres of the TF entries just outside the edges (a
+// step at the edge); the start's points (evenly thinned when they do not fit); then
 // the midpoint of the widest gap, repeatedly, up to K. Knots closer than half a TF entry merge.
 std::vector<double> control_positions(const std::vector<double>& start_x, const Interval& interval, int bins,
                                       int entries, int max_points);
