@@ -13,3 +13,18 @@ foreach(source ${VISHIST_BENCH_SOURCES})
     target_link_libraries(${name} PRIVATE ${OpenCV_LIBS})
   endif()
 endforeach()
+# cref.c, the independent plain C baseline of docs/performance.md, when the shared folder holds it: compiled as it is,
+# with the flags it asks for (gcc -O3 -march=native -fopenmp), and linked into bench_cref; without it bench_cref
+# measures the kernels alone.
+set(VISHIST_CREF_SOURCE ${CMAKE_SOURCE_DIR}/../shared/peers/cref.c)
+if(TARGET bench_cref AND EXISTS ${VISHIST_CREF_SOURCE})
+  enable_language(C)
+  find_package(OpenMP REQUIRED COMPONENTS C)
+  add_library(cref_adapter STATIC cref_adapter.c)
+  target_compile_definitions(cref_adapter PRIVATE CREF_SOURCE="${VISHIST_CREF_SOURCE}")
+  target_compile_options(cref_adapter PRIVATE -O3 -march=native)
+  target_link_libraries(cref_adapter PUBLIC OpenMP::OpenMP_C m)
+  target_link_libraries(bench_cref PRIVATE cref_adapter)
+  target_compile_definitions(bench_cref PRIVATE VISHIST_HAVE_CREF=1)
+  message(STATUS "bench_cref: comparing with ${VISHIST_CREF_SOURCE}")
+endif()

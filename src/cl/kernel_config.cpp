@@ -54,6 +54,36 @@ LaunchRange visibility_range(const KernelConfig& config, int width, int height, 
     return r;
 }
 
+bool uses_packet_kernel(const Volume& volume, const KernelConfig& config) {
+    const std::int64_t voxels = volume.voxel_count();
+    const std::int64_t bytes = voxels * static_cast<std::int64_t>(voxel_size(volume.type));
+    return config.packet_kernel && config.double_accumulation && voxels >= 4 && bytes < (std::int64_t{1} << 31);
+}
+
+std::string visibility_packet_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config) {
+    const char* kind = "UCHAR";
+    switch (volume.type) {
+        case VoxelType::UInt8: kind = "UCHAR"; break;
+        case VoxelType::UInt16: kind = "USHORT"; break;
+        case VoxelType::Int16: kind = "SHORT"; break;
+        case VoxelType::Float32: kind = "FLOAT"; break;
+    }
+    const bool table = uses_class_table(volume.type, interpolation, config);
+    return sampling_build_options(volume, interpolation, true) + " -DVH_VOXEL_" + kind +
+           " -DVH_CLASS_LUT=" + (table ? "1" : "0") +
+           " -DVH_LUT_OFFSET=" + (volume.type == VoxelType::Int16 ? "32768" : "0") +
+           " -DVH_PACKET_W=" + std::to_string(config.packet_width) +
+           tile_options(config.packet_tile_width, config.packet_tile_height) +
+           (config.packet_gather ? "" : " -DVH_NO_GATHER");
+}
+
+LaunchRange visibility_packet_range(const KernelConfig& config, int width, int height, std::size_t views) {
+    LaunchRange r;
+    r.dimensions = 3;
+    r.global = {tiles(width, config.packet_tile_width), tiles(height, config.packet_tile_height), views};
+    return r;
+}
+
 std::string run_cache_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config) {
     return sampling_build_options(volume, interpolation, true) + tile_options(config.run_tile, config.run_tile);
 }

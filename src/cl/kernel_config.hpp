@@ -22,6 +22,15 @@ struct KernelConfig {
     bool double_accumulation = true;
     // Nearest sampling of integer voxels classifies through a table of (entry, bin) per voxel value.
     bool class_table = true;
+    // visibility_packet.cl: rays marched in lockstep as packets of 16 vector lanes (packet_width along a, 16 /
+    // packet_width along b), a packet_tile_width x packet_tile_height tile of rays per work-item, one item per group.
+    // Used where uses_packet_kernel says so (CPU devices, double accumulation); same histograms bitwise.
+    bool packet_kernel = false;
+    int packet_width = 16;
+    int packet_tile_width = 16;
+    int packet_tile_height = 4;
+    // Hardware gathers where the compiler targets AVX-512; false: element-wise loads (the portable path, same values).
+    bool packet_gather = true;
     // The most fraction bits of the 64-bit fixed-point accumulators; fewer are used when a view has many rays.
     int max_fixed_bits = 48;
     // run_cache.cl: a run_tile x run_tile tile of rays per work-item, one work-item per group.
@@ -56,6 +65,12 @@ std::string sampling_build_options(const Volume& volume, Interpolation interpola
 // to whole work-groups).
 std::string visibility_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);
 LaunchRange visibility_range(const KernelConfig& config, int width, int height, std::size_t views);
+
+// Whether visibility_histogram launches visibility_packet.cl's packet kernel: when the configuration asks for it, with
+// double accumulation, and the volume's byte offsets fit 32-bit lanes (at least 4 voxels).
+bool uses_packet_kernel(const Volume& volume, const KernelConfig& config);
+std::string visibility_packet_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);
+LaunchRange visibility_packet_range(const KernelConfig& config, int width, int height, std::size_t views);
 
 // run_cache.cl (count_runs, write_runs): a run_tile x run_tile tile per work-item, in double.
 std::string run_cache_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config);

@@ -8,6 +8,7 @@
 #include "cl/device_memory.hpp"
 #include "cl/kernel_launch.hpp"
 #include "render/sample_rule.hpp"
+#include "render/visibility_packet.hpp"
 
 namespace vh {
 
@@ -40,6 +41,10 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     const cl::Buffer extras = zeroed_buffer(runtime, views * VH_EXTRA_COUNT * sizeof(cl_ulong), "ray extras");
     out.upload_ms = ms_since(t_upload);
 
+    if (uses_packet_kernel(volume.volume(), config)) {  // the CPU packet variant, same histograms bitwise
+        out.kernel_ms = run_visibility_packet(volume, config, interpolation, in.launch, views,
+                                              {tf, class_buffer, view_buffer, sums, counts, extras});
+    } else {
     const cl::Program program =
         runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, config));
     const auto t_kernel = Clock::now();
@@ -50,6 +55,7 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
               LocalMemory{page_padded(VH_EXTRA_COUNT * sizeof(cl_ulong))})
         .run(visibility_range(config, in.launch.width, in.launch.height, views));
     out.kernel_ms = ms_since(t_kernel);
+    }
 
     const auto t_read = Clock::now();
     out.sums = read_buffer<std::uint64_t>(runtime, sums, views * bins, "visibility sums");

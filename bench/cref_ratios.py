@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Runs build/bench/bench_cref with interleaved repetitions and prints the median M samples/s of each contender and
+their ratios per case (voxel type, interpolation, view): the packet kernel and today's kernel against cref.c, and
+the packet kernel against today's kernel (docs/performance.md, "Against the plain C loop").
+
+Usage: bench/cref_ratios.py [--repetitions N] [--filter REGEX] [--binary build/bench/bench_cref] [--json out.json]"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--repetitions", type=int, default=5)
+    p.add_argument("--filter", default=".")
+    p.add_argument("--binary", default=os.path.join(ROOT, "build", "bench", "bench_cref"))
+    p.add_argument("--json", help="also write the medians and ratios here")
+    return p.parse_args()
+
+
+def field(name, key):
+    """The value of argument `key` in a benchmark name such as BM_Kernel/variant:1/u16:0/nearest:0/oblique:1."""
+    for part in name.split("/"):
+        if part.startswith(key + ":"):
+            return int(part.split(":")[1])
+    return None
+
+
+def main():
+    args = parse_args()
+    with tempfile.NamedTemporaryFile(suffix=".json") as out:
+        subprocess.run([args.binary, "--benchmark_enable_random_interleaving=true",
+                        f"--benchmark_repetitions={args.repetitions}", f"--benchmark_filter={args.filter}",
+                        f"--benchmark_out={out.name}", "--benchmark_out_format=json"],
+                       check=True, stdout=sys.stderr)
+        runs = json.load(open(out.name))["benchmarks"]
+    rates = {}
+    for run in runs:
+        if run.get("run_type") != "iteration":
+            continue
+        name = run["run_name"]
+        rates.setdefault(name, []).append(run["Msamples/s"])
+    medians = {name: statistics.median(values) for name, values in rates.items()}
+    contenders = {"cref": "BM_Cref/u16:{u}/nearest:{n}/oblique:{o}",
+                  "scalar": "BM_Kernel/variant:0/u16:{u}/nearest:{n}/oblique:{o}",
+                  "packet": "BM_Kernel/variant:1/u16:{u}/nearest:{n}/oblique:{o}",
+                  "packet_no_gather": "BM_Kernel/variant:2/u16:{u}/nearest:{n}/oblique:{o}",
+                  "sampling_only": "BM_SamplingOnly/nearest:{n}/oblique:{o}"}
+    rows = []
+    print(f"median of {args.repetitions} interleaved repetitions, M samples/s")
+    print("| case | cref.c | visibility.cl | packet | packet, no gathers | sampling-only | packet / cref | "
+          "visibility.cl / cref | packet / visibility.cl |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for u in (0, 1):
+        for n in (0, 1):
+            for o in (0, 1):
+                got = {k: medians.get(v.format(u=u, n=n, o=o)) for k, v in contenders.items()}
+                if u == 1:
+                    got["sampling_only"] = None  # the ceiling is measured on uint8 only
+                if got["scalar"] is None and got["packet"] is None:
+                    continue
+                ratio = lambda a, b: (got[a] / got[b]) if got[a] and got[b] else None
+                row = {"u16": u, "nearest": n, "oblique": o, **got, "packet_over_cref": ratio("packet", "cref"),
+                       "scalar_over_cref": ratio("scalar", "cref"), "packet_over_scalar": ratio("packet", "scalar")}
+                rows.append(row)
+                fmt = lambda x, d=1: "–" if x is None else f"{x:.{d}f}"
+                case = f"{'u16' if u else 'u8'} {'nearest' if n else 'trilinear'} {'oblique' if o else 'axis'}"
+                print(f"| {case} | {fmt(got['cref'])} | {fmt(got['scalar'])} | {fmt(got['packet'])} | "
+                      f"{fmt(got['packet_no_gather'])} | {fmt(got['sampling_only'])} | "
+                      f"{fmt(row['packet_over_cref'], 2)} | {fmt(row['scalar_over_cref'], 2)} | "
+                      f"{fmt(row['packet_over_scalar'], 2)} |")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"repetitions": args.repetitions, "medians": medians, "rows": rows}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,292 @@
+/* Visibility-histogram kernel for CPU devices (docs/performance.md, "Packets of rays"): one work-item marches packets
+   of 16 parallel rays in lockstep in 16-lane vector types, so the per-sample arithmetic uses the SIMD width that
+   PoCL leaves idle in visibility.cl. Every lane does the arithmetic of visibility.cl's march_ray operation by
+   operation (double positions, float trilinear, double classification, double accumulation), so the histograms are
+   bitwise equal to that kernel's (tests/render/visibility_packet_test.cpp). Double accumulation only. */
+#include "vh_types.h"
+
+#include "vh_rays.h"
+#include "vh_sampling.h"
+
+#if !VH_DOUBLE
+#error "visibility_packet.cl needs double accumulation (the host selects it only then)"
+#endif
+#ifndef VH_CLASS_LUT
+#define VH_CLASS_LUT 0 /* 1: nearest sampling of integer voxels; (entry, bin) of every voxel value from a table */
+#endif
+#ifndef VH_LUT_OFFSET
+#define VH_LUT_OFFSET 0 /* added to a voxel value to index the table (32768 for short) */
+#endif
+#ifndef VH_PACKET_W
+#define VH_PACKET_W 16 /* lanes of a packet along a; VH_PACKET_W * VH_PACKET_H == 16 */
+#endif
+#define VH_PACKET_H (16 / VH_PACKET_W)
+/* Hardware gathers (AVX-512) where the compiler targets them; element-wise loads elsewhere (same values). */
+#if defined(__AVX512F__) && defined(__AVX512DQ__) && !defined(VH_NO_GATHER)
+#define VH_GATHER 1
+#else
+#define VH_GATHER 0
+#endif
+
+typedef double16 lane_real;
+typedef float16 lane_float;
+typedef int16 lane_int;
+
+/* The 16 lanes of `expr(s)` for each component selector s, as one vector of type T. */
+#define VH_LANES16(T, E)                                                                                           \
+    (T)(E(s0), E(s1), E(s2), E(s3), E(s4), E(s5), E(s6), E(s7), E(s8), E(s9), E(sA), E(sB), E(sC), E(sD), E(sE), \
+        E(sF))
+
+/* 32-bit words at byte offsets `offsets` from `base` (every offset readable). */
+inline lane_int gather_words(__global const void* base, lane_int offsets) {
+#if VH_GATHER
+    return __builtin_ia32_gathersiv16si((lane_int)(0), base, offsets, (short)-1, 1);
+#else
+    __global const uchar* bytes = (__global const uchar*)base;
+#define VH_WORD(s) (int)vload4(0, bytes + offsets.s).s0 | ((int)vload4(0, bytes + offsets.s).s1 << 8) | \
+                       ((int)vload4(0, bytes + offsets.s).s2 << 16) | ((int)vload4(0, bytes + offsets.s).s3 << 24)
+    return VH_LANES16(lane_int, VH_WORD);
+#undef VH_WORD
+#endif
+}
+
+/* p[index] for 16 lanes of doubles. */
+inline lane_real gather_doubles(__global const double* p, lane_int index) {
+#if VH_GATHER
+    const double8 lo = __builtin_ia32_gathersiv8df((double8)(0), p, index.lo, (char)-1, 8);
+    const double8 hi = __builtin_ia32_gathersiv8df((double8)(0), p, index.hi, (char)-1, 8);
+    return (lane_real)(lo, hi);
+#else
+#define VH_DOUBLE_AT(s) p[index.s]
+    return VH_LANES16(lane_real, VH_DOUBLE_AT);
+#undef VH_DOUBLE_AT
+#endif
+}
+
+/* The voxel at index r and its +x neighbour r + sx (sx is 0 or 1), as floats, exactly as load_voxel converts them.
+   Bytes and 16-bit voxels come from one 32-bit word per lane, read inside the volume of `count` voxels. */
+inline void voxel_pair(__global const VOXEL_T* volume, lane_int r, int sx, int count, lane_float* c0, lane_float* c1) {
+#if defined(VH_VOXEL_FLOAT)
+    *c0 = as_float16(gather_words(volume, r << 2));
+    *c1 = sx ? as_float16(gather_words(volume, (r + sx) << 2)) : *c0;
+#else
+    const lane_int at = min(r, (lane_int)(count - (int)(4 / sizeof(VOXEL_T))));
+    const lane_int word = gather_words(volume, at * (int)sizeof(VOXEL_T));
+    const lane_int shift = (r - at) * (int)(8 * sizeof(VOXEL_T));
+    const lane_int first = word >> shift;
+#if defined(VH_VOXEL_UCHAR)
+    *c0 = convert_float16(first & 0xff);
+    *c1 = sx ? convert_float16((first >> 8) & 0xff) : *c0;
+#elif defined(VH_VOXEL_USHORT)
+    *c0 = convert_float16(first & 0xffff);
+    *c1 = sx ? convert_float16((first >> 16) & 0xffff) : *c0;
+#else /* short */
+    *c0 = convert_float16((first << 16) >> 16);
+    *c1 = sx ? convert_float16(first >> 16) : *c0;
+#endif
+#endif
+}
+
+/* The voxel at index r as an int (bytes and 16-bit voxels; the value-table path). */
+inline lane_int voxel_int(__global const VOXEL_T* volume, lane_int r, int count) {
+    const lane_int at = min(r, (lane_int)(count - (int)(4 / sizeof(VOXEL_T))));
+    const lane_int first = gather_words(volume, at * (int)sizeof(VOXEL_T)) >> ((r - at) * (int)(8 * sizeof(VOXEL_T)));
+#if defined(VH_VOXEL_UCHAR)
+    return first & 0xff;
+#elif defined(VH_VOXEL_USHORT)
+    return first & 0xffff;
+#else
+    return (first << 16) >> 16;
+#endif
+}
+
+/* visibility.cl's classify for 16 lanes: trunc(double(rel) * factor / span) clamped to [0, top]. */
+inline lane_int classify_lanes(lane_float rel, float factor, float span, int top) {
+    if (!(span > 0.0f)) return (lane_int)(0);
+    return convert_int16(clamp(convert_double16(rel) * (double)factor / (double)span, 0.0, (double)top));
+}
+
+/* Adds run `lane` of the packet (bin, fixed-point sum, count) to the work-item's histogram. */
+inline void flush_lane(__local ulong* local_sum, __local uint* local_count, lane_int run_bin, lane_real run_sum,
+                       lane_int run_count, int lane, double fixed_scale) {
+    const int bin = run_bin[lane];
+    const ulong fixed = (ulong)(run_sum[lane] * fixed_scale + 0.5);
+    if (fixed) local_sum[bin] += fixed;
+    local_count[bin] += (uint)run_count[lane];
+}
+
+/* Bit l set where lane l of mask (0 or -1 per lane) is set. */
+inline uint lane_bits(lane_int mask) {
+#if VH_GATHER
+    return (ushort)__builtin_ia32_cvtd2mask512(mask);
+#else
+    const lane_int bit = (lane_int)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768);
+    const int8 a = (mask & bit).lo | (mask & bit).hi;
+    const int4 b = a.lo | a.hi;
+    const int2 c = b.lo | b.hi;
+    return (uint)(c.x | c.y);
+#endif
+}
+
+/* Marches the 16 rays of the packet whose lane 0 is ray (a0, b0) (lane l: a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)
+   and adds their runs to the work-item's histogram. */
+inline void march_packet(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
+                         __global const VhView* v, const VhLaunch* launch, int a0, int b0, __local ulong* local_sum,
+                         __local uint* local_count, __local ulong* local_extra, double fixed_scale) {
+    const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
+    const real3 upper = convert_real3(dims) - (real)0.5;
+    const real3 step = view_vector(v->step, v->step_lo);
+    /* Per lane: the start and the clipped sample range (empty for rays off the grid or missing the box). */
+    double start_x[16], start_y[16], start_z[16];
+    int first_k[16], last_k[16];
+    int k_lo = INT_MAX, k_hi = -1;
+    for (int l = 0; l < 16; ++l) {
+        const int a = a0 + l % VH_PACKET_W, b = b0 + l / VH_PACKET_W;
+        const real3 start = ray_start(v, a, b);
+        start_x[l] = start.x;
+        start_y[l] = start.y;
+        start_z[l] = start.z;
+        int first = 0, last = -1;
+        if (!(a < launch->width && b < launch->height && clip_ray(start, step, upper, launch->samples, &first, &last))) {
+            first = INT_MAX;
+            last = -1;
+        }
+        first_k[l] = first;
+        last_k[l] = last;
+        k_lo = min(k_lo, first);
+        k_hi = max(k_hi, last);
+    }
+    if (k_lo > k_hi) return;
+    const lane_real sx0 = vload16(0, start_x), sy0 = vload16(0, start_y), sz0 = vload16(0, start_z);
+    const lane_int first = vload16(0, first_k), last = vload16(0, last_k);
+
+    const int bins = launch->bins, entries = launch->entries;
+    const float bin_factor = (float)bins, entry_factor = (float)entries;
+    const float span = launch->value_span, lo = launch->value_lo;
+    const double ert = launch->ert;
+    const int tf_row = launch->tf_row_kind == VH_TF_PER_VIEW ? min(v->view_index, launch->tf_rows - 1) : 0;
+    __global const double* tf_row_ptr = (__global const double*)(tf + (size_t)tf_row * entries);
+    const int count = dims.x * dims.y * dims.z;
+#if !VH_NEAREST
+    const int3 top_cell = max(dims - 2, (int3)(0));
+    const int sx = dims.x > 1 ? 1 : 0, sy = dims.y > 1 ? dims.x : 0, sz = dims.z > 1 ? dims.x * dims.y : 0;
+#endif
+
+    lane_real transmittance = (lane_real)(1.0), run_sum = (lane_real)(0.0);
+    lane_int run_bin = (lane_int)(-1), run_count = (lane_int)(0);
+    lane_int live = (lane_int)(-1), terminated = (lane_int)(0);
+    for (int k = k_lo; k <= k_hi; ++k) {
+        const lane_int active = (first <= k) & (k <= last);
+        const double kk = (double)k + 0.5;
+        const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
+#if VH_NEAREST
+        /* nearest_index: c >= -0.5 inside the box, so truncation is floor */
+        const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
+        const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
+        const lane_int iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);
+        const lane_int index = ix + dims.x * (iy + dims.y * iz);
+#if VH_CLASS_LUT
+        const lane_int value_class = gather_words(class_lut, (voxel_int(volume, index, count) + VH_LUT_OFFSET) << 2);
+        const lane_int entry = value_class & 0xffff, bin = (value_class >> 16) & 0xffff;
+#else
+        lane_float f, unused;
+        voxel_pair(volume, index, 0, count, &f, &unused);
+#endif
+#else
+        /* sample_field, trilinear */
+        const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
+                        ccz = clamp(cz, 0.0, (double)(dims.z - 1));
+        const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y),
+                       iz = min(convert_int16(ccz), top_cell.z);
+        const lane_float wx = convert_float16(ccx - convert_double16(ix)), wy = convert_float16(ccy - convert_double16(iy)),
+                         wz = convert_float16(ccz - convert_double16(iz));
+        const lane_int base = ix + dims.x * (iy + dims.y * iz);
+        lane_float c000, c100, c010, c110, c001, c101, c011, c111;
+        voxel_pair(volume, base, sx, count, &c000, &c100);
+        voxel_pair(volume, base + sy, sx, count, &c010, &c110);
+        voxel_pair(volume, base + sz, sx, count, &c001, &c101);
+        voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
+        const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
+        const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
+        const lane_float c0 = mad(wy, c10 - c00, c00), c1 = mad(wy, c11 - c01, c01);
+        const lane_float f = mad(wz, c1 - c0, c0);
+#endif
+#if !VH_CLASS_LUT
+        const lane_float rel = f - lo;
+        const lane_int entry = classify_lanes(rel, entry_factor, span, entries - 1);
+        const lane_int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift
+                                                    : classify_lanes(rel, bin_factor, span, bins - 1);
+#endif
+        /* A lane whose bin changes closes its run (visibility.cl: flush_run) and starts a new one. */
+        const lane_int change = active & (bin != run_bin);
+        if (any(change)) {
+            uint flush = lane_bits(change & (run_bin >= 0));
+            while (flush) {
+                const int lane = __builtin_ctz(flush);
+                flush &= flush - 1;
+                flush_lane(local_sum, local_count, run_bin, run_sum, run_count, lane, fixed_scale);
+            }
+            run_bin = select(run_bin, bin, change);
+            run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));
+            run_count = select(run_count, (lane_int)(0), change);
+        }
+        run_count -= active; /* active is -1 per counting lane */
+        lane_int composite = active & live;
+        /* early termination, tested before the sample: the lane stops compositing but goes on counting */
+        const lane_int stopping = composite & convert_int16(transmittance < ert);
+        live &= ~stopping;
+        terminated |= stopping;
+        composite &= ~stopping;
+        if (launch->tf_row_kind == VH_TF_PER_SLICE)
+            tf_row_ptr = (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries);
+        const lane_int pair = entry << 1;
+        const lane_real alpha = gather_doubles(tf_row_ptr, pair), keep = gather_doubles(tf_row_ptr, pair + 1);
+        const long16 composite_wide = convert_long16(composite);
+        run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);
+        transmittance = select(transmittance, transmittance * keep, composite_wide);
+    }
+    uint flush = lane_bits(run_bin >= 0);
+    while (flush) {
+        const int lane = __builtin_ctz(flush);
+        flush &= flush - 1;
+        flush_lane(local_sum, local_count, run_bin, run_sum, run_count, lane, fixed_scale);
+    }
+    for (int l = 0; l < 16; ++l) {
+        const ulong ray_opacity = (ulong)((1.0 - transmittance[l]) * fixed_scale + 0.5);
+        if (ray_opacity) local_extra[VH_EXTRA_OPACITY] += ray_opacity;
+    }
+    local_extra[VH_EXTRA_TERMINATED] += popcount(lane_bits(terminated));
+}
+
+/* Global size (W', H', V) in work-items of one item per group, each marching a VH_TILE_W x VH_TILE_H tile of rays in
+   packets of VH_PACKET_W x VH_PACKET_H (the tile a whole number of packets); local histograms hold `bins` entries.
+   Arguments and outputs as visibility.cl's visibility_histogram. */
+__kernel void visibility_histogram_packet(__global const VOXEL_T* volume, __global const real2* tf,
+                                          __global const ushort2* class_lut, __global const VhView* views,
+                                          const VhLaunch launch, __global ulong* out_sum, __global ulong* out_count,
+                                          __global ulong* out_extra, __local ulong* local_sum,
+                                          __local uint* local_count, __local ulong* local_extra) {
+    const int view = get_global_id(2);
+    const int bins = launch.bins;
+    for (int i = 0; i < bins; ++i) {
+        local_sum[i] = 0;
+        local_count[i] = 0;
+    }
+    for (int i = 0; i < VH_EXTRA_COUNT; ++i) local_extra[i] = 0;
+    const double fixed_scale = (double)launch.fixed_scale;
+    __global const VhView* v = &views[view];
+    const int a_tile = (int)get_global_id(0) * VH_TILE_W, b_tile = (int)get_global_id(1) * VH_TILE_H;
+    for (int pb = 0; pb < VH_TILE_H; pb += VH_PACKET_H)
+        for (int pa = 0; pa < VH_TILE_W; pa += VH_PACKET_W)
+            if (a_tile + pa < launch.width && b_tile + pb < launch.height)
+                march_packet(volume, tf, class_lut, v, &launch, a_tile + pa, b_tile + pb, local_sum, local_count,
+                             local_extra, fixed_scale);
+    __global ulong* view_sum = out_sum + (size_t)view * bins;
+    __global ulong* view_count = out_count + (size_t)view * bins;
+    for (int i = 0; i < bins; ++i) {
+        if (local_sum[i]) atom_add(&view_sum[i], local_sum[i]);
+        if (local_count[i]) atom_add(&view_count[i], (ulong)local_count[i]);
+    }
+    for (int i = 0; i < VH_EXTRA_COUNT; ++i)
+        if (local_extra[i]) atom_add(&out_extra[(size_t)view * VH_EXTRA_COUNT + i], local_extra[i]);
+}
