@@ -155,12 +155,21 @@ VisibilityInputs kernel_inputs(bool wide, bool nearest, bool oblique, const Kern
     return in;
 }
 
-// variant 0: visibility.cl (today's CPU configuration); 1: visibility_packet.cl; 2: the packet kernel without
-// hardware gathers.
+// variant 0: visibility.cl (the scalar kernel); 1: visibility_packet.cl as configured for CPU devices; 2: the packet
+// kernel without hardware gathers; 3: packets of 16 x 1 rays; 4: packets of 8 x 2 rays; 5: a 16 x 16 tile per item.
 KernelConfig variant_config(int variant) {
     KernelConfig config = default_kernel_config(runtime().info().type);
     config.packet_kernel = variant >= 1;
     config.packet_gather = variant != 2;
+    if (variant == 3 || variant == 4) {
+        config.packet_width = variant == 3 ? 16 : 8;
+        config.packet_tile_width = 16;
+        config.packet_tile_height = 4;
+    }
+    if (variant == 5) {
+        config.packet_width = 16;
+        config.packet_tile_width = config.packet_tile_height = 16;
+    }
     return config;
 }
 
@@ -184,7 +193,7 @@ void BM_Kernel(benchmark::State& state) {
 }
 BENCHMARK(BM_Kernel)
     ->ArgNames({"variant", "u16", "nearest", "oblique"})
-    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(0.5);

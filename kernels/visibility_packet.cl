@@ -106,13 +106,23 @@ inline lane_int classify_lanes(lane_float rel, float factor, float span, int top
     return convert_int16(clamp(convert_double16(rel) * (double)factor / (double)span, 0.0, (double)top));
 }
 
-/* Adds run `lane` of the packet (bin, fixed-point sum, count) to the work-item's histogram. */
-inline void flush_lane(__local ulong* local_sum, __local uint* local_count, lane_int run_bin, lane_real run_sum,
-                       lane_int run_count, int lane, double fixed_scale) {
-    const int bin = run_bin[lane];
-    const ulong fixed = (ulong)(run_sum[lane] * fixed_scale + 0.5);
-    if (fixed) local_sum[bin] += fixed;
-    local_count[bin] += (uint)run_count[lane];
+/* Adds the runs of the lanes set in `lanes` (bin, fixed-point sum, count) to the work-item's histogram: the vectors go
+   to private arrays once, then each lane is read from them. */
+inline void flush_lanes(__local ulong* local_sum, __local uint* local_count, uint lanes, lane_int run_bin,
+                        lane_real run_sum, lane_int run_count, double fixed_scale) {
+    int bins[16], counts[16];
+    double sums[16];
+    vstore16(run_bin, 0, bins);
+    vstore16(run_count, 0, counts);
+    vstore16(run_sum, 0, sums);
+    while (lanes) {
+        const int lane = __builtin_ctz(lanes);
+        lanes &= lanes - 1;
+        const int bin = bins[lane];
+        const ulong fixed = (ulong)(sums[lane] * fixed_scale + 0.5);
+        if (fixed) local_sum[bin] += fixed;
+        local_count[bin] += (uint)counts[lane];
+    }
 }
 
 /* Bit l set where lane l of mask (0 or -1 per lane) is set. */
@@ -219,13 +229,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
 #endif
         /* A lane whose bin changes closes its run (visibility.cl: flush_run) and starts a new one. */
         const lane_int change = active & (bin != run_bin);
-        if (any(change)) {
-            uint flush = lane_bits(change & (run_bin >= 0));
-            while (flush) {
-                const int lane = __builtin_ctz(flush);
-                flush &= flush - 1;
-                flush_lane(local_sum, local_count, run_bin, run_sum, run_count, lane, fixed_scale);
-            }
+        if (lane_bits(change)) {
+            const uint flush = lane_bits(change & (run_bin >= 0));
+            if (flush) flush_lanes(local_sum, local_count, flush, run_bin, run_sum, run_count, fixed_scale);
             run_bin = select(run_bin, bin, change);
             run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));
             run_count = select(run_count, (lane_int)(0), change);
@@ -245,12 +251,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);
         transmittance = select(transmittance, transmittance * keep, composite_wide);
     }
-    uint flush = lane_bits(run_bin >= 0);
-    while (flush) {
-        const int lane = __builtin_ctz(flush);
-        flush &= flush - 1;
-        flush_lane(local_sum, local_count, run_bin, run_sum, run_count, lane, fixed_scale);
-    }
+    flush_lanes(local_sum, local_count, lane_bits(run_bin >= 0), run_bin, run_sum, run_count, fixed_scale);
     for (int l = 0; l < 16; ++l) {
         const ulong ray_opacity = (ulong)((1.0 - transmittance[l]) * fixed_scale + 0.5);
         if (ray_opacity) local_extra[VH_EXTRA_OPACITY] += ray_opacity;

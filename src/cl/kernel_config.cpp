@@ -57,7 +57,9 @@ LaunchRange visibility_range(const KernelConfig& config, int width, int height, 
 bool uses_packet_kernel(const Volume& volume, const KernelConfig& config) {
     const std::int64_t voxels = volume.voxel_count();
     const std::int64_t bytes = voxels * static_cast<std::int64_t>(voxel_size(volume.type));
-    return config.packet_kernel && config.double_accumulation && voxels >= 4 && bytes < (std::int64_t{1} << 31);
+    const bool one_item_groups = config.group_width == 1 && config.group_height == 1;  // the CPU layout
+    return config.packet_kernel && one_item_groups && config.double_accumulation && voxels >= 4 &&
+           bytes < (std::int64_t{1} << 31);
 }
 
 std::string visibility_packet_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config) {
@@ -148,6 +150,11 @@ KernelConfig default_kernel_config(const std::string& device_type) {
     if (device_type == "CPU") {
         config.group_width = config.group_height = 1;
         config.tile_width = config.tile_height = 8;
+        // visibility_packet.cl: 2.5-4x the scalar kernel on trilinear, 1.3-1.8x on nearest (AMD EPYC, PoCL,
+        // docs/performance.md); 4 x 4 packets beat 16 x 1 and 8 x 2 on nearest.
+        config.packet_kernel = true;
+        config.packet_width = 4;
+        config.packet_tile_width = config.packet_tile_height = 8;
     }
     return config;
 }
