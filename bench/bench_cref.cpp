@@ -14,6 +14,8 @@
 #include <numeric>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include "cl/cl_runtime.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/device_volume.hpp"
@@ -28,6 +30,15 @@ using namespace vh;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kEdge = 256, kWidth = 256, kSamples = 256, kBins = 256;
+
+// CPU seconds used by this process so far, all threads (user + system). On a machine shared with other jobs, samples
+// per CPU second compare the contenders' work where wall time mostly measures the scheduler.
+double cpu_seconds() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 ClRuntime& runtime() {
     static ClRuntime instance;
@@ -182,13 +193,16 @@ void BM_Kernel(benchmark::State& state) {
     const VisibilityInputs in = kernel_inputs(wide, nearest, oblique, config);
     VisibilitySums sums = run_visibility_histogram(*volume, config, interpolation, in);  // warm-up: program build
     const double per_run = static_cast<double>(std::accumulate(sums.counts.begin(), sums.counts.end(), std::uint64_t{0}));
-    double seconds = 0, samples = 0;
+    double seconds = 0, samples = 0, cpu = 0;
     for (auto _ : state) {
+        const double cpu0 = cpu_seconds();
         sums = run_visibility_histogram(*volume, config, interpolation, in);
+        cpu += cpu_seconds() - cpu0;
         seconds += sums.kernel_ms / 1000.0;
         samples += per_run;
     }
     state.counters["Msamples/s"] = samples / seconds / 1e6;
+    state.counters["Msamples/cpu_s"] = samples / cpu / 1e6;
     state.counters["samples"] = per_run;
 }
 BENCHMARK(BM_Kernel)
@@ -208,9 +222,14 @@ void BM_SamplingOnly(benchmark::State& state) {
     const VisibilitySums sums = run_visibility_histogram(*volume, config, interpolation, in);
     const double per_run = static_cast<double>(std::accumulate(sums.counts.begin(), sums.counts.end(), std::uint64_t{0}));
     run_sample_only(*volume, config, interpolation, in.views[0], in.launch);
-    double seconds = 0;
-    for (auto _ : state) seconds += run_sample_only(*volume, config, interpolation, in.views[0], in.launch) / 1000.0;
+    double seconds = 0, cpu = 0;
+    for (auto _ : state) {
+        const double cpu0 = cpu_seconds();
+        seconds += run_sample_only(*volume, config, interpolation, in.views[0], in.launch) / 1000.0;
+        cpu += cpu_seconds() - cpu0;
+    }
     state.counters["Msamples/s"] = per_run * static_cast<double>(state.iterations()) / seconds / 1e6;
+    state.counters["Msamples/cpu_s"] = per_run * static_cast<double>(state.iterations()) / cpu / 1e6;
 }
 BENCHMARK(BM_SamplingOnly)
     ->ArgNames({"nearest", "oblique"})
@@ -235,14 +254,17 @@ void BM_Cref(benchmark::State& state) {
                           hist.data(), counts.data());
     };
     run();
-    double seconds = 0, samples = 0;
+    double seconds = 0, samples = 0, cpu = 0;
     for (auto _ : state) {
         const auto t0 = Clock::now();
+        const double cpu0 = cpu_seconds();
         run();
+        cpu += cpu_seconds() - cpu0;
         seconds += std::chrono::duration<double>(Clock::now() - t0).count();
         samples += static_cast<double>(std::accumulate(counts.begin(), counts.end(), 0LL));
     }
     state.counters["Msamples/s"] = samples / seconds / 1e6;
+    state.counters["Msamples/cpu_s"] = samples / cpu / 1e6;
     state.counters["samples"] = samples / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_Cref)

@@ -21,31 +21,38 @@ def parse_args():
     p.add_argument("--filter", default=".")
     p.add_argument("--binary", default=os.path.join(ROOT, "build", "bench", "bench_cref"))
     p.add_argument("--json", help="also write the medians and ratios here")
+    p.add_argument("--counter", default="Msamples/cpu_s",
+                   help="Msamples/cpu_s (per CPU second of the process: robust on a shared machine) or Msamples/s")
+    p.add_argument("--raw", help="keep Google Benchmark's JSON output here")
+    p.add_argument("--from-json", help="read a Google Benchmark JSON output instead of running the binary")
     return p.parse_args()
-
-
-def field(name, key):
-    """The value of argument `key` in a benchmark name such as BM_Kernel/variant:1/u16:0/nearest:0/oblique:1."""
-    for part in name.split("/"):
-        if part.startswith(key + ":"):
-            return int(part.split(":")[1])
-    return None
 
 
 def main():
     args = parse_args()
+    runs = json.load(open(args.from_json))["benchmarks"] if args.from_json else run_binary(args)
+    report(args, runs)
+
+
+def run_binary(args):
+    # idle OpenMP threads of cref.c sleep instead of spinning, so CPU time counts its work only
+    env = dict(os.environ, OMP_WAIT_POLICY=os.environ.get("OMP_WAIT_POLICY", "passive"))
     with tempfile.NamedTemporaryFile(suffix=".json") as out:
+        path = args.raw or out.name
         subprocess.run([args.binary, "--benchmark_enable_random_interleaving=true",
                         f"--benchmark_repetitions={args.repetitions}", f"--benchmark_filter={args.filter}",
-                        f"--benchmark_out={out.name}", "--benchmark_out_format=json"],
-                       check=True, stdout=sys.stderr)
-        runs = json.load(open(out.name))["benchmarks"]
+                        f"--benchmark_out={path}", "--benchmark_out_format=json"],
+                       check=True, stdout=sys.stderr, env=env)
+        return json.load(open(path))["benchmarks"]
+
+
+def report(args, runs):
     rates = {}
     for run in runs:
         if run.get("run_type") != "iteration":
             continue
-        name = run["run_name"]
-        rates.setdefault(name, []).append(run["Msamples/s"])
+        name = run["run_name"].split("/min_time")[0].split("/real_time")[0]
+        rates.setdefault(name, []).append(run[args.counter])
     medians = {name: statistics.median(values) for name, values in rates.items()}
     contenders = {"cref": "BM_Cref/u16:{u}/nearest:{n}/oblique:{o}",
                   "scalar": "BM_Kernel/variant:0/u16:{u}/nearest:{n}/oblique:{o}",
@@ -53,7 +60,7 @@ def main():
                   "packet_no_gather": "BM_Kernel/variant:2/u16:{u}/nearest:{n}/oblique:{o}",
                   "sampling_only": "BM_SamplingOnly/nearest:{n}/oblique:{o}"}
     rows = []
-    print(f"median of {args.repetitions} interleaved repetitions, M samples/s")
+    print(f"median of {args.repetitions} interleaved repetitions, {args.counter}")
     print("| case | cref.c | visibility.cl | packet | packet, no gathers | sampling-only | packet / cref | "
           "visibility.cl / cref | packet / visibility.cl |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -77,7 +84,8 @@ def main():
                       f"{fmt(row['packet_over_scalar'], 2)} |")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"repetitions": args.repetitions, "medians": medians, "rows": rows}, f, indent=1)
+            json.dump({"repetitions": args.repetitions, "counter": args.counter, "medians": medians, "rows": rows}, f,
+                  indent=1)
 
 
 if __name__ == "__main__":
