@@ -57,7 +57,8 @@ LaunchRange visibility_range(const KernelConfig& config, int width, int height, 
 bool uses_packet_kernel(const Volume& volume, const KernelConfig& config) {
     const std::int64_t voxels = volume.voxel_count();
     const std::int64_t bytes = voxels * static_cast<std::int64_t>(voxel_size(volume.type));
-    const bool one_item_groups = config.group_width == 1 && config.group_height == 1;  // the CPU layout
+    // One work-item per group is the CPU layout; larger groups mean visibility.cl's shared local histograms.
+    const bool one_item_groups = config.group_width == 1 && config.group_height == 1;
     return config.packet_kernel && one_item_groups && config.double_accumulation && voxels >= 4 &&
            bytes < (std::int64_t{1} << 31);
 }
@@ -150,7 +151,7 @@ KernelConfig default_kernel_config(const std::string& device_type) {
     if (device_type == "CPU") {
         config.group_width = config.group_height = 1;
         config.tile_width = config.tile_height = 8;
-        // visibility_packet.cl: 2.5-4x the scalar kernel on trilinear, 1.3-1.8x on nearest (AMD EPYC, PoCL,
+        // visibility_packet.cl: 2.0-3.7x visibility.cl on trilinear, 0.8-1.6x on nearest (AMD EPYC, PoCL,
         // docs/performance.md); 4 x 4 packets beat 16 x 1 and 8 x 2 on nearest.
         config.packet_kernel = true;
         config.packet_width = 4;
