@@ -57,12 +57,18 @@ LaunchRange visibility_range(const KernelConfig& config, int width, int height, 
     return r;
 }
 
-int visibility_row_granule(const KernelConfig& config) { return config.tile_height * config.group_height; }
+int visibility_row_granule(const KernelConfig& config, bool packet) {
+    return packet ? config.packet_tile_height : config.tile_height * config.group_height;
+}
 
-LaunchRange visibility_chunk_range(const KernelConfig& config, int width, int height, const LaunchChunk& chunk) {
+LaunchRange visibility_chunk_range(const KernelConfig& config, int width, int height, const LaunchChunk& chunk,
+                                   bool packet) {
     // Rows past `height` in the last chunk's padding are skipped by the kernel (b < height), as in one launch.
-    LaunchRange r = visibility_range(config, width, std::min(chunk.rows, height - chunk.first_row), chunk.views);
-    r.offset = {0, static_cast<std::size_t>(chunk.first_row / config.tile_height), chunk.first_view};
+    const int rows = std::min(chunk.rows, height - chunk.first_row);
+    LaunchRange r = packet ? visibility_packet_range(config, width, rows, chunk.views)
+                           : visibility_range(config, width, rows, chunk.views);
+    const int rows_per_item = packet ? config.packet_tile_height : config.tile_height;
+    r.offset = {0, static_cast<std::size_t>(chunk.first_row / rows_per_item), chunk.first_view};
     return r;
 }
 
@@ -85,6 +91,39 @@ std::vector<LaunchChunk> launch_chunks(const KernelConfig& config, int width, in
     for (std::size_t v = 0; v < views; ++v)
         for (int first = 0; first < height; first += rows) out.push_back({v, 1, first, std::min(rows, height - first)});
     return out;
+}
+
+bool uses_packet_kernel(const Volume& volume, const KernelConfig& config) {
+    const std::int64_t voxels = volume.voxel_count();
+    const std::int64_t bytes = voxels * static_cast<std::int64_t>(voxel_size(volume.type));
+    // One work-item per group is the CPU layout; larger groups mean visibility.cl's shared local histograms.
+    const bool one_item_groups = config.group_width == 1 && config.group_height == 1;
+    return config.packet_kernel && one_item_groups && config.double_accumulation && voxels >= 4 &&
+           bytes < (std::int64_t{1} << 31);
+}
+
+std::string visibility_packet_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config) {
+    const char* kind = "UCHAR";
+    switch (volume.type) {
+        case VoxelType::UInt8: kind = "UCHAR"; break;
+        case VoxelType::UInt16: kind = "USHORT"; break;
+        case VoxelType::Int16: kind = "SHORT"; break;
+        case VoxelType::Float32: kind = "FLOAT"; break;
+    }
+    const bool table = uses_class_table(volume.type, interpolation, config);
+    return sampling_build_options(volume, interpolation, true) + " -DVH_VOXEL_" + kind +
+           " -DVH_CLASS_LUT=" + (table ? "1" : "0") +
+           " -DVH_LUT_OFFSET=" + (volume.type == VoxelType::Int16 ? "32768" : "0") +
+           " -DVH_PACKET_W=" + std::to_string(config.packet_width) +
+           tile_options(config.packet_tile_width, config.packet_tile_height) +
+           (config.packet_gather ? "" : " -DVH_NO_GATHER");
+}
+
+LaunchRange visibility_packet_range(const KernelConfig& config, int width, int height, std::size_t views) {
+    LaunchRange r;
+    r.dimensions = 3;
+    r.global = {tiles(width, config.packet_tile_width), tiles(height, config.packet_tile_height), views};
+    return r;
 }
 
 std::string run_cache_build_options(const Volume& volume, Interpolation interpolation, const KernelConfig& config) {
@@ -157,6 +196,11 @@ KernelConfig default_kernel_config(const std::string& device_type) {
     if (device_type == "CPU") {
         config.group_width = config.group_height = 1;
         config.tile_width = config.tile_height = 8;
+        // visibility_packet.cl: 2.0-3.7x visibility.cl on trilinear, 0.8-1.6x on nearest (AMD EPYC, PoCL,
+        // docs/performance.md); 4 x 4 packets beat 16 x 1 and 8 x 2 on nearest.
+        config.packet_kernel = true;
+        config.packet_width = 4;
+        config.packet_tile_width = config.packet_tile_height = 8;
     }
     return config;
 }

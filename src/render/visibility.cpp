@@ -8,6 +8,7 @@
 #include "cl/device_memory.hpp"
 #include "cl/kernel_launch.hpp"
 #include "render/sample_rule.hpp"
+#include "render/visibility_packet.hpp"
 
 namespace vh {
 
@@ -41,10 +42,14 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     const cl::Buffer extras = zeroed_buffer(runtime, views * VH_EXTRA_COUNT * sizeof(cl_ulong), "ray extras");
     out.upload_ms = ms_since(t_upload);
 
+    // The CPU packet variant (kernels/visibility_packet.cl) takes the same arguments and gives the same histograms
+    // bitwise; uses_packet_kernel decides where it runs.
+    const bool packet = uses_packet_kernel(volume.volume(), config);
     const cl::Program program =
-        runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, config));
+        packet ? visibility_packet_program(volume, config, interpolation)
+               : runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, config));
     const auto t_kernel = Clock::now();
-    KernelLaunch kernel(runtime, program, "visibility_histogram");
+    KernelLaunch kernel(runtime, program, packet ? "visibility_histogram_packet" : "visibility_histogram");
     kernel.args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras,
                 LocalMemory{page_padded(bins * sizeof(cl_ulong))}, LocalMemory{page_padded(bins * sizeof(cl_uint))},
                 LocalMemory{page_padded(VH_EXTRA_COUNT * sizeof(cl_ulong))});
@@ -56,8 +61,8 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     std::uint64_t done_rays = 0;
     if (progress) progress->advance(0, total_rays);
     for (const LaunchChunk& chunk :
-         launch_chunks(config, width, height, in.launch.samples, views, visibility_row_granule(config))) {
-        kernel.run(visibility_chunk_range(config, width, height, chunk));
+         launch_chunks(config, width, height, in.launch.samples, views, visibility_row_granule(config, packet))) {
+        kernel.run(visibility_chunk_range(config, width, height, chunk, packet));
         ++out.launches;
         done_rays += static_cast<std::uint64_t>(chunk.rows) * static_cast<std::uint64_t>(width) * chunk.views;
         if (progress) progress->advance(done_rays, total_rays);

@@ -98,7 +98,9 @@ TEST(ChunkedLaunch, RowAndViewChunksEqualOneLaunchBitForBit) {
                 Recorder recorder;
                 by_rows.set_progress(&recorder);
                 expect_same(by_rows.compute(tf, settings, views), reference, describe(path, c, kind) + " rows");
-                const int granule = visibility_row_granule(by_rows.config());
+                // The CPU packet kernel marches a taller tile per work-item than visibility.cl.
+                const int granule =
+                    visibility_row_granule(by_rows.config(), uses_packet_kernel(volume, by_rows.config()));
                 const int per_view = (g.height + granule - 1) / granule;
                 EXPECT_EQ(by_rows.last_timing().launches, per_view * static_cast<int>(views.size()));
                 expect_same(by_views.compute(tf, settings, views), reference, describe(path, c, kind) + " views");
