@@ -1,20 +1,25 @@
 #!/usr/bin/env bash
-# Builds everything with AddressSanitizer + UndefinedBehaviorSanitizer (clang, the build-fuzz folder that
-# scripts/fuzz.sh also uses) and runs the whole CTest suite once under them. Usage: scripts/sanitize.sh [ctest args...]
-# Leak checking is off: PoCL's compiler keeps caches alive until exit; every other ASan/UBSan finding fails the test.
+# Builds everything with AddressSanitizer + UndefinedBehaviorSanitizer into build-asan (its own folder: the fuzz
+# build of scripts/fuzz.sh is separate) and runs the whole CTest suite once under them.
+# Usage: scripts/sanitize.sh [ctest args...]   SANITIZE_NO_BUILD=1 runs the tests as built; CXX picks the compiler
+# (default g++: ccache-friendly; clang++ works too). The log goes to build-asan/sanitize.log.
+# Runtime options, and why:
+#   detect_leaks=0      PoCL and the LLVM it loads keep their compiler caches and worker threads alive until exit;
+#                       LeakSanitizer reports them as leaks at exit. Every other ASan finding still fails the test.
+#   halt_on_error / -fno-sanitize-recover=undefined: any UBSan finding aborts the test (so it fails), with a stack.
+#   (protect_shadow_gap is left at its default: PoCL's CPU device runs in-process and needs no fixed mappings.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=build-fuzz
-if ! command -v clang++ >/dev/null || ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
-  echo "$(basename "$0"): needs clang and libFuzzer: apt-get install clang libclang-rt-14-dev" >&2
-  exit 1
-fi
+build=build-asan
+cxx="${CXX:-g++}"
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DVISHIST_FUZZ=ON \
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" -DVISHIST_SANITIZE=ON \
         -DVISHIST_BUILD_BENCH=OFF >/dev/null
 fi
-cmake --build "$build" -j"$(nproc)"
+[ "${SANITIZE_NO_BUILD:-0}" = 1 ] || cmake --build "$build" -j"$(nproc)"
 export ASAN_OPTIONS="detect_leaks=0:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
-ctest --test-dir "$build" --output-on-failure -j"$(nproc)" "$@" 2>&1 | tee "$build/sanitize.log"
-exit "${PIPESTATUS[0]}"
+echo "sanitize: ASAN_OPTIONS=$ASAN_OPTIONS UBSAN_OPTIONS=$UBSAN_OPTIONS compiler=$cxx" > "$build/sanitize.log"
+status=0
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)" "$@" 2>&1 | tee -a "$build/sanitize.log" || status=$?
+exit "$status"

@@ -11,8 +11,13 @@ namespace {
 
 void split(const glm::dvec3& value, float hi[4], float lo[4]) {
     for (int a = 0; a < 3; ++a) {
-        // volatile: GCC 12 at -O3 folded double(float(x)) back to x here, so lo was always 0 and the kernels'
-        // positions had float precision (~1e-6 voxel) instead of 48 bits (found by the ExactTies tests).
+        // volatile: a GCC 12.2 wrong-code bug. At -O3 the SLP vectorizer packs axes 0 and 1 into one
+        // vector(2) double; a later fold then rewrites the vector round trip (vector double)(vector float)v to v,
+        // so lo = v - v = 0 for those axes (objdump: cvtpd2ps for hi, then `subpd %xmm0,%xmm0`), while the scalar
+        // axis 2 keeps cvtsd2ss/cvtss2sd and is right. Not excess precision or FP contraction (-ffp-contract=off
+        // changes nothing); -O2 and -fno-tree-slp-vectorize are right, and so is clang. The kernels then had float
+        // positions (~1e-6 voxel) instead of ~48 bits (found by ExactTies; KernelView.LoHalfIsTheRoundingError
+        // checks the split directly). The volatile load keeps the two halves from being vectorized together.
         const volatile float rounded = static_cast<float>(value[a]);
         hi[a] = rounded;
         lo[a] = static_cast<float>(value[a] - static_cast<double>(rounded));
