@@ -92,6 +92,12 @@ TransferFunction load_tf(const std::string& path) {
     return std::move(imported.tf);
 }
 
+TransferFunction load_tf(const std::string& path, const Volume& volume) {
+    TransferFunction tf = load_tf(path);
+    bind_reference_step(tf, volume.spacing);
+    return tf;
+}
+
 Progress::Progress(std::string what, int total) : what_(std::move(what)), total_(total) {}
 
 void Progress::advance(int done) {

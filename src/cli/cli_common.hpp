@@ -47,6 +47,9 @@ KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& prec
 
 // The TF file (or the ramp alpha = x when empty) sampled into a table over the volume's value range.
 TransferFunction load_tf(const std::string& path);
+// The same for sampling over `volume`: its opacities converted to the volume's reference step when the file gives
+// them per a unit distance (Slicer scalarOpacityUnitDistance).
+TransferFunction load_tf(const std::string& path, const Volume& volume);
 
 // Prints "what: [done/total]" progress to stderr when stderr is a terminal, or every 10% otherwise.
 class Progress {

@@ -29,7 +29,7 @@ void run_histogram(const HistogramOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     const HistogramSettings settings = resolve(o.settings);
     const Volume volume = load_volume(o.volume);
-    const TransferFunction tf = load_tf(o.tf);
+    const TransferFunction tf = load_tf(o.tf, volume);
     ClRuntime runtime = open_runtime(o.device);
     const KernelConfig config = kernel_config_for(runtime, o.precision);
     HistogramEngine engine(runtime, volume, config);

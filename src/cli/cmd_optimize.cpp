@@ -108,7 +108,8 @@ void run_optimize(OptimizeOptions o, const Given& given) {
     if (o.tf.empty()) {
         q.start = sample_table(ramp_transfer_function(), q.settings.tf_entries, lo, hi);
     } else {
-        q.start = read_tf_table_file(o.tf, q.settings.tf_entries, lo, hi);
+        q.start = read_tf_table_file(o.tf, q.settings.tf_entries, lo, hi,
+                                     std::min({volume.spacing[0], volume.spacing[1], volume.spacing[2]}));
         start_tf = read_tf_colours(o.tf);
     }
     if (q.start.rows != 1) throw UsageError(o.tf + ": the start TF must be one-dimensional (its table has several rows)");

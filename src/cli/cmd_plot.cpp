@@ -74,11 +74,12 @@ void run_plot_histograms(const PlotHistogramOptions& o) {
 }
 
 void run_plot_tf(const PlotTfOptions& o) {
-    const TransferFunction tf = read_transfer_function(o.tf);
+    TransferFunction tf = read_transfer_function(o.tf);
     std::vector<double> counts;
     double lo = 0.0, hi = 1.0;
     if (!o.volume.path.empty()) {
         const Volume volume = load_volume(o.volume);
+        bind_reference_step(tf, volume.spacing);
         std::tie(lo, hi) = volume.min_max();
         if (!o.range.empty()) lo = o.range[0], hi = o.range[1];
         counts.assign(o.bins, 0.0);

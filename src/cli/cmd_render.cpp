@@ -32,7 +32,7 @@ void run_render(const RenderOptions& o) {
     for (int c = 0; c < 3; ++c) settings.background[c] = o.background[c];
     validate(settings);
     const Volume volume = load_volume(o.volume);
-    const TransferFunction tf = load_tf(o.tf);
+    const TransferFunction tf = load_tf(o.tf, volume);
     // A TF file with an exact "table" (e.g. the depth TF of `optimize --method heuristic`) renders that table.
     if (!o.tf.empty()) settings.opacity_table = read_tf_table_if_present(o.tf);
     ClRuntime runtime = open_runtime(o.device);

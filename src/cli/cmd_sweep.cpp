@@ -37,7 +37,7 @@ void run_sweep(const SweepOptions& o) {
     const HistogramSettings settings = resolve(o.settings);
     const std::vector<View> views = view_sweep(o.views, o.pitch);
     const Volume volume = load_volume(o.volume);
-    const TransferFunction tf = load_tf(o.tf);
+    const TransferFunction tf = load_tf(o.tf, volume);
     ClRuntime runtime = open_runtime(o.device);
     // One upload of the volume serves the histograms and the centre rendering.
     const std::shared_ptr<const DeviceVolume> device_volume = upload_volume(runtime, volume);

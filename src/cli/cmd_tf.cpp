@@ -23,6 +23,10 @@ void run_convert(const ConvertOptions& o) {
     std::optional<std::pair<double, double>> range;
     if (!o.range.empty()) range = std::make_pair(o.range[0], o.range[1]);
     const std::string text = export_transfer_function(tf, o.to, range, o.name);
+    if (tf.opacity_unit_distance > 0.0 && o.to != "vishist")
+        std::fprintf(stderr, "vishist: warning: %s: its opacities are per %g world units (scalarOpacityUnitDistance); "
+                     "--to %s has no such field, so they are written unchanged\n", o.input.c_str(),
+                     tf.opacity_unit_distance, o.to.c_str());
     if (o.output == "-") {
         std::fwrite(text.data(), 1, text.size(), stdout);
         return;

@@ -108,6 +108,7 @@ std::string to_vishist(const TransferFunction& tf) {
     doc["space"] = tf.data_space ? "data" : "normalized";
     doc["opacity"] = nlohmann::json::array();
     for (const auto& p : tf.opacity) doc["opacity"].push_back({p.x, p.alpha});
+    if (tf.opacity_unit_distance > 0.0) doc["opacity_unit_distance"] = tf.opacity_unit_distance;
     if (!tf.color.empty()) {
         doc["color"] = nlohmann::json::array();
         for (const auto& p : tf.color) doc["color"].push_back({p.x, p.rgb[0], p.rgb[1], p.rgb[2]});

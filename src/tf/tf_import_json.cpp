@@ -174,10 +174,15 @@ ImportedTf from_slicer_json(const Reader& r, const json& doc) {
             if (!p.contains("y") || !p.at("y").is_number() || p.at("y").get<double>() != 1.0) constant_one = false;
         if (!constant_one) out.warnings.push_back("the gradient opacity is ignored (vishist's TFs are 1D)");
     }
-    if (c.contains("scalarOpacityUnitDistance") && c.at("scalarOpacityUnitDistance").is_number())
+    if (c.contains("scalarOpacityUnitDistance")) {
+        // VTK's opacities hold per d world units; ours per the volume's smallest spacing: sample_table converts.
+        const double d = r.number(c.at("scalarOpacityUnitDistance"), "scalarOpacityUnitDistance");
+        if (!(d > 0.0) || !std::isfinite(d)) r.fail("\"scalarOpacityUnitDistance\" must be a positive number");
+        out.tf.opacity_unit_distance = d;
         out.warnings.push_back("scalarOpacityUnitDistance " + c.at("scalarOpacityUnitDistance").dump() +
-                               " is not applied: vishist's opacities are per step of the smallest voxel spacing "
+                               " is applied: opacities become 1-(1-a)^(s/d) per smallest voxel spacing s "
                                "(docs/formats.md)");
+    }
     out.format = "Slicer volume property (.vp.json)";
     return out;
 }
@@ -207,6 +212,10 @@ ImportedTf from_ours(const Reader& r, const json& doc) {
             if (!p.is_array() || p.size() != 4) r.fail(w + " is not [x, r, g, b]");
             tf.color.push_back({r.number(p[0], w), {r.number(p[1], w), r.number(p[2], w), r.number(p[3], w)}});
         }
+    }
+    if (doc.contains("opacity_unit_distance")) {
+        tf.opacity_unit_distance = r.number(doc.at("opacity_unit_distance"), "opacity_unit_distance");
+        if (!(tf.opacity_unit_distance > 0.0)) r.fail("\"opacity_unit_distance\" must be a positive number");
     }
     out.format = "vishist TF";
     return out;

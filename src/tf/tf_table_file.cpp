@@ -102,14 +102,16 @@ std::optional<TfTable> read_tf_table_if_present(const std::string& path) {
     return doc ? tf_table_from_json(*doc, path) : std::nullopt;
 }
 
-TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi) {
+TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi, double reference_step) {
     if (auto table = read_tf_table_if_present(path)) {
         if (table->entries != entries)
             throw UsageError(path + ": its table has " + std::to_string(table->entries) +
                              " entries but --tf-entries is " + std::to_string(entries));
         return *table;
     }
-    return sample_table(read_transfer_function(path), entries, lo, hi);
+    TransferFunction tf = read_transfer_function(path);
+    tf.reference_step = reference_step;
+    return sample_table(tf, entries, lo, hi);
 }
 
 TransferFunction read_tf_colours(const std::string& path) {

@@ -17,8 +17,9 @@ nlohmann::json tf_table_json(const TfTable& table, const TransferFunction& color
 void write_tf_table_file(const TfTable& table, const TransferFunction& colors, const std::string& path);
 
 // The table of a TF file: its "table" when it has one (entries must equal `entries`), else the control points
-// sampled at `entries` entries over [lo, hi]. Throws InputError / UsageError naming the file.
-TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi);
+// sampled at `entries` entries over [lo, hi] (`reference_step`: the volume's min spacing, for a TF whose opacities
+// are per a unit distance; 0 = none known). Throws InputError / UsageError naming the file.
+TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi, double reference_step = 0.0);
 // The same from parsed JSON (nullopt when it has no "table").
 std::optional<TfTable> tf_table_from_json(const nlohmann::json& doc, const std::string& what);
 // The exact "table" of a JSON TF file, or nullopt when `path` is not such a file (another TF format, FILE#NAME,

@@ -70,6 +70,7 @@ void write_transfer_function(const TransferFunction& tf, const std::string& path
     doc["space"] = tf.data_space ? "data" : "normalized";
     doc["opacity"] = json::array();
     for (const auto& p : tf.opacity) doc["opacity"].push_back({p.x, p.alpha});
+    if (tf.opacity_unit_distance > 0.0) doc["opacity_unit_distance"] = tf.opacity_unit_distance;
     if (!tf.color.empty()) {
         doc["color"] = json::array();
         for (const auto& p : tf.color) doc["color"].push_back({p.x, p.rgb[0], p.rgb[1], p.rgb[2]});
@@ -91,7 +92,19 @@ TfTable sample_table(const TransferFunction& tf, int entries, double lo, double 
         const double a = interpolate(pts, x, [](const OpacityPoint& p) { return p.alpha; });
         table.alpha[i] = std::clamp(a, 0.0, 1.0);
     }
+    // After the interpolation, as VTK corrects each sample's interpolated opacity (docs/semantics.md).
+    if (tf.opacity_unit_distance > 0.0 && tf.reference_step > 0.0)
+        for (double& a : table.alpha) a = opacity_for_reference_step(a, tf.opacity_unit_distance, tf.reference_step);
     return table;
+}
+
+void bind_reference_step(TransferFunction& tf, const std::array<double, 3>& spacing) {
+    tf.reference_step = std::min({spacing[0], spacing[1], spacing[2]});
+}
+
+double opacity_for_reference_step(double alpha, double unit_distance, double reference_step) {
+    if (alpha >= 1.0) return 1.0;
+    return std::clamp(-std::expm1(reference_step / unit_distance * std::log1p(-alpha)), 0.0, 1.0);
 }
 
 std::array<double, 3> sample_color(const TransferFunction& tf, double x, double lo, double hi) {

@@ -22,6 +22,12 @@ struct TransferFunction {
     std::vector<OpacityPoint> opacity;
     std::vector<ColorPoint> color;
     bool data_space = false;  // x given in data values rather than normalised [0,1]
+    // World distance the opacities hold for (Slicer/VTK scalarOpacityUnitDistance d); 0: they hold for the reference
+    // step Δ0 as every vishist table does. sample_table converts them, α' = 1 - (1-α)^(Δ0/d) (docs/semantics.md).
+    double opacity_unit_distance = 0.0;
+    // Δ0 = min voxel spacing (world units) of the volume the TF is sampled for; used only with a unit distance
+    // (bind_reference_step sets it; 0 = not bound).
+    double reference_step = 0.0;
     std::string source;       // file path or a description such as "ramp"
 };
 
@@ -37,7 +43,14 @@ void write_transfer_function(const TransferFunction& tf, const std::string& path
 void validate(const TransferFunction& tf, const std::string& what);
 
 // Samples the control points at entry centres x = (i + 1/2)/N (docs/semantics.md, Classification); lo/hi convert data-space x.
+// With an opacity unit distance and a bound reference step (bind_reference_step: every caller that samples for a
+// volume binds it), each sampled α is converted to the reference step; unbound, the TF's own α are returned.
 TfTable sample_table(const TransferFunction& tf, int entries, double lo, double hi);
+// Records the volume's reference step Δ0 = min(spacing) in `tf` (for a TF with an opacity unit distance).
+void bind_reference_step(TransferFunction& tf, const std::array<double, 3>& spacing);
+// α given per `unit_distance` world units as an opacity per `reference_step`: 1 - (1-α)^(reference_step/unit_distance),
+// evaluated as -expm1(ratio·log1p(-α)) so 0 and 1 stay exact.
+double opacity_for_reference_step(double alpha, double unit_distance, double reference_step);
 // Linear interpolation of the colour points at normalised x (white when there are none).
 std::array<double, 3> sample_color(const TransferFunction& tf, double x, double lo, double hi);
 
