@@ -7,13 +7,15 @@
 #   detect_leaks=0      PoCL and the LLVM it loads keep their compiler caches and worker threads alive until exit;
 #                       LeakSanitizer reports them as leaks at exit. Every other ASan finding still fails the test.
 #   halt_on_error / -fno-sanitize-recover=undefined: any UBSan finding aborts the test (so it fails), with a stack.
+# The Python module is not built here: an uninstrumented python3 cannot load an ASan-instrumented extension without
+# LD_PRELOADing the runtime, so its pytest suite runs only in the normal build.
 #   (protect_shadow_gap is left at its default: PoCL's CPU device runs in-process and needs no fixed mappings.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=build-asan
 cxx="${CXX:-g++}"
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" -DVISHIST_SANITIZE=ON \
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER="$cxx" -DVISHIST_SANITIZE=ON -DVISHIST_BUILD_PYTHON=OFF \
         -DVISHIST_BUILD_BENCH=OFF >/dev/null
 fi
 [ "${SANITIZE_NO_BUILD:-0}" = 1 ] || cmake --build "$build" -j"$(nproc)"
