@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes every reader with libFuzzer (clang, ASan + UBSan) for N seconds each, starting from tests/fuzz/corpus.
-# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET=60] [TARGET...]   (targets: nrrd metaimage nifti nifti_gz tf histogram)
+# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET=60] [TARGET...]   (targets: nrrd metaimage nifti nifti_gz tf histogram
+#        vti vtk nifti2 tf_xml tf_1dt tf_vp)
 # New inputs go to build-fuzz/corpus/<target>/ (the repository's seeds are not touched); crashes to build-fuzz/crashes/.
 # Prints one line per target: "fuzz <target>: <executions> executions in <s> s, <n> corpus inputs, <k> crashes".
 # FUZZ_NO_BUILD=1 runs the fuzzers as built. FUZZ_MERGE=1 merges the new inputs that add coverage back into tests/fuzz/corpus/.
@@ -9,7 +10,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(nrrd metaimage nifti nifti_gz tf histogram)
+[ ${#targets[@]} -eq 0 ] && targets=(nrrd metaimage nifti nifti_gz tf histogram vti vtk nifti2 tf_xml tf_1dt tf_vp)
 build=build-fuzz
 if ! command -v clang++ >/dev/null || ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
   echo "$(basename "$0"): needs clang and libFuzzer: apt-get install clang libclang-rt-14-dev" >&2
@@ -17,7 +18,7 @@ if ! command -v clang++ >/dev/null || ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux
 fi
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DVISHIST_FUZZ=ON \
-        -DVISHIST_BUILD_BENCH=OFF >/dev/null
+        -DVISHIST_BUILD_BENCH=OFF -DVISHIST_BUILD_PYTHON=OFF >/dev/null
 fi
 [ "${FUZZ_NO_BUILD:-0}" = 1 ] || cmake --build "$build" -j"$(nproc)" --target $(printf 'fuzz_%s ' "${targets[@]}")
 mkdir -p "$build/crashes"

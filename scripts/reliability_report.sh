@@ -45,7 +45,7 @@ tie_lines=$("$build/tests/test_render" --gtest_filter='ExactTies.Disagreements*'
 
 # 4. Fuzzing and sanitizers, from the logs of scripts/fuzz.sh and scripts/sanitize.sh (build-fuzz/).
 fuzz_rows=""
-for t in nrrd metaimage nifti nifti_gz tf histogram; do
+for t in nrrd metaimage nifti nifti_gz tf histogram vti vtk nifti2 tf_xml tf_1dt tf_vp; do
   log="build-fuzz/fuzz_$t.log"
   if [ -f "$log" ]; then
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo "?")
@@ -56,10 +56,16 @@ for t in nrrd metaimage nifti nifti_gz tf histogram; do
     fuzz_rows+="| $t | not run here (scripts/fuzz.sh) | | |"$'\n'
   fi
 done
-if [ -f build-fuzz/sanitize.log ]; then
-  sanitize=$(grep -E "tests passed|tests failed" build-fuzz/sanitize.log | tail -1)
+if [ -f build-asan/sanitize.log ]; then
+  sanitize_options=$(sed -n '1s/^sanitize: //p' build-asan/sanitize.log)
+  sanitize=$(grep -E "tests passed|tests failed" build-asan/sanitize.log | tail -1)
+  sanitize_failed=$(sed -n '/The following tests FAILED/,$p' build-asan/sanitize.log | grep -E '^\s+[0-9]+ - ' | sed 's/^\s*/    /' || true)
+  sanitize_date=$(date -u -r build-asan/sanitize.log +%Y-%m-%d)
 else
-  sanitize="not run here (scripts/sanitize.sh writes build-fuzz/sanitize.log)"
+  sanitize_options=""
+  sanitize="not run here (scripts/sanitize.sh writes build-asan/sanitize.log)"
+  sanitize_failed=""
+  sanitize_date="-"
 fi
 fuzz_seconds=$(cat build-fuzz/fuzz_seconds 2>/dev/null || echo "?")
 
@@ -142,7 +148,16 @@ $tie_lines
 
 ## Sanitizers
 
-\`scripts/sanitize.sh\` builds everything with ASan + UBSan (clang, build-fuzz) and runs the whole CTest suite once:
-$sanitize
+\`nice -n 10 scripts/sanitize.sh\` builds everything but the Python module with ASan + UBSan (g++ 12,
+\`-fsanitize=address,undefined -fno-sanitize-recover=undefined\`, RelWithDebInfo) into \`build-asan\` and runs the
+whole CTest suite once. Runtime options (${sanitize_options:-none recorded}): leak detection is off because PoCL and
+LLVM keep their compiler caches and threads until exit; every other finding aborts the test. Last run ${sanitize_date}:
+
+    $sanitize
+${sanitize_failed:+
+Failed under the sanitizers:
+$sanitize_failed
+}
+FINDINGS_PLACEHOLDER
 EOF
 echo "docs/reliability.md written"

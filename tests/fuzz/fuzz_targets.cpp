@@ -19,8 +19,13 @@
 namespace vh::fuzz {
 
 const std::vector<Target>& targets() {
-    static const std::vector<Target> all = {{"nrrd", ".nrrd"},     {"metaimage", ".mha"}, {"nifti", ".nii"},
-                                            {"nifti_gz", ".nii.gz"}, {"tf", ".tf.json"},  {"histogram", ".json"}};
+    static const std::vector<Target> all = {
+        {"nrrd", ".nrrd"},      {"metaimage", ".mha"}, {"nifti", ".nii"},    {"nifti_gz", ".nii.gz"},
+        {"tf", ".tf.json"},     {"histogram", ".json"},
+        // The newer readers: VTK XML ImageData and legacy VTK, NIfTI-2 (seeded with NIfTI-2 headers), and the
+        // TF importers told by content (XML: Inviwo, Voreen, Slicer presets; text: ImageVis3D .1dt, Slicer .vp).
+        {"vti", ".vti"},        {"vtk", ".vtk"},       {"nifti2", ".nii"},   {"tf_xml", ".xml"},
+        {"tf_1dt", ".1dt"},     {"tf_vp", ".vp"}};
     return all;
 }
 
@@ -76,10 +81,11 @@ Outcome run_target(const Target& t, const std::uint8_t* data, std::size_t size) 
     }
     Outcome outcome;
     try {
-        if (name == "nrrd" || name == "metaimage" || name == "nifti" || name == "nifti_gz") {
+        if (name == "nrrd" || name == "metaimage" || name == "nifti" || name == "nifti_gz" || name == "vti" ||
+            name == "vtk" || name == "nifti2") {
             const Volume v = read_volume(path);
             (void)v.min_max();
-        } else if (name == "tf") {
+        } else if (name == "tf" || name == "tf_xml" || name == "tf_1dt" || name == "tf_vp") {
             const TfTable table = read_tf_table_file(path, 256, 0.0, 1.0);
             (void)table;
         } else if (name == "histogram") {

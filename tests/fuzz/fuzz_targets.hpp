@@ -12,7 +12,8 @@ struct Target {
     const char* extension;  // the file name the reader sees ends with this
 };
 
-// nrrd, metaimage, nifti, nifti_gz (the input is gzipped before reading), tf, histogram (histogram and goal reader).
+// nrrd, metaimage, nifti, nifti_gz (the input is gzipped before reading), tf, histogram (histogram and goal reader),
+// vti, vtk, nifti2, tf_xml, tf_1dt, tf_vp.
 const std::vector<Target>& targets();
 const Target& target(const std::string& name);
 
