@@ -152,7 +152,9 @@ Volume read_nrrd(const std::string& path) {
             if (!std::isnan(*v)) spacing[a] = std::fabs(*v);  // NaN = unknown: keep 1
         }
     } else if (const auto mins = field("axis mins"), maxs = field("axis maxs"); mins && maxs) {
-        spacing = nrrd_spacing_from_extent(header, *mins, *maxs, field("centers"), sizes, axes);
+        // "centers" in the NRRD format page; teem's unu writes (and reads) the synonym "centerings".
+        const auto centers = field("centers") ? field("centers") : field("centerings");
+        spacing = nrrd_spacing_from_extent(header, *mins, *maxs, centers, sizes, axes);
     }
     for (int a = 0; a < 3; ++a)
         if (!std::isfinite(spacing[a]) || spacing[a] <= 0)

@@ -46,8 +46,8 @@ void expect_matches_nibabel(const std::string& file, const std::string& report, 
     ASSERT_GE(shape.size(), 3u);
     for (int a = 0; a < 3; ++a) {
         EXPECT_EQ(v.dims[a], static_cast<std::int64_t>(shape[a])) << "axis " << a;
-        EXPECT_DOUBLE_EQ(v.spacing[a], static_cast<double>(static_cast<float>(zooms[a])))  // pixdim is float32
-            << "axis " << a;
+        // nibabel's zooms: pixdim as stored (float32 in NIfTI-1/Analyze, float64 in NIfTI-2), printed exactly.
+        EXPECT_EQ(v.spacing[a], zooms[a]) << "axis " << a;
     }
     ASSERT_EQ(values.size(), static_cast<std::size_t>(v.voxel_count()));
     for (std::int64_t i = 0; i < v.voxel_count(); ++i) ASSERT_EQ(v.value_at(i), values[i]) << "voxel " << i;
@@ -120,7 +120,7 @@ void expect_matches_unu(const std::string& stem, const std::array<double, 3>& sp
 
 TEST(ToolVolumes, UnuEncodingsAndTypes) {
     for (const char* stem : {"nrrd_int_bzip2", "nrrd_int_ascii", "nrrd_int_hex", "nrrd_double_raw"}) {
-        EXPECT_EQ(read_head(tool_file(std::string(stem) + ".head.txt")).at("encoding"),
+        EXPECT_EQ(lower_text(read_head(tool_file(std::string(stem) + ".head.txt")).at("encoding")),
                   std::string(stem).substr(std::string(stem).rfind('_') + 1));
         expect_matches_unu(stem, {0.5, 1.5, 3.0});
     }
