@@ -69,6 +69,29 @@ else
 fi
 fuzz_seconds=$(cat build-fuzz/fuzz_seconds 2>/dev/null || echo "?")
 
+# What these tests and campaigns found and what was fixed (kept here so the report stays generated).
+findings=$(cat <<'FOUND'
+## Found by these tests
+
+- `src/render/kernel_view.cpp` (found by `ExactTies`): the kernels ran with float-precision ray positions (about
+  1e-6 voxel) because every `lo` half of the hi/lo split was 0, so samples up to ~1.5e-6 voxel from a
+  nearest-neighbour tie took the other voxel (the issue's 4.7e-7 and 9.4e-7). Cause, read in the assembly of the
+  real translation unit (`g++ -O3 -S` with the project's flags): GCC 12.2's SLP vectorizer packs axes 0 and 1 of
+  the split into one vector(2) double, and a later fold rewrites the vector round trip `(vector double)(vector
+  float)v` to `v`, so `lo = v - v` (`cvtpd2ps` for hi, then `subpd %xmm0,%xmm0`); the scalar axis 2 keeps
+  `cvtsd2ss`/`cvtss2sd` and was right. Not excess precision or FP contraction (`-ffp-contract=off` changes
+  nothing); `-O2`, `-fno-tree-slp-vectorize` and clang 14 are right. A four-line reproducer (two axes,
+  `__restrict`) shows it outside the project, which is why a one-axis test "did not reproduce". Fixed with a
+  volatile load that keeps the halves from being vectorized together (the comment gives the reason);
+  `KernelView.LoHalfIsTheRoundingError` checks the split directly and `ExactTies` finds no disagreement.
+- `src/io/nrrd_reader.cpp` (found by the files `unu` wrote, tests/data/tools): teem writes the centring of
+  `axis mins`/`axis maxs` files as `centerings:`, the reader looked only for the format page's `centers:`, so node
+  axes got (max - min)/N instead of (max - min)/(N - 1) (1 instead of teem's 1.5). Both spellings are read now.
+- `tests/fuzz/CMakeLists.txt`: the fuzz readers library did not link GDCM, pugixml and libbz2 since the DICOM, VTK
+  and bzip2 readers joined `src/io`, so `scripts/fuzz.sh` could not build. Linked; six harnesses were added for
+  the newer readers (vti, vtk, nifti2, tf_xml, tf_1dt, tf_vp), seeded from tests/data.
+FOUND
+)
 cat > docs/reliability.md <<EOF
 # Reliability: what vishist promises and the figures behind it
 
@@ -158,6 +181,6 @@ ${sanitize_failed:+
 Failed under the sanitizers:
 $sanitize_failed
 }
-FINDINGS_PLACEHOLDER
+$findings
 EOF
 echo "docs/reliability.md written"

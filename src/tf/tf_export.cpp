@@ -56,7 +56,7 @@ TransferFunction in_space(const TransferFunction& tf, bool data_space, const std
         throw UsageError(std::string("exporting ") + (tf.data_space ? "a data-space" : "a normalised") + " TF to " +
                          format + " needs --range LO HI (the value range its x " +
                          (tf.data_space ? "is normalised over" : "maps to") + ")");
-    const auto [lo, hi] = *range;
+    const double lo = range->first, hi = range->second;  // not a structured binding: clang 14 cannot capture one
     if (!(hi > lo)) throw UsageError("--range needs LO < HI");
     TransferFunction out = tf;
     out.data_space = data_space;
