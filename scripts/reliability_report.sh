@@ -51,9 +51,10 @@ for t in nrrd metaimage nifti nifti_gz tf histogram vti vtk nifti2 tf_xml tf_1dt
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo "?")
     crashes=$(ls build-fuzz/crashes 2>/dev/null | grep -c "^${t}_" || true)
     corpus=$(ls "build-fuzz/corpus/$t" 2>/dev/null | wc -l)
-    fuzz_rows+="| $t | ${execs} | ${corpus} | ${crashes} |"$'\n'
+    secs=$(grep -ao 'Done [0-9]* runs in [0-9]* second' "$log" | tail -1 | awk '{print $5}')
+    fuzz_rows+="| $t | ${secs:-?} | ${execs} | ${corpus} | ${crashes} |"$'\n'
   else
-    fuzz_rows+="| $t | not run here (scripts/fuzz.sh) | | |"$'\n'
+    fuzz_rows+="| $t | | not run here (scripts/fuzz.sh) | | |"$'\n'
   fi
 done
 if [ -f build-asan/sanitize.log ]; then
@@ -67,7 +68,6 @@ else
   sanitize_failed=""
   sanitize_date="-"
 fi
-fuzz_seconds=$(cat build-fuzz/fuzz_seconds 2>/dev/null || echo "?")
 
 # What these tests and campaigns found and what was fixed (kept here so the report stays generated).
 findings=$(cat <<'FOUND'
@@ -148,11 +148,13 @@ $replay
 ## Fuzzing (libFuzzer, ASan + UBSan)
 
 \`scripts/fuzz.sh SECONDS\` builds \`build-fuzz\` with clang (\`-DVISHIST_FUZZ=ON\`) and fuzzes each target SECONDS
-seconds from \`tests/fuzz/corpus\` (last run: ${fuzz_seconds} s per target). No crash, sanitizer report or broken promise
+seconds from \`tests/fuzz/corpus\` (the seconds column is libFuzzer's own "Done N runs in S seconds"). Each
+execution writes the input to a file and reads it through the CLI's readers, under ASan + UBSan, on the shared
+machine, so a few to a few tens of executions per second are expected there. No crash, sanitizer report or broken promise
 (an error that is not one line naming the file) was found where the crash column says 0.
 
-| target | executions | corpus inputs | crashes |
-|---|---|---|---|
+| target | seconds | executions | corpus inputs | crashes |
+|---|---|---|---|---|
 $fuzz_rows
 ## Faults
 
