@@ -22,13 +22,14 @@ struct TransferFunction {
     std::vector<OpacityPoint> opacity;
     std::vector<ColorPoint> color;
     bool data_space = false;  // x given in data values rather than normalised [0,1]
+    std::string source;       // file path or a description such as "ramp"
+    // (After `source`, so that aggregate initialisers of the fields above keep working.)
     // World distance the opacities hold for (Slicer/VTK scalarOpacityUnitDistance d); 0: they hold for the reference
     // step Δ0 as every vishist table does. sample_table converts them, α' = 1 - (1-α)^(Δ0/d) (docs/semantics.md).
     double opacity_unit_distance = 0.0;
     // Δ0 = min voxel spacing (world units) of the volume the TF is sampled for; used only with a unit distance
     // (bind_reference_step sets it; 0 = not bound).
     double reference_step = 0.0;
-    std::string source;       // file path or a description such as "ramp"
 };
 
 // The default TF: a ramp alpha = x.
