@@ -63,7 +63,7 @@ if [ -f build-asan/sanitize.log ]; then
   sanitize_failed=$(sed -n '/The following tests FAILED/,$p' build-asan/sanitize.log | grep -E '^\s+[0-9]+ - ' | sed 's/^\s*/    /' || true)
   sanitize_date=$(date -u -r build-asan/sanitize.log +%Y-%m-%d)
 else
-  sanitize_options=""
+  sanitize_options="the script sets ASAN_OPTIONS=detect_leaks=0, UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
   sanitize="not run here (scripts/sanitize.sh writes build-asan/sanitize.log)"
   sanitize_failed=""
   sanitize_date="-"
@@ -89,7 +89,9 @@ findings=$(cat <<'FOUND'
   axes got (max - min)/N instead of (max - min)/(N - 1) (1 instead of teem's 1.5). Both spellings are read now.
 - `tests/fuzz/CMakeLists.txt`: the fuzz readers library did not link GDCM, pugixml and libbz2 since the DICOM, VTK
   and bzip2 readers joined `src/io`, so `scripts/fuzz.sh` could not build. Linked; six harnesses were added for
-  the newer readers (vti, vtk, nifti2, tf_xml, tf_1dt, tf_vp), seeded from tests/data.
+  the newer readers (vti, vtk, nifti2, tf_xml, tf_1dt, tf_vp), seeded from tests/data. clang 14 (the fuzz build)
+  also refused a lambda capturing a structured binding in `src/tf/tf_export.cpp` (C++20 allows it from clang 16):
+  rewritten with plain variables.
 FOUND
 )
 cat > docs/reliability.md <<EOF
