@@ -45,24 +45,55 @@ tie_lines=$("$build/tests/test_render" --gtest_filter='ExactTies.Disagreements*'
 
 # 4. Fuzzing and sanitizers, from the logs of scripts/fuzz.sh and scripts/sanitize.sh (build-fuzz/).
 fuzz_rows=""
-for t in nrrd metaimage nifti nifti_gz tf histogram; do
+for t in nrrd metaimage nifti nifti_gz tf histogram vti vtk nifti2 tf_xml tf_1dt tf_vp; do
   log="build-fuzz/fuzz_$t.log"
   if [ -f "$log" ]; then
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo "?")
     crashes=$(ls build-fuzz/crashes 2>/dev/null | grep -c "^${t}_" || true)
     corpus=$(ls "build-fuzz/corpus/$t" 2>/dev/null | wc -l)
-    fuzz_rows+="| $t | ${execs} | ${corpus} | ${crashes} |"$'\n'
+    secs=$(grep -ao 'Done [0-9]* runs in [0-9]* second' "$log" | tail -1 | awk '{print $5}')
+    fuzz_rows+="| $t | ${secs:-?} | ${execs} | ${corpus} | ${crashes} |"$'\n'
   else
-    fuzz_rows+="| $t | not run here (scripts/fuzz.sh) | | |"$'\n'
+    fuzz_rows+="| $t | | not run here (scripts/fuzz.sh) | | |"$'\n'
   fi
 done
-if [ -f build-fuzz/sanitize.log ]; then
-  sanitize=$(grep -E "tests passed|tests failed" build-fuzz/sanitize.log | tail -1)
+if [ -f build-asan/sanitize.log ]; then
+  sanitize_options=$(sed -n '1s/^sanitize: //p' build-asan/sanitize.log)
+  sanitize=$(grep -E "tests passed|tests failed" build-asan/sanitize.log | tail -1)
+  sanitize_failed=$(sed -n '/The following tests FAILED/,$p' build-asan/sanitize.log | grep -E '^\s+[0-9]+ - ' | sed 's/^\s*/    /' || true)
+  sanitize_date=$(date -u -r build-asan/sanitize.log +%Y-%m-%d)
 else
-  sanitize="not run here (scripts/sanitize.sh writes build-fuzz/sanitize.log)"
+  sanitize_options="the script sets ASAN_OPTIONS=detect_leaks=0, UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
+  sanitize="not run here (scripts/sanitize.sh writes build-asan/sanitize.log)"
+  sanitize_failed=""
+  sanitize_date="-"
 fi
-fuzz_seconds=$(cat build-fuzz/fuzz_seconds 2>/dev/null || echo "?")
 
+# What these tests and campaigns found and what was fixed (kept here so the report stays generated).
+findings=$(cat <<'FOUND'
+## Found by these tests
+
+- `src/render/kernel_view.cpp` (found by `ExactTies`): the kernels ran with float-precision ray positions (about
+  1e-6 voxel) because every `lo` half of the hi/lo split was 0, so samples up to ~1.5e-6 voxel from a
+  nearest-neighbour tie took the other voxel (the issue's 4.7e-7 and 9.4e-7). Cause, read in the assembly of the
+  real translation unit (`g++ -O3 -S` with the project's flags): GCC 12.2's SLP vectorizer packs axes 0 and 1 of
+  the split into one vector(2) double, and a later fold rewrites the vector round trip `(vector double)(vector
+  float)v` to `v`, so `lo = v - v` (`cvtpd2ps` for hi, then `subpd %xmm0,%xmm0`); the scalar axis 2 keeps
+  `cvtsd2ss`/`cvtss2sd` and was right. Not excess precision or FP contraction (`-ffp-contract=off` changes
+  nothing); `-O2`, `-fno-tree-slp-vectorize` and clang 14 are right. A four-line reproducer (two axes,
+  `__restrict`) shows it outside the project, which is why a one-axis test "did not reproduce". Fixed with a
+  volatile load that keeps the halves from being vectorized together (the comment gives the reason);
+  `KernelView.LoHalfIsTheRoundingError` checks the split directly and `ExactTies` finds no disagreement.
+- `src/io/nrrd_reader.cpp` (found by the files `unu` wrote, tests/data/tools): teem writes the centring of
+  `axis mins`/`axis maxs` files as `centerings:`, the reader looked only for the format page's `centers:`, so node
+  axes got (max - min)/N instead of (max - min)/(N - 1) (1 instead of teem's 1.5). Both spellings are read now.
+- `tests/fuzz/CMakeLists.txt`: the fuzz readers library did not link GDCM, pugixml and libbz2 since the DICOM, VTK
+  and bzip2 readers joined `src/io`, so `scripts/fuzz.sh` could not build. Linked; six harnesses were added for
+  the newer readers (vti, vtk, nifti2, tf_xml, tf_1dt, tf_vp), seeded from tests/data. clang 14 (the fuzz build)
+  also refused a lambda capturing a structured binding in `src/tf/tf_export.cpp` (C++20 allows it from clang 16):
+  rewritten with plain variables.
+FOUND
+)
 cat > docs/reliability.md <<EOF
 # Reliability: what vishist promises and the figures behind it
 
@@ -119,11 +150,13 @@ $replay
 ## Fuzzing (libFuzzer, ASan + UBSan)
 
 \`scripts/fuzz.sh SECONDS\` builds \`build-fuzz\` with clang (\`-DVISHIST_FUZZ=ON\`) and fuzzes each target SECONDS
-seconds from \`tests/fuzz/corpus\` (last run: ${fuzz_seconds} s per target). No crash, sanitizer report or broken promise
+seconds from \`tests/fuzz/corpus\` (the seconds column is libFuzzer's own "Done N runs in S seconds"). Each
+execution writes the input to a file and reads it through the CLI's readers, under ASan + UBSan, on the shared
+machine, so a few to a few tens of executions per second are expected there. No crash, sanitizer report or broken promise
 (an error that is not one line naming the file) was found where the crash column says 0.
 
-| target | executions | corpus inputs | crashes |
-|---|---|---|---|
+| target | seconds | executions | corpus inputs | crashes |
+|---|---|---|---|---|
 $fuzz_rows
 ## Faults
 
@@ -142,7 +175,16 @@ $tie_lines
 
 ## Sanitizers
 
-\`scripts/sanitize.sh\` builds everything with ASan + UBSan (clang, build-fuzz) and runs the whole CTest suite once:
-$sanitize
+\`nice -n 10 scripts/sanitize.sh\` builds everything but the Python module with ASan + UBSan (g++ 12,
+\`-fsanitize=address,undefined -fno-sanitize-recover=undefined\`, RelWithDebInfo) into \`build-asan\` and runs the
+whole CTest suite once. Runtime options (${sanitize_options:-none recorded}): leak detection is off because PoCL and
+LLVM keep their compiler caches and threads until exit; every other finding aborts the test. Last run ${sanitize_date}:
+
+    $sanitize
+${sanitize_failed:+
+Failed under the sanitizers:
+$sanitize_failed
+}
+$findings
 EOF
 echo "docs/reliability.md written"

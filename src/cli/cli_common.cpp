@@ -92,6 +92,12 @@ TransferFunction load_tf(const std::string& path) {
     return std::move(imported.tf);
 }
 
+TransferFunction load_tf(const std::string& path, const Volume& volume) {
+    TransferFunction tf = load_tf(path);
+    bind_reference_step(tf, volume.spacing);
+    return tf;
+}
+
 void add_progress_options(CLI::App& cmd, ProgressOptions& o) {
     CLI::Option* on = cmd.add_flag("--progress", o.on,
                                    "Show progress (done/total, time left) on stderr even when it is not a terminal");

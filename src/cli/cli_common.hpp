@@ -50,6 +50,9 @@ KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& prec
 
 // The TF file (or the ramp alpha = x when empty) sampled into a table over the volume's value range.
 TransferFunction load_tf(const std::string& path);
+// The same for sampling over `volume`: its opacities converted to the volume's reference step when the file gives
+// them per a unit distance (Slicer scalarOpacityUnitDistance).
+TransferFunction load_tf(const std::string& path, const Volume& volume);
 
 // --progress / --no-progress: the progress line on stderr (docs/reliability.md, "Progress and Ctrl-C"). By default it is drawn when
 // stderr is a terminal, rewritten in place; --progress writes it also into a file or pipe, one line per update;

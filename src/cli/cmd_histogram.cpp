@@ -56,7 +56,7 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     const auto t0 = std::chrono::steady_clock::now();
     const HistogramSettings settings = resolve(o.settings);
     const Volume volume = load_volume(o.volume);
-    const TransferFunction tf = load_tf(o.tf);
+    const TransferFunction tf = load_tf(o.tf, volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
     const KernelConfig config = kernel_config_for(runtime, o.precision);
     if (const int slabs = o.slabs > 0 ? o.slabs : slabs_for_device(runtime, volume); slabs > 1) {

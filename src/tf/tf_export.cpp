@@ -56,7 +56,7 @@ TransferFunction in_space(const TransferFunction& tf, bool data_space, const std
         throw UsageError(std::string("exporting ") + (tf.data_space ? "a data-space" : "a normalised") + " TF to " +
                          format + " needs --range LO HI (the value range its x " +
                          (tf.data_space ? "is normalised over" : "maps to") + ")");
-    const auto [lo, hi] = *range;
+    const double lo = range->first, hi = range->second;  // not a structured binding: clang 14 cannot capture one
     if (!(hi > lo)) throw UsageError("--range needs LO < HI");
     TransferFunction out = tf;
     out.data_space = data_space;
@@ -108,6 +108,7 @@ std::string to_vishist(const TransferFunction& tf) {
     doc["space"] = tf.data_space ? "data" : "normalized";
     doc["opacity"] = nlohmann::json::array();
     for (const auto& p : tf.opacity) doc["opacity"].push_back({p.x, p.alpha});
+    if (tf.opacity_unit_distance > 0.0) doc["opacity_unit_distance"] = tf.opacity_unit_distance;
     if (!tf.color.empty()) {
         doc["color"] = nlohmann::json::array();
         for (const auto& p : tf.color) doc["color"].push_back({p.x, p.rgb[0], p.rgb[1], p.rgb[2]});
