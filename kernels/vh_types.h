@@ -84,6 +84,15 @@ typedef struct VhPopulationViewsLaunch {
     vh_int unused;
 } VhPopulationViewsLaunch;
 
+/* single_tf_pairs and single_tf_walk (single_tf.cl): the run cache's rays, the bins, the distinct (class, length)
+   pairs of its runs, the fixed-point scale (2^s, exact in float; the kernels work in double). */
+typedef struct VhSingleTfLaunch {
+    vh_int rays;
+    vh_int bins;
+    vh_int pairs;
+    vh_float fixed_scale;
+} VhSingleTfLaunch;
+
 /* forward_sums and backward_keep (gradient.cl): the rays of one view's run cache, its bins and classes, and the
    fixed-point scale of the sums (2^s, exact in float; the kernel works in double). */
 typedef struct VhGradientLaunch {
@@ -120,6 +129,8 @@ static_assert(sizeof(VhPopulationLaunch) == 16 && offsetof(VhPopulationLaunch, f
               "VhPopulationLaunch layout must match OpenCL C");
 static_assert(sizeof(VhPopulationViewsLaunch) == 16 && offsetof(VhPopulationViewsLaunch, bins) == 8,
               "VhPopulationViewsLaunch layout must match OpenCL C");
+static_assert(sizeof(VhSingleTfLaunch) == 16 && offsetof(VhSingleTfLaunch, fixed_scale) == 12,
+              "VhSingleTfLaunch layout must match OpenCL C");
 static_assert(sizeof(VhGradientLaunch) == 16 && offsetof(VhGradientLaunch, fixed_scale) == 12,
               "VhGradientLaunch layout must match OpenCL C");
 #endif

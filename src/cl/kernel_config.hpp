@@ -30,6 +30,9 @@ struct KernelConfig {
     int population_lanes = 8;
     int population_max_chunks = 16;
     int population_rays_per_item = 256;
+    // single_tf.cl: one TF at a view walks the compacted run cache instead of a population launch of VH_LANES lanes
+    // (same sums bit for bit); off: the population launch serves one TF too.
+    bool single_tf_path = true;
     // volume_renderer.cl and slice_counts.cl: one ray per work-item, image_group x image_group work-groups.
     int image_group = 8;
 };

@@ -124,8 +124,11 @@ bool HistogramEngine::run_cache_applies(const std::vector<TfTable>& tfs, const H
 
 const RunCache& HistogramEngine::run_cache(const HistogramSettings& settings, const View& view) {
     const std::pair<double, double> range = value_range(settings);
-    if (!run_cache_ || !run_cache_->matches(settings, view, range))
+    if (!run_cache_ || !run_cache_->matches(settings, view, range)) {
+        single_tf_cache_.reset();
+        single_tf_tried_ = false;
         run_cache_ = build_run_cache(*device_volume_, config_, settings, view, range);
+    }
     return *run_cache_;
 }
 
@@ -140,7 +143,13 @@ HistogramEngine::RunCacheBuffers HistogramEngine::run_cache_buffers(const Histog
 std::vector<ViewHistogram> HistogramEngine::evaluate_runs(const std::vector<TfTable>& tfs, const View& view,
                                                           std::size_t first, std::size_t count) {
     const RunCache& cache = *run_cache_;
-    const PopulationSums sums = run_population(*device_volume_, config_, cache, tfs, first, count);
+    if (count == 1 && config_.single_tf_path && !single_tf_tried_) {
+        single_tf_tried_ = true;
+        single_tf_cache_ = compact_run_cache(*device_volume_, cache);
+    }
+    const PopulationSums sums = count == 1 && config_.single_tf_path && single_tf_cache_
+                                    ? run_single_tf(*device_volume_, config_, cache, *single_tf_cache_, tfs[first])
+                                    : run_population(*device_volume_, config_, cache, tfs, first, count);
     timing_.kernel_ms = sums.kernel_ms;
     timing_.samples = cache.info.samples * count;
     const std::size_t bins = static_cast<std::size_t>(cache.settings.bins);

@@ -12,6 +12,7 @@
 #include "render/cpu_reference.hpp"
 #include "render/device_volume.hpp"
 #include "render/run_cache.hpp"
+#include "render/single_tf.hpp"
 #include "render/view_geometry.hpp"
 #include "tf/transfer_function.hpp"
 #include "vh_types.h"
@@ -96,6 +97,8 @@ private:
     EngineTiming timing_;
     std::uint64_t evaluations_ = 0;
     std::shared_ptr<const RunCache> run_cache_;
+    std::shared_ptr<const SingleTfCache> single_tf_cache_;  // run_cache_ compacted for one-TF calls (single_tf.cl)
+    bool single_tf_tried_ = false;                          // compaction of run_cache_ attempted
     std::shared_ptr<const MultiViewRunCache> multi_view_cache_;  // compute_many_views
 };
 
