@@ -139,6 +139,24 @@ void BM_PopulationCached(benchmark::State& state) {
 }
 BENCHMARK(BM_PopulationCached)->ArgName("ray_spacing")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 
+// A new TF at one view (an editor's edit), engine at ray spacing 1, view (0, 0): single = 1 walks the compacted run
+// cache (kernels/single_tf.cl), 0 the population launch of 8 lanes as before; caches built outside the timing.
+void BM_OneTfCached(benchmark::State& state) {
+    const Volume& volume = engine_volume(VoxelType::UInt8);
+    HistogramSettings settings;
+    KernelConfig config = default_kernel_config(runtime().info().type);
+    config.single_tf_path = state.range(0) == 1;
+    HistogramEngine engine(runtime(), volume, config);
+    const auto tfs = population(60, settings.tf_entries);
+    engine.compute_many({tfs[0]}, settings, {0, 0});
+    std::size_t next = 0;
+    for (auto _ : state) benchmark::DoNotOptimize(engine.compute_many({tfs[next++ % tfs.size()]}, settings, {0, 0}));
+    const auto info = *engine.run_cache_info();
+    state.counters["histograms/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["runs"] = static_cast<double>(info.runs);
+}
+BENCHMARK(BM_OneTfCached)->ArgName("single")->Arg(0)->Arg(1)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
 // A GA generation on a multi-view goal: 60 TFs on 8 yaws. one_launch = 1: compute_many_views (all views' run caches
 // concatenated, one launch; caches built once outside the timing); 0: compute_many per view, as without multi-view
 // support (it keeps one view's cache, so each view rebuilds its cache).
