@@ -26,8 +26,10 @@ VoxelType voxel_type_of(const py::dtype& dtype) {
 }
 
 // A 3D array indexed [z, y, x] (order "zyx", C order is x fastest) or [x, y, z] (order "xyz", e.g. nibabel).
+// A C-contiguous array (order "zyx") is borrowed, not copied, unless `copy`: the Volume holds a reference to the array
+// (released with the GIL held), so numpy keeps the buffer alive while the Volume or a Session over it lives.
 Volume volume_from_array(const py::array& array, std::array<double, 3> spacing, const std::string& order,
-                         const std::string& name) {
+                         const std::string& name, bool copy) {
     if (array.ndim() != 3) throw Error(name + ": volume arrays must be 3D (got " + std::to_string(array.ndim()) + "D)");
     if (order != "zyx" && order != "xyz") throw Error("order must be \"zyx\" or \"xyz\" (got \"" + order + "\")");
     const VoxelType type = voxel_type_of(array.dtype());
@@ -38,8 +40,14 @@ Volume volume_from_array(const py::array& array, std::array<double, 3> spacing, 
         strides[a] = array.strides(axis);
     }
     const auto size = static_cast<std::int64_t>(voxel_size(type));
-    if (strides[0] == size && strides[1] == size * dims[0] && strides[2] == size * dims[0] * dims[1])
-        return Volume::from_memory(array.data(), dims, type, spacing, name);
+    if (strides[0] == size && strides[1] == size * dims[0] && strides[2] == size * dims[0] * dims[1]) {
+        if (copy) return Volume::from_memory(array.data(), dims, type, spacing, name);
+        std::shared_ptr<const void> owner(new py::object(array), [](const void* p) {
+            py::gil_scoped_acquire gil;
+            delete static_cast<const py::object*>(p);
+        });
+        return Volume::borrow(std::move(owner), array.data(), dims, type, spacing, name);
+    }
     return Volume::from_strided(array.data(), dims, strides, type, spacing, name);
 }
 
@@ -144,12 +152,15 @@ PYBIND11_MODULE(_vishist, m) {
                     py::arg("spacing") = py::none(), py::arg("big_endian") = false, py::arg("byte_skip") = 0)
         .def_static("from_array", &volume_from_array, py::arg("array"),
                     py::arg("spacing") = std::array<double, 3>{1.0, 1.0, 1.0}, py::arg("order") = "zyx",
-                    py::arg("name") = "<array>")
+                    py::arg("name") = "<array>", py::arg("copy") = false)
         .def_property_readonly("dims", &Volume::dims)
         .def_property_readonly("spacing", &Volume::spacing)
         .def_property_readonly("type", [](const Volume& v) { return to_string(v.type()); })
         .def_property_readonly("name", &Volume::name)
         .def_property_readonly("min_max", &Volume::min_max)
+        .def_property_readonly("borrowed", &Volume::borrowed, "True when the voxels are a numpy array's memory (no copy)")
+        .def_property_readonly("data_address", [](const Volume& v) { return reinterpret_cast<std::uintptr_t>(v.data()); },
+                               "Address of the voxels (equals array.ctypes.data for a borrowed array)")
         .def("to_array", [](const Volume& v) {
             const auto d = v.dims();
             const std::vector<py::ssize_t> shape{d[2], d[1], d[0]};

@@ -46,6 +46,12 @@ public:
     // `name` stands for the path in messages and histogram files. Throws Error for bad dims, spacing or values.
     static Volume from_memory(const void* voxels, std::array<std::int64_t, 3> dims, VoxelType type,
                               std::array<double, 3> spacing = {1.0, 1.0, 1.0}, const std::string& name = "<memory>");
+    // Zero-copy: the volume reads the caller's dims[0]*dims[1]*dims[2] voxels in place (host byte order, x fastest)
+    // for as long as it, a copy of it or a Session over it lives; `owner` (may be null) is held that long, and the
+    // voxels must not change meanwhile. Throws Error like from_memory.
+    static Volume borrow(std::shared_ptr<const void> owner, const void* voxels, std::array<std::int64_t, 3> dims,
+                         VoxelType type, std::array<double, 3> spacing = {1.0, 1.0, 1.0},
+                         const std::string& name = "<memory>");
     // Like from_memory, with the voxels gathered through byte strides (strides[0] between x neighbours, ...).
     static Volume from_strided(const void* voxels, std::array<std::int64_t, 3> dims,
                                std::array<std::int64_t, 3> byte_strides, VoxelType type,
@@ -57,6 +63,7 @@ public:
     const std::string& name() const;
     std::pair<double, double> min_max() const;  // the default value range
     const void* data() const;                   // the voxels (host byte order)
+    bool borrowed() const;                      // made by borrow: data() is the caller's memory
 
     struct Impl;
     explicit Volume(std::shared_ptr<const Impl> impl);

@@ -24,10 +24,11 @@ _HISTOGRAM_KEYS = ("bins", "tf_entries", "step", "ray_spacing", "ert", "interpol
 _RENDER_KEYS = ("step", "ray_spacing", "tf_entries", "interpolation", "range", "background", "shading", "precision")
 
 
-def volume(source, spacing=(1.0, 1.0, 1.0), order="zyx", name=None, **raw):
+def volume(source, spacing=(1.0, 1.0, 1.0), order="zyx", name=None, copy=False, **raw):
     """A Volume from a file path (raw files take dims=, type=, spacing=, big_endian=, byte_skip=) or a 3D numpy
     array of uint8/uint16/int16/float32 indexed [z, y, x] (order="xyz" for [x, y, z] arrays such as nibabel's).
-    The voxels are copied once into the volume (a contiguous array in one block, any other layout gathered)."""
+    A C-contiguous array is used in place, without a copy (the Volume keeps a reference to it; do not write to the
+    array while the Volume or a Session over it lives, or pass copy=True); any other layout is gathered into a copy."""
     if isinstance(source, Volume):
         return source
     if isinstance(source, str):
@@ -42,7 +43,7 @@ def volume(source, spacing=(1.0, 1.0, 1.0), order="zyx", name=None, **raw):
         raise Error("volume arrays must be in native byte order (got %s); convert with .astype(%r)"
                     % (array.dtype.str, array.dtype.newbyteorder("=").str))
     return Volume.from_array(array, spacing=tuple(float(s) for s in spacing), order=order,
-                             name=name or "<array>")
+                             name=name or "<array>", copy=bool(copy))
 
 
 def transfer_function(tf=None):

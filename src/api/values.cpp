@@ -65,6 +65,21 @@ Volume Volume::from_memory(const void* voxels, std::array<std::int64_t, 3> dims,
     });
 }
 
+Volume Volume::borrow(std::shared_ptr<const void> owner, const void* voxels, std::array<std::int64_t, 3> dims,
+                      VoxelType type, std::array<double, 3> spacing, const std::string& name) {
+    return guarded([&] {
+        const std::uint64_t bytes = checked_bytes(dims, type, name);
+        if (voxels == nullptr) throw vh::InputError(name, "no voxel data");
+        vh::Volume v;
+        v.path = name;
+        v.dims = dims;
+        v.spacing = spacing;
+        v.type = to_internal(type);
+        v.data = vh::VoxelBuffer::borrow(std::move(owner), static_cast<const std::byte*>(voxels), bytes);
+        return Volume(make_impl(std::move(v)));
+    });
+}
+
 Volume Volume::from_strided(const void* voxels, std::array<std::int64_t, 3> dims,
                             std::array<std::int64_t, 3> strides, VoxelType type, std::array<double, 3> spacing,
                             const std::string& name) {
@@ -100,6 +115,7 @@ VoxelType Volume::type() const { return from_internal(impl_->volume.type); }
 const std::string& Volume::name() const { return impl_->volume.path; }
 std::pair<double, double> Volume::min_max() const { return impl_->min_max; }
 const void* Volume::data() const { return impl_->volume.data.data(); }
+bool Volume::borrowed() const { return impl_->volume.data.borrowed(); }
 
 std::vector<Device> devices() {
     return guarded([] {

@@ -46,6 +46,8 @@ DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
     const std::string ext = device.getInfo<CL_DEVICE_EXTENSIONS>();
     info.fp64 = ext.find("cl_khr_fp64") != std::string::npos;
     info.int64_atomics = ext.find("cl_khr_int64_base_atomics") != std::string::npos;
+    info.host_unified_memory = device.getInfo<CL_DEVICE_HOST_UNIFIED_MEMORY>() == CL_TRUE;
+    info.base_address_align = device.getInfo<CL_DEVICE_MEM_BASE_ADDR_ALIGN>() / 8;
     return info;
 }
 

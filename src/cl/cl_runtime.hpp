@@ -21,6 +21,8 @@ struct DeviceInfo {
     std::uint64_t local_memory = 0;
     bool fp64 = false;
     bool int64_atomics = false;
+    bool host_unified_memory = false;        // CL_DEVICE_HOST_UNIFIED_MEMORY: device memory is host memory
+    std::uint64_t base_address_align = 0;    // CL_DEVICE_MEM_BASE_ADDR_ALIGN, in bytes
 };
 
 // Every device of every platform (empty when no OpenCL platform is installed).

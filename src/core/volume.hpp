@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/voxel_buffer.hpp"
+
 namespace vh {
 
 enum class VoxelType { UInt8, UInt16, Int16, Float32 };
@@ -22,7 +24,7 @@ struct Volume {
     std::array<std::int64_t, 3> dims{0, 0, 0};
     std::array<double, 3> spacing{1.0, 1.0, 1.0};
     VoxelType type = VoxelType::UInt8;
-    std::vector<std::byte> data;           // dims product * voxel_size(type) bytes
+    VoxelBuffer data;                      // dims product * voxel_size(type) bytes, owned or borrowed
     std::string format;                    // the format recognised, e.g. "NIfTI-1 (gzip)" (for `info` and messages)
     std::vector<std::string> details;      // what the reader found or did (stored type, scaling, orientation)
     std::vector<std::string> warnings;     // one-line warnings the CLI prints to stderr

@@ -255,7 +255,7 @@ Volume read_dicom(const std::string& path, const ReadOptions& options) {
     // Pixel data, slice by slice (GDCM decodes compressed transfer syntaxes).
     std::int64_t cols = 0, rows = 0;
     StoredType stored = StoredType::UInt16;
-    std::vector<std::byte> bytes;
+    VoxelBytes bytes;
     std::string syntax;
     std::string photometric;
     bool same_rescale = true;
@@ -310,7 +310,7 @@ Volume read_dicom(const std::string& path, const ReadOptions& options) {
             bytes.resize(at + slice_bytes);
             std::memcpy(bytes.data() + at, buffer.data(), slice_bytes);
         } else {
-            std::vector<std::byte> one(slice_bytes);
+            VoxelBytes one(slice_bytes);
             std::memcpy(one.data(), buffer.data(), slice_bytes);
             Converted d = convert_stored(std::move(one), static_cast<std::size_t>(cols * rows), t, kHostIsBigEndian,
                                          {1.0, 0.0}, true, src.fail_fn());
@@ -334,7 +334,7 @@ Volume read_dicom(const std::string& path, const ReadOptions& options) {
     } else {
         // Per-slice rescales: whole results are held as integers, others as float32.
         const bool whole = std::all_of(scaled.begin(), scaled.end(), [](double v) { return v == std::floor(v); });
-        std::vector<std::byte> values(scaled.size() * 8);
+        VoxelBytes values(scaled.size() * 8);
         for (std::size_t k = 0; k < scaled.size(); ++k) {
             if (whole) {
                 const auto v = static_cast<std::int64_t>(scaled[k]);

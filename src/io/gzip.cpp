@@ -145,7 +145,7 @@ void Inflater::read(std::byte* out, std::size_t n) {
 }
 
 void Inflater::skip(std::uint64_t n) {
-    std::vector<std::byte> scratch(static_cast<std::size_t>(std::min<std::uint64_t>(n, 1 << 16)));
+    VoxelBytes scratch(static_cast<std::size_t>(std::min<std::uint64_t>(n, 1 << 16)));
     while (n > 0) {
         const std::size_t chunk = static_cast<std::size_t>(std::min<std::uint64_t>(n, scratch.size()));
         read(scratch.data(), chunk);

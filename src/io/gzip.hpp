@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 #include <vector>
+#include "core/voxel_buffer.hpp"
 
 namespace vh {
 
@@ -54,7 +55,7 @@ private:
     std::uint64_t size_;
     std::uint64_t consumed_ = 0;  // input bytes handed to zlib so far (streaming: read from the source)
     ReadFn read_;                 // set when streaming
-    std::vector<std::byte> buffer_;
+    VoxelBytes buffer_;
     Format format_;
     FailFn fail_fn_;
     std::uint64_t produced_ = 0;

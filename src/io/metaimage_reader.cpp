@@ -125,7 +125,7 @@ Volume read_metaimage(const std::string& path) {
     if (header_size && *header_size >= 0) offset = static_cast<std::uint64_t>(*header_size);
 
     const std::uint64_t expected = payload_bytes(header, dims, type);
-    std::vector<std::byte> bytes =
+    VoxelBytes bytes =
         compressed ? read_compressed_payload(*data, offset, compressed_size, Inflater::Format::Auto, 0, expected)
                    : read_raw_payload(*data, offset, header_size == -1, expected);
     return make_volume(path, dims, spacing, type, std::move(bytes), big_endian);

@@ -180,7 +180,7 @@ Volume read_nifti(const std::string& path, const ReadOptions& options) {
 
     std::ifstream compressed;
     std::optional<Inflater> inflater;
-    std::vector<std::byte> hbytes(4);
+    VoxelBytes hbytes(4);
     if (gz) {
         if (size > kMaxVolumeBytes) hsrc.fail("compressed file of " + std::to_string(size) + " bytes is too large");
         compressed = open_input(hsrc);  // streamed: never held in memory beside the volume
@@ -259,7 +259,7 @@ Volume read_nifti(const std::string& path, const ReadOptions& options) {
                   ", more than the limit of " + std::to_string(kMaxVolumeBytes) + " bytes (too large for memory)");
     const std::uint64_t all_bytes = volume_bytes * static_cast<std::uint64_t>(volumes);
     const std::uint64_t skip = volume_bytes * static_cast<std::uint64_t>(options.volume_index);
-    std::vector<std::byte> bytes;
+    VoxelBytes bytes;
     if (gz) {
         if (vox_offset + all_bytes > max_inflated_size(size))
             hsrc.fail("truncated data: " + std::to_string(size) + " compressed bytes cannot hold the " +

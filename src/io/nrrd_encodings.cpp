@@ -20,21 +20,21 @@ std::string canonical(const std::string& encoding) {
     return e;
 }
 
-std::vector<std::byte> rest_of_file(const Source& src, std::uint64_t start) {
+VoxelBytes rest_of_file(const Source& src, std::uint64_t start) {
     const std::uint64_t size = file_size(src);
     if (start > size) src.fail("truncated data: data should start at byte " + std::to_string(start));
     if (size - start > 2 * kMaxVolumeBytes) src.fail("data of " + std::to_string(size - start) + " bytes is too large");
     return read_bytes(src, start, size - start);
 }
 
-std::vector<std::byte> bzip2_data(const Source& src, std::uint64_t start, std::uint64_t skip, std::uint64_t expected) {
-    std::vector<std::byte> in = rest_of_file(src, start);
+VoxelBytes bzip2_data(const Source& src, std::uint64_t start, std::uint64_t skip, std::uint64_t expected) {
+    VoxelBytes in = rest_of_file(src, start);
     bz_stream s{};
     if (BZ2_bzDecompressInit(&s, 0, 0) != BZ_OK) src.fail("bzip2: cannot start the decompressor");
     struct End { bz_stream* s; ~End() { BZ2_bzDecompressEnd(s); } } end{&s};
     s.next_in = reinterpret_cast<char*>(in.data());
     s.avail_in = static_cast<unsigned>(in.size());  // sizes above 4 GiB of bzip2 input are not expected
-    std::vector<std::byte> out(static_cast<std::size_t>(expected));
+    VoxelBytes out(static_cast<std::size_t>(expected));
     std::vector<char> scratch(1 << 16);
     std::uint64_t skipped = 0, produced = 0;
     int rc = BZ_OK;
@@ -71,9 +71,9 @@ std::vector<std::byte> bzip2_data(const Source& src, std::uint64_t start, std::u
     return out;
 }
 
-std::vector<std::byte> hex_data(const Source& src, std::uint64_t start, std::uint64_t expected) {
-    const std::vector<std::byte> in = rest_of_file(src, start);
-    std::vector<std::byte> out;
+VoxelBytes hex_data(const Source& src, std::uint64_t start, std::uint64_t expected) {
+    const VoxelBytes in = rest_of_file(src, start);
+    VoxelBytes out;
     out.reserve(static_cast<std::size_t>(expected));
     int half = -1;
     for (std::size_t i = 0; i < in.size(); ++i) {
@@ -97,11 +97,11 @@ std::vector<std::byte> hex_data(const Source& src, std::uint64_t start, std::uin
     return out;
 }
 
-std::vector<std::byte> ascii_data(const Source& src, std::uint64_t start, StoredType type, std::uint64_t count) {
-    const std::vector<std::byte> in = rest_of_file(src, start);
+VoxelBytes ascii_data(const Source& src, std::uint64_t start, StoredType type, std::uint64_t count) {
+    const VoxelBytes in = rest_of_file(src, start);
     const std::string_view text(reinterpret_cast<const char*>(in.data()), in.size());
     const std::size_t elem = stored_size(type);
-    std::vector<std::byte> out(static_cast<std::size_t>(count * elem));
+    VoxelBytes out(static_cast<std::size_t>(count * elem));
     std::uint64_t n = 0;
     std::size_t i = 0;
     const auto separator = [](char c) { return std::isspace(static_cast<unsigned char>(c)) || c == ','; };
@@ -130,7 +130,7 @@ bool is_extra_nrrd_encoding(const std::string& encoding) {
     return e == "bzip2" || e == "ascii" || e == "hex";
 }
 
-std::vector<std::byte> read_nrrd_encoded(const Source& data, std::uint64_t start, const std::string& encoding,
+VoxelBytes read_nrrd_encoded(const Source& data, std::uint64_t start, const std::string& encoding,
                                          std::uint64_t byte_skip, StoredType type, std::uint64_t count,
                                          bool& host_order) {
     const std::string e = canonical(encoding);

@@ -6,6 +6,7 @@
 
 #include "io/reader_util.hpp"
 #include "io/stored_type.hpp"
+#include "core/voxel_buffer.hpp"
 
 namespace vh::io_detail {
 
@@ -15,7 +16,7 @@ bool is_extra_nrrd_encoding(const std::string& encoding);
 // The `count` elements of `type` held from byte `start` of `data` in `encoding`, after `byte_skip` decoded bytes
 // (bzip2 only). Returns bytes in the file's byte order for bzip2 and hex; ascii values come back in host order
 // (`host_order` is set). Fails (naming the file) on truncated, corrupt or extra data.
-std::vector<std::byte> read_nrrd_encoded(const Source& data, std::uint64_t start, const std::string& encoding,
+VoxelBytes read_nrrd_encoded(const Source& data, std::uint64_t start, const std::string& encoding,
                                          std::uint64_t byte_skip, StoredType type, std::uint64_t count,
                                          bool& host_order);
 

@@ -201,7 +201,7 @@ Volume read_nrrd(const std::string& path) {
                     ", more than the limit of " + std::to_string(kMaxVolumeBytes) + " bytes (too large for memory)");
     const std::uint64_t expected = count * stored_size(*stored);
     start = skip_lines(*data, start, line_skip);
-    std::vector<std::byte> bytes;
+    VoxelBytes bytes;
     bool host_order = false;
     if (extra_encoding) {
         if (byte_skip == -1) header.fail("'byte skip: -1' is only allowed with raw encoding");

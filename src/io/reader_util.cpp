@@ -53,13 +53,13 @@ Inflater::ReadFn stream_reader(std::istream& in) {
     };
 }
 
-std::vector<std::byte> read_bytes(const Source& src, std::uint64_t offset, std::uint64_t n) {
+VoxelBytes read_bytes(const Source& src, std::uint64_t offset, std::uint64_t n) {
     if (n > std::numeric_limits<std::size_t>::max() ||
         n > static_cast<std::uint64_t>(std::numeric_limits<std::streamsize>::max()))
         src.fail("cannot read " + std::to_string(n) + " bytes at once");
     std::ifstream in = open_input(src);
     in.seekg(static_cast<std::streamoff>(offset));
-    std::vector<std::byte> out(static_cast<std::size_t>(n));
+    VoxelBytes out(static_cast<std::size_t>(n));
     in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(n));
     if (!in || static_cast<std::uint64_t>(in.gcount()) != n)
         src.fail("truncated: could read only " + std::to_string(in.gcount()) + " of " + std::to_string(n) +
@@ -94,7 +94,7 @@ std::uint64_t payload_bytes(const Source& src, const std::array<std::int64_t, 3>
     return bytes;
 }
 
-std::vector<std::byte> read_raw_payload(const Source& src, std::uint64_t offset, bool at_end, std::uint64_t expected) {
+VoxelBytes read_raw_payload(const Source& src, std::uint64_t offset, bool at_end, std::uint64_t expected) {
     const std::uint64_t size = file_size(src);
     if (at_end) {
         if (size < expected)
@@ -116,7 +116,7 @@ std::vector<std::byte> read_raw_payload(const Source& src, std::uint64_t offset,
     return read_bytes(src, offset, expected);
 }
 
-std::vector<std::byte> read_compressed_payload(const Source& src, std::uint64_t offset,
+VoxelBytes read_compressed_payload(const Source& src, std::uint64_t offset,
                                                std::optional<std::uint64_t> compressed_size, Inflater::Format format,
                                                std::uint64_t skip, std::uint64_t expected) {
     const std::uint64_t size = file_size(src);
@@ -142,14 +142,14 @@ std::vector<std::byte> read_compressed_payload(const Source& src, std::uint64_t 
     in.seekg(static_cast<std::streamoff>(offset));
     Inflater inflater(stream_reader(in), avail, format, src.fail_fn());
     inflater.skip(skip);
-    std::vector<std::byte> out(static_cast<std::size_t>(expected));
+    VoxelBytes out(static_cast<std::size_t>(expected));
     inflater.read(out.data(), out.size());
     inflater.expect_end();
     return out;
 }
 
 Volume make_volume(const std::string& path, const std::array<std::int64_t, 3>& dims,
-                   const std::array<double, 3>& spacing, VoxelType type, std::vector<std::byte> data,
+                   const std::array<double, 3>& spacing, VoxelType type, VoxelBytes data,
                    bool stored_big_endian) {
     Volume v;
     v.path = path;

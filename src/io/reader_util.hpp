@@ -11,6 +11,7 @@
 
 #include "io/gzip.hpp"
 #include "core/volume.hpp"
+#include "core/voxel_buffer.hpp"
 
 namespace vh::io_detail {
 
@@ -33,7 +34,7 @@ std::ifstream open_input(const Source& src);
 // An Inflater input that reads from `in` (which must outlive the Inflater).
 Inflater::ReadFn stream_reader(std::istream& in);
 // Exactly `n` bytes from `offset`; fails if the file is shorter.
-std::vector<std::byte> read_bytes(const Source& src, std::uint64_t offset, std::uint64_t n);
+VoxelBytes read_bytes(const Source& src, std::uint64_t offset, std::uint64_t n);
 // Up to `max` bytes from the start of the file.
 std::string read_prefix(const Source& src, std::size_t max);
 
@@ -43,18 +44,18 @@ std::uint64_t payload_bytes(const Source& src, const std::array<std::int64_t, 3>
 // Uncompressed voxel data: `expected` bytes starting at `offset`, or the file's last `expected` bytes when
 // `at_end`. The data region (file size - offset) must hold exactly `expected` bytes: less is "truncated",
 // more is a size mismatch ("file holds N data bytes, header says M").
-std::vector<std::byte> read_raw_payload(const Source& src, std::uint64_t offset, bool at_end, std::uint64_t expected);
+VoxelBytes read_raw_payload(const Source& src, std::uint64_t offset, bool at_end, std::uint64_t expected);
 
 // Compressed voxel data: the rest of the file from `offset` (or `compressed_size` bytes if given) is one
 // gzip/zlib stream; `skip` decompressed bytes are dropped, then exactly `expected` bytes are kept and the
 // stream must end there.
-std::vector<std::byte> read_compressed_payload(const Source& src, std::uint64_t offset,
+VoxelBytes read_compressed_payload(const Source& src, std::uint64_t offset,
                                                std::optional<std::uint64_t> compressed_size, Inflater::Format format,
                                                std::uint64_t skip, std::uint64_t expected);
 
 // Byte order conversion and the final checks; sets path, dims, spacing, type and data.
 Volume make_volume(const std::string& path, const std::array<std::int64_t, 3>& dims,
-                   const std::array<double, 3>& spacing, VoxelType type, std::vector<std::byte> data,
+                   const std::array<double, 3>& spacing, VoxelType type, VoxelBytes data,
                    bool stored_big_endian);
 
 // Text helpers.

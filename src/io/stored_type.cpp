@@ -106,7 +106,7 @@ double element(const std::byte* p, StoredType t) {
 // second copy of the volume (docs/reliability.md, memory). Growing types run from the last voxel down, shrinking
 // ones from the first up: either way every write lands on bytes whose voxel has already been read.
 template <typename T>
-void store_all_in_place(std::vector<std::byte>& bytes, std::size_t count, StoredType stored, const Rescale& rescale) {
+void store_all_in_place(VoxelBytes& bytes, std::size_t count, StoredType stored, const Rescale& rescale) {
     const std::size_t size = stored_size(stored);
     auto convert = [&](std::size_t i) {
         double v = element(bytes.data() + i * size, stored);
@@ -132,7 +132,7 @@ std::string number_text(double v) {
 
 }  // namespace
 
-Converted convert_stored(std::vector<std::byte> bytes, std::size_t count, StoredType stored, bool big_endian,
+Converted convert_stored(VoxelBytes bytes, std::size_t count, StoredType stored, bool big_endian,
                          const Rescale& rescale, bool scaled_to_float,
                          const std::function<void(const std::string&)>& fail) {
     const std::size_t size = stored_size(stored);

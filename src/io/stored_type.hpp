@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/volume.hpp"
+#include "core/voxel_buffer.hpp"
 
 namespace vh::io_detail {
 
@@ -38,13 +39,13 @@ struct Rescale {
 // `scaled_to_float` forces float32 whenever the scaling is not the identity (NIfTI's historical rule).
 struct Converted {
     VoxelType type = VoxelType::UInt8;
-    std::vector<std::byte> data;    // host order
+    VoxelBytes data;    // host order
     std::string note;               // "" when the stored type was kept, else what was done
     std::vector<std::string> warnings;
 };
 
 // `bytes` holds `count` elements of `stored` in the given byte order; `fail` throws (names the file).
-Converted convert_stored(std::vector<std::byte> bytes, std::size_t count, StoredType stored, bool big_endian,
+Converted convert_stored(VoxelBytes bytes, std::size_t count, StoredType stored, bool big_endian,
                          const Rescale& rescale, bool scaled_to_float,
                          const std::function<void(const std::string&)>& fail);
 

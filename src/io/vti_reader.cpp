@@ -21,7 +21,7 @@ using namespace io_detail;
 
 namespace {
 
-std::optional<std::vector<std::byte>> base64_decode(std::string_view text) {
+std::optional<VoxelBytes> base64_decode(std::string_view text) {
     static const auto table = [] {
         std::array<int, 256> t{};
         t.fill(-1);
@@ -29,7 +29,7 @@ std::optional<std::vector<std::byte>> base64_decode(std::string_view text) {
         for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(alphabet[i])] = i;
         return t;
     }();
-    std::vector<std::byte> out;
+    VoxelBytes out;
     out.reserve(text.size() / 4 * 3);
     std::uint32_t acc = 0;
     int bits = 0;
@@ -198,7 +198,7 @@ Volume read_vti(const std::string& path, const ReadOptions& options) {
 
     // The array's bytes.
     const std::string format = array.attribute("format").as_string("ascii");
-    std::vector<std::byte> data;
+    VoxelBytes data;
     std::string encoding_note;
     // Decodes the header + payload held in `blob` (already base64-decoded or raw) starting at `at`.
     const auto decode_blocks = [&](const std::byte* blob, std::size_t size) {
@@ -209,7 +209,7 @@ Volume read_vti(const std::string& path, const ReadOptions& options) {
                 src.fail("VTK XML: " + what + " holds " + std::to_string(n) + " bytes, the extent needs " +
                          std::to_string(expected));
             if (size - hsize < n) src.fail("VTK XML: " + what + " is truncated");
-            return std::vector<std::byte>(blob + hsize, blob + hsize + n);
+            return VoxelBytes(blob + hsize, blob + hsize + n);
         }
         if (size < 3 * hsize) src.fail("VTK XML: " + what + " is truncated (no compression header)");
         const std::uint64_t blocks = load_header_int(blob, hsize, big_endian);
@@ -222,7 +222,7 @@ Volume read_vti(const std::string& path, const ReadOptions& options) {
                      std::to_string(expected));
         std::size_t pos = (3 + blocks) * hsize;
         if (pos > size) src.fail("VTK XML: " + what + " is truncated (compression header)");
-        std::vector<std::byte> out(static_cast<std::size_t>(total));
+        VoxelBytes out(static_cast<std::size_t>(total));
         std::size_t produced = 0;
         for (std::uint64_t b = 0; b < blocks; ++b) {
             const std::uint64_t csize = load_header_int(blob + (3 + b) * hsize, hsize, big_endian);

@@ -183,7 +183,7 @@ Volume read_vtk_legacy(const std::string& path, const ReadOptions& options) {
             }
             const std::size_t elem = stored_size(*type);
             const bool wanted = options.array_name.empty() || options.array_name == name;
-            std::vector<std::byte> data(static_cast<std::size_t>(n) * elem);
+            VoxelBytes data(static_cast<std::size_t>(n) * elem);
             if (binary) {
                 const auto bytes = in.bytes(static_cast<std::size_t>(n) * elem, "SCALARS " + name);
                 std::memcpy(data.data(), bytes.data(), bytes.size());

@@ -11,7 +11,7 @@ namespace vh {
 
 // The one owner of a volume's device copy. Consumers (HistogramEngine, VolumeRenderer, slice_counts, and any new
 // kernel over the same volume) hold a shared_ptr to it instead of uploading their own. The host Volume and the
-// runtime must outlive it.
+// runtime must outlive it, and the Volume's bytes must not change: on a CPU device the buffer is those bytes.
 class DeviceVolume {
 public:
     DeviceVolume(ClRuntime& runtime, const Volume& volume);
@@ -28,6 +28,8 @@ public:
         return range ? *range : min_max_;
     }
     double upload_ms() const { return upload_ms_; }
+    // Whether the device reads the host Volume's bytes in place (CL_MEM_USE_HOST_PTR) instead of its own copy.
+    bool uses_host_memory() const { return uses_host_memory_; }
 
 private:
     ClRuntime& runtime_;
@@ -35,7 +37,13 @@ private:
     std::pair<double, double> min_max_;
     cl::Buffer buffer_;
     double upload_ms_ = 0.0;
+    bool uses_host_memory_ = false;
 };
+
+// Whether a device volume over these bytes can be the bytes themselves: a CPU device or one whose memory is host
+// memory (CL_DEVICE_HOST_UNIFIED_MEMORY), and the bytes aligned as the device's buffers are
+// (CL_DEVICE_MEM_BASE_ADDR_ALIGN), so that the runtime does not make an aligned copy of its own.
+bool can_use_host_memory(const DeviceInfo& device, const void* bytes, std::size_t size);
 
 // A shared device copy of `volume` on `runtime` (the usual way to make one).
 std::shared_ptr<const DeviceVolume> upload_volume(ClRuntime& runtime, const Volume& volume);

@@ -130,3 +130,34 @@ def test_run_cache_within_stated_bound(neghip_session):
     single = [neghip_session.histogram(tf, views=[(90, 10)], run_cache=True).visibility[0] for tf in tfs]
     assert many.shape == (3, 32)
     assert many.tolist() == [s.tolist() for s in single]
+
+
+@pytest.mark.parametrize("dtype,transform", [
+    (np.uint8, lambda v: v),
+    (np.uint16, lambda v: v * 257),
+    (np.int16, lambda v: v * 100 - 12000),
+    (np.float32, lambda v: v * 0.37 - 5.0),
+])
+def test_contiguous_arrays_are_borrowed_not_copied(dtype, transform):
+    array = np.ascontiguousarray(transform(neghip_values().astype(np.float64)).astype(dtype))
+    borrowed = vishist.volume(array)
+    copied = vishist.volume(array, copy=True)
+    # No copy: the volume's voxels are the array's memory; the copying path has its own.
+    assert borrowed.borrowed and borrowed.data_address == array.ctypes.data
+    assert not copied.borrowed and copied.data_address != array.ctypes.data
+    # The Volume keeps the array alive after the caller drops it.
+    address = array.ctypes.data
+    del array
+    session = vishist.Session(borrowed)
+    assert session.volume.data_address == address
+    a = session.histogram(NEGHIP_TF, views=3, bins=32)
+    b = vishist.Session(copied).histogram(NEGHIP_TF, views=3, bins=32)
+    assert a.visibility_sum.tolist() == b.visibility_sum.tolist() and a.count.tolist() == b.count.tolist()
+    assert a.ray_opacity_sum.tolist() == b.ray_opacity_sum.tolist()
+    assert session.volume.to_array().tolist() == copied.to_array().tolist()
+
+
+def test_borrowing_needs_c_order_zyx():
+    base = np.ascontiguousarray(neghip_values())
+    assert not vishist.volume(base[:, ::2, :]).borrowed  # strided: gathered into a copy
+    assert not vishist.volume(np.asfortranarray(base.transpose(2, 1, 0)), order="xyz").borrowed
