@@ -26,7 +26,7 @@ VoxelType voxel_type_of(const py::dtype& dtype) {
 }
 
 // A 3D array indexed [z, y, x] (order "zyx", C order is x fastest) or [x, y, z] (order "xyz", e.g. nibabel).
-// A C-contiguous array (order "zyx") is borrowed, not copied, unless `copy`: the Volume holds a reference to the array
+// An array whose memory is x fastest without gaps (C order with "zyx", Fortran order with "xyz") is borrowed, not copied, unless `copy`: the Volume holds a reference to the array
 // (released with the GIL held), so numpy keeps the buffer alive while the Volume or a Session over it lives.
 Volume volume_from_array(const py::array& array, std::array<double, 3> spacing, const std::string& order,
                          const std::string& name, bool copy) {

@@ -157,7 +157,10 @@ def test_contiguous_arrays_are_borrowed_not_copied(dtype, transform):
     assert session.volume.to_array().tolist() == copied.to_array().tolist()
 
 
-def test_borrowing_needs_c_order_zyx():
+def test_borrowing_needs_x_fastest_memory():
     base = np.ascontiguousarray(neghip_values())
     assert not vishist.volume(base[:, ::2, :]).borrowed  # strided: gathered into a copy
-    assert not vishist.volume(np.asfortranarray(base.transpose(2, 1, 0)), order="xyz").borrowed
+    # A Fortran-ordered [x, y, z] array has the same memory layout (x fastest): borrowed too.
+    xyz = np.asfortranarray(base.transpose(2, 1, 0))
+    assert vishist.volume(xyz, order="xyz").borrowed and vishist.volume(xyz, order="xyz").data_address == xyz.ctypes.data
+    assert not vishist.volume(xyz, order="zyx").borrowed
