@@ -39,6 +39,7 @@ reader_errors=$(run_suite test_io 'ReaderErrors.*')
 mutations=$(run_suite test_io 'ReaderRobustness.*')
 outputs=$(run_suite test_core 'OutputFile.*')
 faults=$(run_suite test_cli 'ReliabilityCli.*')
+interrupts=$(run_suite test_cli 'InterruptCli.*')
 limits=$(run_suite test_render 'DeviceLimits.*')
 ties=$(run_suite test_render 'ExactTies.*')
 tie_lines=$("$build/tests/test_render" --gtest_filter='ExactTies.Disagreements*' 2>&1 | sed -n 's/^\[ ties     \] /    /p')
@@ -124,6 +125,34 @@ changing a reader, a writer or the kernels' sampling.
   docs/semantics.md); nearest-sampling counts equal the CPU reference exactly (the rounding rule of
   docs/semantics.md, "Exact rounding"). Seeded searches repeat exactly.
 
+## Progress and Ctrl-C
+
+\`histogram\` (one view or \`--views\`), \`sweep\`, \`render\` and \`optimize\` report progress on stderr:
+
+\`\`\`
+vishist: histogram: 37% (26/72 views), 1 min 04 s left
+vishist: histogram: 100% (72/72 views) in 1 min 42 s
+\`\`\`
+
+- **When.** On a terminal the line is rewritten in place (and nothing is drawn for work shorter than a quarter of a
+  second); \`--progress\` writes it also into a file or pipe, one line per update (at most four a second, the last
+  always); \`--no-progress\` never draws it. Off a terminal without \`--progress\` nothing is written, so scripted
+  outputs are unchanged. \`optimize\` counts histogram evaluations of its budget; \`render\` and the centre image of
+  \`sweep\` count image rows; \`histogram\` and \`sweep\` count views, and the percentage moves within a view.
+- **Why it is real.** Launches are split into chunks of about 2^25 samples (rays x samples per ray;
+  \`KernelConfig::chunk_samples\`, \`src/cl/kernel_config.hpp\`, about 0.3 s of trilinear marching here): whole views
+  while a view is smaller than that, else rows of one view (whole rows of work-groups). The chunks are launches with
+  a global offset over the same buffers, every ray is marched by exactly one chunk and the sums are integer atomics,
+  so the histograms and images are **bitwise** those of one launch (\`ChunkedLaunch.*\`, tests/render: every shipped
+  volume, trilinear and nearest, double and float, ERT on and off, CPU and GPU configurations, per-view TFs).
+  The time left is the elapsed time (from the first chunk, after reading and compiling) times the share not done.
+- **Ctrl-C** stops at once, whichever chunk is running: the handler removes the temporary output file, ends an
+  open progress line, prints \`vishist: error: interrupted (SIGINT); unfinished outputs were not written\` and exits
+  with 130; no output file is written (\`InterruptCli.*\`, tests/cli: SIGINT sent once the first progress line of
+  \`histogram --views\`, \`render\` and \`optimize\` has appeared; \`ReliabilityCli.CtrlCDuringASweepLeavesNoOutput\`).
+- The library API (\`Session::histogram\`, \`Session::optimize\`) reports through its \`ProgressFn\` (return false to
+  cancel); engines take a \`ProgressSink\` (\`src/core/progress.hpp\`), which the CLI's reporter implements.
+
 ## Peak memory of a volume read
 
 \`read_volume_probe\` (tests/tools) reads one volume; \`/usr/bin/time -v\` reports its maximum resident set. The
@@ -135,6 +164,31 @@ $memory_rows
 Before this work (commit bdc57df, the same probe and an int16 CT of 266600448 bytes) a gzip NRRD peaked at
 403771392 bytes (1.51×), a .nii.gz at 403357696 (1.51×) and a scaled .nii.gz (float32, 533200896 bytes) at
 936538112 (1.76×): the whole compressed file was held beside the volume, and scaling used a second buffer.
+
+## Peak memory of \`histogram\` on a CPU device
+
+On a CPU device (or any whose memory is host memory, \`CL_DEVICE_HOST_UNIFIED_MEMORY\`) the device volume is created
+with \`CL_MEM_USE_HOST_PTR\` over the Volume's own bytes (\`render/device_volume.cpp\`), so there is no device copy.
+PoCL uses a host pointer in place only when it is aligned to \`CL_DEVICE_MEM_BASE_ADDR_ALIGN\` (128 bytes here);
+malloc's large blocks sit 16 bytes past a page, so readers fill page-aligned \`VoxelBytes\` (\`core/voxel_buffer.hpp\`)
+and a misaligned buffer (caller memory) falls back to the copy. A numpy array given to the Python module is
+borrowed, not copied (\`Volume::borrow\`), and on a CPU device it is the device buffer too.
+
+Measured with \`/usr/bin/time -v vishist histogram ct512.nhdr --ray-spacing 4 --step 4 --json out.json\` on a
+512 × 512 × 400 int16 CT synthesised from cthead (tiled 2 × 2 × 4 and cut to 400 slices, raw NRRD, 209715200 bytes;
+not committed), PoCL's kernel cache warm, the shared machine:
+
+| binary | peak resident bytes | peak / volume |
+|---|---|---|
+| before (main at bca6677) | 627 032 064 (612 336 KiB) | **2.92×** |
+| after (device volume over the host bytes) | 417 652 736 (407 864 KiB) | **1.99×** |
+
+The histograms are identical (the JSON files differ only in \`timing_ms\`). What remains beyond the volume is fixed:
+the same command on neghip (287 496 bytes) peaks at 209 348 KiB — PoCL, LLVM and the CLI's libraries — and reading
+ct512 alone (\`read_volume_probe\`) peaks at 220 688 KiB (1.05×). So the part that grows with the volume went from
+two copies (the Volume and PoCL's device copy) to **one**: 612 336 ≈ 209 348 + 2 × 204 800 KiB before,
+407 864 ≈ 209 348 + 204 800 KiB after. The **≤ 1.5× target is missed at this size** (1.99×) because of those fixed
+~204 MB of runtime, not a second copy; the ratio tends to 1× as volumes grow (a 1 GB volume would peak near 1.2×).
 
 ## Hostile inputs
 
@@ -164,6 +218,7 @@ $fuzz_rows
 |---|---|---|
 | \`OutputFile.*\` (tests/core) | symlink chain, dangling symlink, symlink loop, FIFO, private character device behind a symlink, \`-\`, directory, RLIMIT_FSIZE (4 KiB), unwritable folder (as nobody) | $outputs |
 | \`ReliabilityCli.*\` (tests/cli) | \`--json\` through a symlink, into a FIFO and to \`-\`; \`ulimit -f 2\`; unwritable folder; SIGINT 3 s into a sweep; a 256 KiB device limit; issue 12's \`goal\`/\`distance\` reproducers | $faults |
+| \`InterruptCli.*\` (tests/cli) | SIGINT once the first \`--progress\` line of \`histogram --views 1000\`, \`render --size 2000 2000 --step 0.05\` and \`optimize --method ga\` has appeared: exit 130, one line, no JSON, CSV, PNG, TF, report or temporary file | $interrupts |
 | \`DeviceLimits.*\` (tests/render) | volume above the largest allocation, buffers above global memory, a launch rejected mid-run (CL_INVALID_WORK_GROUP_SIZE) | $limits |
 
 ## Exact ties
