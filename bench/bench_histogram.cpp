@@ -65,6 +65,7 @@ void BM_HistogramKernel(benchmark::State& state) {
     const View view = state.range(2) ? View{37, 23} : View{0, 0};
     KernelConfig config = default_kernel_config(runtime().info().type);
     config.double_accumulation = state.range(4) == 0;
+    config.adaptive_march = false;  // the full march's throughput (bench_adaptive compares the adaptive one)
     HistogramEngine engine(runtime(), volume, config);
     const TfTable tf = bench_tf(settings.tf_entries);
     engine.compute(tf, settings, {view});  // warm-up: program build and first touch

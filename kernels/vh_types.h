@@ -100,7 +100,9 @@ typedef struct VhGradientLaunch {
 /* Per view, the kernel writes bins visibility sums and bins counts, then these extras. */
 #define VH_EXTRA_OPACITY 0    /* sum over rays of 1 - T_final, fixed point */
 #define VH_EXTRA_TERMINATED 1 /* rays stopped by early termination */
-#define VH_EXTRA_COUNT 2
+#define VH_EXTRA_SAMPLED 2    /* samples read from the volume and classified (the rest were counted by brick) */
+#define VH_EXTRA_COMPOSITED 3 /* samples that changed the sums (opacity > 0 on a live, not opaque ray) */
+#define VH_EXTRA_COUNT 4
 
 #ifndef __OPENCL_VERSION__
 #include <cstddef>

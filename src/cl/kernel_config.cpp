@@ -42,7 +42,8 @@ std::string visibility_build_options(const Volume& volume, Interpolation interpo
     return sampling_build_options(volume, interpolation, config.double_accumulation) +
            " -DVH_CLASS_LUT=" + (table ? "1" : "0") +
            " -DVH_LUT_OFFSET=" + (volume.type == VoxelType::Int16 ? "32768" : "0") +
-           tile_options(config.tile_width, config.tile_height) + " -DVH_SHARED_LOCAL=" + (shared_local ? "1" : "0");
+           tile_options(config.tile_width, config.tile_height) + " -DVH_SHARED_LOCAL=" + (shared_local ? "1" : "0") +
+           " -DVH_ADAPTIVE=" + (config.adaptive_march ? "1" : "0") + " -DVH_BRICK=" + std::to_string(config.brick_size);
 }
 
 LaunchRange visibility_range(const KernelConfig& config, int width, int height, std::size_t views) {

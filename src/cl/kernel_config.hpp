@@ -32,6 +32,12 @@ struct KernelConfig {
     int population_rays_per_item = 256;
     // volume_renderer.cl and slice_counts.cl: one ray per work-item, image_group x image_group work-groups.
     int image_group = 8;
+    // visibility.cl: march brick by brick over the volume's min/max brick grid (VH_ADAPTIVE), skipping the sampling
+    // and compositing that cannot change the result (docs/semantics.md, "Adaptive marching"); false marches every
+    // sample (the full march: same histograms bit for bit, kept for tests and benchmarks). Bricks of brick_size^3
+    // cells (a power of two).
+    bool adaptive_march = true;
+    int brick_size = 8;
 };
 
 // Global and local sizes of one launch (dimensions 1..3; unused axes are 1).

@@ -69,10 +69,18 @@ void add_precision_option(CLI::App& cmd, std::string& precision, const std::stri
     cmd.add_option("--precision", precision, help)->check(CLI::IsMember({"double", "float"}))->capture_default_str();
 }
 
-KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision) {
+KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision, const std::string& march) {
     KernelConfig config = default_kernel_config(runtime.info().type);
     config.double_accumulation = precision == "double";
+    config.adaptive_march = march != "full";
     return config;
+}
+
+void add_march_option(CLI::App& cmd, std::string& march) {
+    cmd.add_option("--march", march,
+                   "adaptive: skip the sampling and compositing that cannot change the histograms, by a min/max brick "
+                   "grid; full: march every sample (same result, docs/semantics.md)")
+        ->check(CLI::IsMember({"adaptive", "full"}))->capture_default_str();
 }
 
 void add_device_option(CLI::App& cmd, std::string& device) {

@@ -23,6 +23,7 @@ struct HistogramOptions {
     int views = 1;
     std::string json, csv, device;
     std::string precision = "double";
+    std::string march = "adaptive";
 };
 
 void run_histogram(const HistogramOptions& o) {
@@ -31,7 +32,7 @@ void run_histogram(const HistogramOptions& o) {
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf);
     ClRuntime runtime = open_runtime(o.device);
-    const KernelConfig config = kernel_config_for(runtime, o.precision);
+    const KernelConfig config = kernel_config_for(runtime, o.precision, o.march);
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
@@ -45,6 +46,8 @@ void run_histogram(const HistogramOptions& o) {
                      {"compute", compute_ms},
                      {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()},
                      {"samples", t.samples},
+                     {"samples_sampled", t.samples_sampled},
+                     {"samples_composited", t.samples_composited},
                      {"samples_per_second", t.kernel_ms > 0 ? t.samples / (t.kernel_ms / 1000.0) : 0.0},
                      {"histograms_per_second", compute_ms > 0 ? views.size() / (compute_ms / 1000.0) : 0.0}};
     if (!o.json.empty()) write_histogram_json(run, o.json);
@@ -73,6 +76,7 @@ void add_histogram_command(CLI::App& app) {
     cmd->add_option("--csv", options->csv, "Write the histograms as CSV here");
     add_device_option(*cmd, options->device);
     add_precision_option(*cmd, options->precision, "Accumulation precision of T and visibility on the device");
+    add_march_option(*cmd, options->march);
     cmd->callback([options] { run_histogram(*options); });
 }
 

@@ -24,7 +24,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 struct SweepOptions {
     VolumeOptions volume;
     SettingsOptions settings;
-    std::string tf, output, json, device, precision = "double";
+    std::string tf, output, json, device, precision = "double", march = "adaptive";
     int views = 72;
     double pitch = 0.0, yaw = 0.0;
     int figure_size = 1000;
@@ -41,7 +41,7 @@ void run_sweep(const SweepOptions& o) {
     ClRuntime runtime = open_runtime(o.device);
     // One upload of the volume serves the histograms and the centre rendering.
     const std::shared_ptr<const DeviceVolume> device_volume = upload_volume(runtime, volume);
-    HistogramEngine engine(device_volume, kernel_config_for(runtime, o.precision));
+    HistogramEngine engine(device_volume, kernel_config_for(runtime, o.precision, o.march));
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
 
@@ -118,6 +118,7 @@ void add_sweep_command(CLI::App& app) {
     add_device_option(*cmd, options->device);
     add_precision_option(*cmd, options->precision,
                          "Accumulation precision of T and visibility on the device, and of the centre rendering");
+    add_march_option(*cmd, options->march);
     cmd->callback([options] { run_sweep(*options); });
 }
 

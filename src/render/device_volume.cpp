@@ -19,6 +19,13 @@ DeviceVolume::DeviceVolume(ClRuntime& runtime, const Volume& volume)
     upload_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+std::shared_ptr<const BrickGrid> DeviceVolume::brick_grid(int brick) const {
+    const std::lock_guard<std::mutex> lock(brick_mutex_);
+    if (!brick_grid_ || brick_grid_->brick != brick)
+        brick_grid_ = std::make_shared<const BrickGrid>(build_brick_grid(runtime_, volume_, buffer_, brick));
+    return brick_grid_;
+}
+
 std::shared_ptr<const DeviceVolume> upload_volume(ClRuntime& runtime, const Volume& volume) {
     return std::make_shared<const DeviceVolume>(runtime, volume);
 }

@@ -1,11 +1,13 @@
 // The volume on the OpenCL device: uploaded once, its value range scanned once, shared by every kernel over it.
 #pragma once
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <utility>
 
 #include "cl/cl_runtime.hpp"
 #include "core/volume.hpp"
+#include "render/brick_grid.hpp"
 
 namespace vh {
 
@@ -28,6 +30,9 @@ public:
         return range ? *range : min_max_;
     }
     double upload_ms() const { return upload_ms_; }
+    // The min/max brick grid of bricks of `brick` cells (render/brick_grid.hpp): built on the device on first use,
+    // then shared by every launch over this volume (the last size asked for is kept).
+    std::shared_ptr<const BrickGrid> brick_grid(int brick) const;
 
 private:
     ClRuntime& runtime_;
@@ -35,6 +40,8 @@ private:
     std::pair<double, double> min_max_;
     cl::Buffer buffer_;
     double upload_ms_ = 0.0;
+    mutable std::mutex brick_mutex_;
+    mutable std::shared_ptr<const BrickGrid> brick_grid_;
 };
 
 // A shared device copy of `volume` on `runtime` (the usual way to make one).

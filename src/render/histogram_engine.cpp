@@ -66,6 +66,8 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     in.launch.tf_row_kind = tf_row_kind(tf.row_kind);
     in.tf_pairs = corrected_tf_pairs(tf, settings.step);
     in.class_table = value_class_table(vol, settings, range, config_);
+    in.alpha_prefix = alpha_prefix_table(in.tf_pairs, tf.entries, tf.rows, tf.row_kind == TfRows::PerSlice,
+                                         config_.double_accumulation);
 
     const VisibilitySums sums = run_visibility_histogram(*device_volume_, config_, settings.interpolation, in);
     timing_.upload_ms = sums.upload_ms;
@@ -81,8 +83,10 @@ std::vector<ViewHistogram> HistogramEngine::histograms_from_sums(const Visibilit
     const std::size_t nviews = views.size(), bins = static_cast<std::size_t>(settings.bins);
     std::vector<ViewHistogram> out(nviews);
     evaluations_ += nviews;
-    timing_.samples = 0;
+    timing_.samples = timing_.samples_sampled = timing_.samples_composited = 0;
     for (std::size_t v = 0; v < nviews; ++v) {
+        timing_.samples_sampled += sums.extras[v * VH_EXTRA_COUNT + VH_EXTRA_SAMPLED];
+        timing_.samples_composited += sums.extras[v * VH_EXTRA_COUNT + VH_EXTRA_COMPOSITED];
         ViewHistogram& h = out[v];
         h.view = views[v];
         h.visibility_sum.resize(bins);

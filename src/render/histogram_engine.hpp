@@ -25,6 +25,9 @@ struct EngineTiming {
     double kernel_ms = 0.0;
     double readback_ms = 0.0;
     std::uint64_t samples = 0;  // samples inside the box, summed over the views
+    // compute(): of those, the samples read from the volume (the rest were counted by brick, docs/semantics.md
+    // "Adaptive marching") and the samples composited (opacity > 0 on a live ray).
+    std::uint64_t samples_sampled = 0, samples_composited = 0;
 };
 
 class HistogramEngine {

@@ -38,13 +38,18 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     const cl::Buffer sums = zeroed_buffer(runtime, views * bins * sizeof(cl_ulong), "visibility sums");
     const cl::Buffer counts = zeroed_buffer(runtime, views * bins * sizeof(cl_ulong), "sample counts");
     const cl::Buffer extras = zeroed_buffer(runtime, views * VH_EXTRA_COUNT * sizeof(cl_ulong), "ray extras");
+    // The brick grid is built once per volume (DeviceVolume owns it); the full march reads neither table.
+    const std::shared_ptr<const BrickGrid> grid = config.adaptive_march ? volume.brick_grid(config.brick_size) : nullptr;
+    const cl::Buffer bricks = grid ? grid->min_max : input_buffer(runtime, nullptr, 0, "brick grid");
+    const cl::Buffer prefix = config.adaptive_march ? input_buffer(runtime, in.alpha_prefix, "alpha prefix")
+                                                    : input_buffer(runtime, nullptr, 0, "alpha prefix");
     out.upload_ms = ms_since(t_upload);
 
     const cl::Program program =
         runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, config));
     const auto t_kernel = Clock::now();
     KernelLaunch(runtime, program, "visibility_histogram")
-        .args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras,
+        .args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras, bricks, prefix,
               LocalMemory{page_padded(bins * sizeof(cl_ulong))},
               LocalMemory{page_padded(bins * sizeof(cl_uint))},
               LocalMemory{page_padded(VH_EXTRA_COUNT * sizeof(cl_ulong))})
@@ -68,6 +73,24 @@ double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, I
     const cl::Buffer view_buffer = input_value(runtime, view, "view");
     const cl::Buffer out = output_buffer(runtime, sizeof(float) * range.global[0] * range.global[1], "sample sums");
     return KernelLaunch(runtime, program, "sample_only").args(volume.buffer(), view_buffer, launch, out).run(range);
+}
+
+std::vector<std::int32_t> alpha_prefix_table(const std::vector<double>& tf_pairs, int entries, int rows,
+                                             bool per_slice, bool double_precision) {
+    const int table_rows = per_slice ? 1 : rows;
+    std::vector<std::int32_t> prefix(static_cast<std::size_t>(table_rows) * (entries + 1), 0);
+    for (int r = 0; r < table_rows; ++r) {
+        std::int32_t* row = prefix.data() + static_cast<std::size_t>(r) * (entries + 1);
+        for (int e = 0; e < entries; ++e) {
+            bool opaque_somewhere = false;  // per-slice tables: in any row
+            for (int q = per_slice ? 0 : r; q < (per_slice ? rows : r + 1); ++q) {
+                const double a = tf_pairs[2 * (static_cast<std::size_t>(q) * entries + e)];
+                opaque_somewhere |= double_precision ? a != 0.0 : static_cast<float>(a) != 0.0f;
+            }
+            row[e + 1] = row[e] + (opaque_somewhere ? 1 : 0);
+        }
+    }
+    return prefix;
 }
 
 std::vector<std::uint16_t> value_class_table(const Volume& volume, const HistogramSettings& settings,

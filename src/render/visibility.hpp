@@ -16,6 +16,7 @@ struct VisibilityInputs {
     VhLaunch launch{};
     std::vector<double> tf_pairs;             // corrected_tf_pairs of the table (all rows)
     std::vector<std::uint16_t> class_table;   // value_class_table
+    std::vector<std::int32_t> alpha_prefix;   // alpha_prefix_table (read by the adaptive march)
 };
 
 // What it writes, fixed point (scale launch.fixed_scale): views x bins sums and counts, views x VH_EXTRA_COUNT.
@@ -30,6 +31,12 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
 // The same rays and sampling with no histogram (a benchmark ceiling); milliseconds of the kernel.
 double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,
                        const VhView& view, const VhLaunch& launch);
+
+// Per TF row (a single union row for per-slice tables), entries + 1 counts: element e is the number of entries below
+// e whose corrected opacity is > 0 in the accumulation precision, so a brick meeting entries lo..hi is transparent
+// when prefix[hi + 1] == prefix[lo]. `tf_pairs` as corrected_tf_pairs.
+std::vector<std::int32_t> alpha_prefix_table(const std::vector<double>& tf_pairs, int entries, int rows,
+                                             bool per_slice, bool double_precision);
 
 // Pairs (entry, bin) per voxel value for the VH_CLASS_LUT kernels, classified as the reference does; a two-element
 // placeholder when the launch does not use the table.
