@@ -82,6 +82,7 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
                                                        : std::vector<View>{{37, 23}};
     const auto device = upload_volume(runtime(), volume);
     KernelConfig adaptive = default_kernel_config(runtime().info().type), full = adaptive;
+    adaptive.adaptive_march = true;
     full.adaptive_march = false;
     HistogramEngine a(device, adaptive), f(device, full);
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
@@ -138,6 +139,7 @@ void BM_BrickSize(benchmark::State& state) {
     const auto device = upload_volume(runtime(), volume);
     KernelConfig adaptive = default_kernel_config(runtime().info().type), full = adaptive;
     adaptive.brick_size = static_cast<int>(state.range(1));
+    adaptive.adaptive_march = true;
     full.adaptive_march = false;
     HistogramEngine a(device, adaptive), f(device, full);
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);

@@ -138,13 +138,15 @@ inline bool in_brick(real3 c, real3 lower, real3 upper) { return all(c >= lower)
 /* The last sample index in [k, last] of the ray whose samples from k on stay in the brick of sample k (positions are
    monotone in k per axis, so the brick's samples form an interval): a slab estimate, then each end checked with the
    loop's own position arithmetic, as clip_ray does for the box. */
-inline int brick_last_sample(real3 start, real3 step, real3 lower, real3 upper, int k, int last) {
+inline int brick_last_sample(real3 start, real3 step, real3 inverse_step, real3 lower, real3 upper, int k,
+                             int last) {
     real limit = (real)last;
     const real st[3] = {step.x, step.y, step.z}, o[3] = {start.x, start.y, start.z};
+    const real inv[3] = {inverse_step.x, inverse_step.y, inverse_step.z};
     const real lo[3] = {lower.x, lower.y, lower.z}, up[3] = {upper.x, upper.y, upper.z};
-    for (int a = 0; a < 3; ++a) {
-        if (st[a] > 0 && up[a] < INFINITY) limit = fmin(limit, ceil((up[a] - o[a]) / st[a] - (real)0.5) - 1);
-        if (st[a] < 0 && lo[a] > -INFINITY) limit = fmin(limit, floor((lo[a] - o[a]) / st[a] - (real)0.5));
+    for (int a = 0; a < 3; ++a) { /* an estimate only: the checks below make it exact */
+        if (st[a] > 0 && up[a] < INFINITY) limit = fmin(limit, ceil((up[a] - o[a]) * inv[a] - (real)0.5) - 1);
+        if (st[a] < 0 && lo[a] > -INFINITY) limit = fmin(limit, floor((lo[a] - o[a]) * inv[a] - (real)0.5));
     }
     int k_end = (int)clamp(limit, (real)k, (real)last);
     while (k_end > k && !in_brick(start + ((real)k_end + (real)0.5) * step, lower, upper)) --k_end;
@@ -210,6 +212,7 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
 #if VH_ADAPTIVE
     const int3 nb = brick_counts(dims);
     __global const int* prefix = alpha_prefix + (size_t)tf_row * (entries + 1); /* per-slice tables: the union row */
+    const real3 inverse_step = (real)1 / step;
     int k = first;
     while (k <= last) {
         const real3 c = start + ((real)k + (real)0.5) * step;
@@ -220,7 +223,7 @@ inline void march_ray(__global const VOXEL_T* volume, __global const real2* tf, 
         const real3 upper_cell = (real3)(j.x == nb.x - 1 ? INFINITY : (real)((j.x + 1) * VH_BRICK),
                                          j.y == nb.y - 1 ? INFINITY : (real)((j.y + 1) * VH_BRICK),
                                          j.z == nb.z - 1 ? INFINITY : (real)((j.z + 1) * VH_BRICK));
-        const int k_end = brick_last_sample(start, step, lower, upper_cell, k, last);
+        const int k_end = brick_last_sample(start, step, inverse_step, lower, upper_cell, k, last);
         const int4 classes = brick_classes(bricks[j.x + nb.x * (j.y + nb.y * j.z)], class_lut, launch, inverse_span);
         const bool transparent = prefix[classes.z + 1] == prefix[classes.x];
         if (classes.y == classes.w && (transparent || !s.live || s.transmittance == (real)0)) {

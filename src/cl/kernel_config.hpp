@@ -34,9 +34,10 @@ struct KernelConfig {
     int image_group = 8;
     // visibility.cl: march brick by brick over the volume's min/max brick grid (VH_ADAPTIVE), skipping the sampling
     // and compositing that cannot change the result (docs/semantics.md, "Adaptive marching"); false marches every
-    // sample (the full march: same histograms bit for bit, kept for tests and benchmarks). Bricks of brick_size^3
-    // cells (a power of two).
-    bool adaptive_march = true;
+    // sample (the full march). Same histograms bit for bit. Off by default: on this CPU a brick visit costs about
+    // as much as the ~5 samples an 8^3 brick holds along a ray, so it does not pay yet (docs/performance.md).
+    // Bricks of brick_size^3 cells (a power of two).
+    bool adaptive_march = false;
     int brick_size = 8;
 };
 

@@ -72,15 +72,15 @@ void add_precision_option(CLI::App& cmd, std::string& precision, const std::stri
 KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision, const std::string& march) {
     KernelConfig config = default_kernel_config(runtime.info().type);
     config.double_accumulation = precision == "double";
-    config.adaptive_march = march != "full";
+    config.adaptive_march = march == "adaptive";
     return config;
 }
 
 void add_march_option(CLI::App& cmd, std::string& march) {
     cmd.add_option("--march", march,
-                   "adaptive: skip the sampling and compositing that cannot change the histograms, by a min/max brick "
-                   "grid; full: march every sample (same result, docs/semantics.md)")
-        ->check(CLI::IsMember({"adaptive", "full"}))->capture_default_str();
+                   "full: march every sample; adaptive: skip the sampling and compositing that cannot change the "
+                   "histograms, by a min/max brick grid (same result bit for bit, docs/semantics.md)")
+        ->check(CLI::IsMember({"full", "adaptive"}))->capture_default_str();
 }
 
 void add_device_option(CLI::App& cmd, std::string& device) {

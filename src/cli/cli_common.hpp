@@ -43,10 +43,10 @@ ClRuntime open_runtime(const std::string& device);
 // --precision double|float (default double), described by `help`.
 void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help);
 // The kernel configuration suited to the runtime's device, with the accumulation precision `precision` asks for.
-// `march` "full" turns the adaptive march off (--march, add_march_option).
+// `march` "adaptive" turns the adaptive march on (--march, add_march_option).
 KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision,
-                               const std::string& march = "adaptive");
-// --march adaptive|full (default adaptive): brick-by-brick marching or every sample (docs/semantics.md, "Adaptive
+                               const std::string& march = "full");
+// --march full|adaptive (default full): brick-by-brick marching or every sample (docs/semantics.md, "Adaptive
 // marching"); both give the same histograms bit for bit.
 void add_march_option(CLI::App& cmd, std::string& march);
 

@@ -23,7 +23,7 @@ struct HistogramOptions {
     int views = 1;
     std::string json, csv, device;
     std::string precision = "double";
-    std::string march = "adaptive";
+    std::string march = "full";
 };
 
 void run_histogram(const HistogramOptions& o) {

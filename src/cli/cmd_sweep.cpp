@@ -24,7 +24,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 struct SweepOptions {
     VolumeOptions volume;
     SettingsOptions settings;
-    std::string tf, output, json, device, precision = "double", march = "adaptive";
+    std::string tf, output, json, device, precision = "double", march = "full";
     int views = 72;
     double pitch = 0.0, yaw = 0.0;
     int figure_size = 1000;
