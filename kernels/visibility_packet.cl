@@ -167,6 +167,11 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         k_hi = max(k_hi, last);
     }
     if (k_lo > k_hi) return;
+    /* Statistics as visibility.cl keeps them: samples classified from the volume (all of them: the packet kernel
+       is the full march) and samples that changed the sums (opacity > 0 on a live ray with T > 0). */
+    ulong sampled = 0, composited = 0;
+    for (int l = 0; l < 16; ++l)
+        if (first_k[l] <= last_k[l]) sampled += (ulong)(last_k[l] - first_k[l] + 1);
     const lane_real sx0 = vload16(0, start_x), sy0 = vload16(0, start_y), sz0 = vload16(0, start_z);
     const lane_int first = vload16(0, first_k), last = vload16(0, last_k);
 
@@ -248,6 +253,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int pair = entry << 1;
         const lane_real alpha = gather_doubles(tf_row_ptr, pair), keep = gather_doubles(tf_row_ptr, pair + 1);
         const long16 composite_wide = convert_long16(composite);
+        composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));
         run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);
         transmittance = select(transmittance, transmittance * keep, composite_wide);
     }
@@ -257,6 +263,8 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         if (ray_opacity) local_extra[VH_EXTRA_OPACITY] += ray_opacity;
     }
     local_extra[VH_EXTRA_TERMINATED] += popcount(lane_bits(terminated));
+    local_extra[VH_EXTRA_SAMPLED] += sampled;
+    local_extra[VH_EXTRA_COMPOSITED] += composited;
 }
 
 /* Global size (W', H', V) in work-items of one item per group, each marching a VH_TILE_W x VH_TILE_H tile of rays in

@@ -45,7 +45,8 @@ std::string visibility_build_options(const Volume& volume, Interpolation interpo
     return sampling_build_options(volume, interpolation, config.double_accumulation) +
            " -DVH_CLASS_LUT=" + (table ? "1" : "0") +
            " -DVH_LUT_OFFSET=" + (volume.type == VoxelType::Int16 ? "32768" : "0") +
-           tile_options(config.tile_width, config.tile_height) + " -DVH_SHARED_LOCAL=" + (shared_local ? "1" : "0");
+           tile_options(config.tile_width, config.tile_height) + " -DVH_SHARED_LOCAL=" + (shared_local ? "1" : "0") +
+           " -DVH_ADAPTIVE=" + (config.adaptive_march ? "1" : "0") + " -DVH_BRICK=" + std::to_string(config.brick_size);
 }
 
 LaunchRange visibility_range(const KernelConfig& config, int width, int height, std::size_t views) {
@@ -98,7 +99,7 @@ bool uses_packet_kernel(const Volume& volume, const KernelConfig& config) {
     const std::int64_t bytes = voxels * static_cast<std::int64_t>(voxel_size(volume.type));
     // One work-item per group is the CPU layout; larger groups mean visibility.cl's shared local histograms.
     const bool one_item_groups = config.group_width == 1 && config.group_height == 1;
-    return config.packet_kernel && one_item_groups && config.double_accumulation && voxels >= 4 &&
+    return config.packet_kernel && !config.adaptive_march && one_item_groups && config.double_accumulation && voxels >= 4 &&
            bytes < (std::int64_t{1} << 31);
 }
 

@@ -49,6 +49,13 @@ struct KernelConfig {
     // samples per ray): whole views while a view is smaller, else rows of one view. Progress is reported and an
     // interrupt lands between chunks; about 0.3 s of trilinear marching on a 2-core CPU, milliseconds on a GPU.
     std::uint64_t chunk_samples = std::uint64_t{1} << 25;
+    // visibility.cl: march brick by brick over the volume's min/max brick grid (VH_ADAPTIVE), skipping the sampling
+    // and compositing that cannot change the result (docs/semantics.md, "Adaptive marching"); false marches every
+    // sample (the full march). Same histograms bit for bit. Off by default: on this CPU a brick visit costs about
+    // as much as the ~5 samples an 8^3 brick holds along a ray, so it does not pay yet (docs/performance.md).
+    // Bricks of brick_size^3 cells (a power of two).
+    bool adaptive_march = false;
+    int brick_size = 8;
 };
 
 // Global and local sizes of one launch (dimensions 1..3; unused axes are 1), and the global offset of a chunk

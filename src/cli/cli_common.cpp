@@ -69,10 +69,18 @@ void add_precision_option(CLI::App& cmd, std::string& precision, const std::stri
     cmd.add_option("--precision", precision, help)->check(CLI::IsMember({"double", "float"}))->capture_default_str();
 }
 
-KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision) {
+KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision, const std::string& march) {
     KernelConfig config = device_kernel_config(runtime.info().type);
     config.double_accumulation = precision == "double";
+    config.adaptive_march = march == "adaptive";
     return config;
+}
+
+void add_march_option(CLI::App& cmd, std::string& march) {
+    cmd.add_option("--march", march,
+                   "full: march every sample; adaptive: skip the sampling and compositing that cannot change the "
+                   "histograms, by a min/max brick grid (same result bit for bit, docs/semantics.md)")
+        ->check(CLI::IsMember({"full", "adaptive"}))->capture_default_str();
 }
 
 void add_device_option(CLI::App& cmd, std::string& device) {

@@ -28,6 +28,7 @@ struct HistogramOptions {
     std::string precision = "double";
     ProgressOptions progress;
     int slabs = 1;  // 0: 1 when the volume fits the device, else the fewest that fit
+    std::string march = "full";
 };
 
 // The views' histograms over depth slabs uploaded in turn (render/slab_visibility.hpp); with MPI each rank takes a
@@ -58,7 +59,7 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
-    const KernelConfig config = kernel_config_for(runtime, o.precision);
+    const KernelConfig config = kernel_config_for(runtime, o.precision, o.march);
     if (const int slabs = o.slabs > 0 ? o.slabs : slabs_for_device(runtime, volume); slabs > 1) {
         const auto range = settings.range ? *settings.range : volume.min_max();
         const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
@@ -96,6 +97,8 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
                      {"compute", compute_ms},
                      {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()},
                      {"samples", t.samples},
+                     {"samples_sampled", t.samples_sampled},
+                     {"samples_composited", t.samples_composited},
                      {"samples_per_second", t.kernel_ms > 0 ? t.samples / (t.kernel_ms / 1000.0) : 0.0},
                      {"histograms_per_second", compute_ms > 0 ? views.size() / (compute_ms / 1000.0) : 0.0}};
     if (!o.json.empty()) write_histogram_json(run, o.json);
@@ -124,6 +127,7 @@ void add_histogram_command(CLI::App& app, const dist::World& world) {
     cmd->add_option("--csv", options->csv, "Write the histograms as CSV here");
     add_device_option(*cmd, options->device);
     add_precision_option(*cmd, options->precision, "Accumulation precision of T and visibility on the device");
+    add_march_option(*cmd, options->march);
     add_progress_options(*cmd, options->progress);
     cmd->add_option("--slabs", options->slabs,
                     "Depth slabs along z uploaded in turn, for volumes larger than the device (0: chosen from the "

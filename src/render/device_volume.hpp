@@ -1,11 +1,13 @@
 // The volume on the OpenCL device: uploaded once, its value range scanned once, shared by every kernel over it.
 #pragma once
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <utility>
 
 #include "cl/cl_runtime.hpp"
 #include "core/volume.hpp"
+#include "render/brick_grid.hpp"
 
 namespace vh {
 
@@ -30,6 +32,9 @@ public:
     double upload_ms() const { return upload_ms_; }
     // Whether the device reads the host Volume's bytes in place (CL_MEM_USE_HOST_PTR) instead of its own copy.
     bool uses_host_memory() const { return uses_host_memory_; }
+    // The min/max brick grid of bricks of `brick` cells (render/brick_grid.hpp): built on the device on first use,
+    // then shared by every launch over this volume (the last size asked for is kept).
+    std::shared_ptr<const BrickGrid> brick_grid(int brick) const;
 
 private:
     ClRuntime& runtime_;
@@ -38,6 +43,8 @@ private:
     cl::Buffer buffer_;
     double upload_ms_ = 0.0;
     bool uses_host_memory_ = false;
+    mutable std::mutex brick_mutex_;
+    mutable std::shared_ptr<const BrickGrid> brick_grid_;
 };
 
 // Whether a device volume over these bytes can be the bytes themselves: a CPU device or one whose memory is host

@@ -28,6 +28,9 @@ struct EngineTiming {
     double readback_ms = 0.0;
     std::uint64_t samples = 0;  // samples inside the box, summed over the views
     int launches = 0;           // kernel launches of the last compute (its chunks, KernelConfig::chunk_samples)
+    // compute(): of those, the samples read from the volume (the rest were counted by brick, docs/semantics.md
+    // "Adaptive marching") and the samples composited (opacity > 0 on a live ray).
+    std::uint64_t samples_sampled = 0, samples_composited = 0;
 };
 
 class HistogramEngine {
