@@ -126,8 +126,8 @@ Volume slab_volume(const Volume& volume, std::int64_t z_begin, std::int64_t z_en
     out.spacing = volume.spacing;
     out.type = volume.type;
     const std::size_t layer = static_cast<std::size_t>(volume.dims[0] * volume.dims[1]) * voxel_size(volume.type);
-    out.data.assign(volume.data.begin() + static_cast<std::ptrdiff_t>(layer * lo),
-                    volume.data.begin() + static_cast<std::ptrdiff_t>(layer * hi));
+    out.data = VoxelBytes(volume.data.begin() + static_cast<std::ptrdiff_t>(layer * lo),
+                          volume.data.begin() + static_cast<std::ptrdiff_t>(layer * hi));
     return out;
 }
 
