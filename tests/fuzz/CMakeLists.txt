@@ -14,13 +14,8 @@ if(VISHIST_FUZZ)
   target_include_directories(vishist_fuzz_readers PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/kernels)
   target_link_libraries(vishist_fuzz_readers PUBLIC ZLIB::ZLIB nlohmann_json::nlohmann_json glm::glm gdcmMSFF
                         pugixml::pugixml BZip2::BZip2)
-  foreach(name nrrd metaimage nifti nifti_gz tf histogram)
-    add_executable(fuzz_${name} fuzz_${name}.cpp)
-    target_link_libraries(fuzz_${name} PRIVATE vishist_fuzz_readers)
-    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-  endforeach()
-  # The newer readers share one harness source, told its target by VISHIST_FUZZ_TARGET.
-  foreach(name vti vtk nifti2 tf_xml tf_1dt tf_vp)
+  # Every target shares one harness source, told its target by VISHIST_FUZZ_TARGET (fuzz_targets.hpp).
+  foreach(name nrrd metaimage nifti nifti_gz tf histogram vti vtk nifti2 tf_xml tf_1dt tf_vp)
     add_executable(fuzz_${name} fuzz_harness.cpp)
     target_compile_definitions(fuzz_${name} PRIVATE VISHIST_FUZZ_TARGET="${name}")
     target_link_libraries(fuzz_${name} PRIVATE vishist_fuzz_readers)

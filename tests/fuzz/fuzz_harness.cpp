@@ -1,5 +1,5 @@
 // libFuzzer harness for the reader named by VISHIST_FUZZ_TARGET (see fuzz_targets.hpp; build with -DVISHIST_FUZZ=ON,
-// run with scripts/fuzz.sh): one source for the targets of the newer readers.
+// run with scripts/fuzz.sh): one source for every target.
 #include <cstdio>
 #include <cstdlib>
 
