@@ -49,16 +49,28 @@ Volume Volume::load(const std::string& path, const std::optional<RawLayout>& raw
     });
 }
 
+namespace {
+
+// A caller's volume without its voxels: dims, spacing and type checked, the voxel pointer present.
+vh::Volume described_volume(const void* voxels, std::array<std::int64_t, 3> dims, VoxelType type,
+                            std::array<double, 3> spacing, const std::string& name) {
+    checked_bytes(dims, type, name);
+    if (voxels == nullptr) throw vh::InputError(name, "no voxel data");
+    vh::Volume v;
+    v.path = name;
+    v.dims = dims;
+    v.spacing = spacing;
+    v.type = to_internal(type);
+    return v;
+}
+
+}  // namespace
+
 Volume Volume::from_memory(const void* voxels, std::array<std::int64_t, 3> dims, VoxelType type,
                            std::array<double, 3> spacing, const std::string& name) {
     return guarded([&] {
+        vh::Volume v = described_volume(voxels, dims, type, spacing, name);
         const std::uint64_t bytes = checked_bytes(dims, type, name);
-        if (voxels == nullptr) throw vh::InputError(name, "no voxel data");
-        vh::Volume v;
-        v.path = name;
-        v.dims = dims;
-        v.spacing = spacing;
-        v.type = to_internal(type);
         v.data.resize(bytes);
         std::memcpy(v.data.data(), voxels, bytes);
         return Volume(make_impl(std::move(v)));
@@ -68,13 +80,8 @@ Volume Volume::from_memory(const void* voxels, std::array<std::int64_t, 3> dims,
 Volume Volume::borrow(std::shared_ptr<const void> owner, const void* voxels, std::array<std::int64_t, 3> dims,
                       VoxelType type, std::array<double, 3> spacing, const std::string& name) {
     return guarded([&] {
+        vh::Volume v = described_volume(voxels, dims, type, spacing, name);
         const std::uint64_t bytes = checked_bytes(dims, type, name);
-        if (voxels == nullptr) throw vh::InputError(name, "no voxel data");
-        vh::Volume v;
-        v.path = name;
-        v.dims = dims;
-        v.spacing = spacing;
-        v.type = to_internal(type);
         v.data = vh::VoxelBuffer::borrow(std::move(owner), static_cast<const std::byte*>(voxels), bytes);
         return Volume(make_impl(std::move(v)));
     });
