@@ -1,6 +1,7 @@
-// Volumes written by the field's real tools (tests/data/make_tool_volumes.sh: nibabel 5.0.0 and teem's unu 1.12),
-// read by vishist and checked against what each tool reports about its own file: nibabel's shape, zooms and
-// get_fdata() values (tests/data/tools/*.ref.txt), and unu's `unu head` and `unu save -f text` output
+// Volumes written by the field's real tools (tests/data/make_tool_volumes.sh: nibabel 5.0.0 and teem's unu 1.12;
+// tests/data/make_vtk_volumes.py: VTK 9.1), read by vishist and checked against what each tool reports about its
+// own file: nibabel's shape, zooms and get_fdata() values and VTK's readers' dimensions, spacing and scalars
+// (tests/data/tools/*.ref.txt), and unu's `unu head` and `unu save -f text` output
 // (*.head.txt, *.values.txt). Neither tool is needed at test time: the files and the reports are committed.
 #include <fstream>
 #include <map>
@@ -35,7 +36,7 @@ std::vector<double> numbers(const std::vector<std::string>& words) {
     return v;
 }
 
-void expect_matches_nibabel(const std::string& file, const std::string& report, std::int64_t volume_index = 0) {
+void expect_matches_report(const std::string& file, const std::string& report, std::int64_t volume_index = 0) {
     SCOPED_TRACE(file);
     auto ref = read_report(tool_file(report));
     ReadOptions options;
@@ -53,25 +54,25 @@ void expect_matches_nibabel(const std::string& file, const std::string& report, 
     for (std::int64_t i = 0; i < v.voxel_count(); ++i) ASSERT_EQ(v.value_at(i), values[i]) << "voxel " << i;
 }
 
-TEST(ToolVolumes, NibabelNifti2Int32) { expect_matches_nibabel("nifti2_int32.nii", "nifti2_int32.ref.txt"); }
-TEST(ToolVolumes, NibabelNifti2Float64) { expect_matches_nibabel("nifti2_float64.nii", "nifti2_float64.ref.txt"); }
-TEST(ToolVolumes, NibabelNifti1Int8) { expect_matches_nibabel("nifti1_int8.nii", "nifti1_int8.ref.txt"); }
-TEST(ToolVolumes, NibabelNifti1UInt32) { expect_matches_nibabel("nifti1_uint32.nii", "nifti1_uint32.ref.txt"); }
+TEST(ToolVolumes, NibabelNifti2Int32) { expect_matches_report("nifti2_int32.nii", "nifti2_int32.ref.txt"); }
+TEST(ToolVolumes, NibabelNifti2Float64) { expect_matches_report("nifti2_float64.nii", "nifti2_float64.ref.txt"); }
+TEST(ToolVolumes, NibabelNifti1Int8) { expect_matches_report("nifti1_int8.nii", "nifti1_int8.ref.txt"); }
+TEST(ToolVolumes, NibabelNifti1UInt32) { expect_matches_report("nifti1_uint32.nii", "nifti1_uint32.ref.txt"); }
 TEST(ToolVolumes, NibabelNifti1ScaledInt16) {
     // nibabel reports slope 0.5, intercept 10; get_fdata applies them, and so must we.
     const auto ref = read_report(tool_file("nifti1_int16_scaled.ref.txt"));
     ASSERT_EQ(ref.at("slope_inter"), (std::vector<std::string>{"0.5", "10.0"}));
-    expect_matches_nibabel("nifti1_int16_scaled.nii", "nifti1_int16_scaled.ref.txt");
+    expect_matches_report("nifti1_int16_scaled.nii", "nifti1_int16_scaled.ref.txt");
 }
 TEST(ToolVolumes, NibabelNifti1FourDVolumes) {
-    expect_matches_nibabel("nifti1_4d_float32.nii", "nifti1_4d_float32.ref.txt", 0);
-    expect_matches_nibabel("nifti1_4d_float32.nii", "nifti1_4d_float32.ref.txt", 1);
+    expect_matches_report("nifti1_4d_float32.nii", "nifti1_4d_float32.ref.txt", 0);
+    expect_matches_report("nifti1_4d_float32.nii", "nifti1_4d_float32.ref.txt", 1);
 }
 TEST(ToolVolumes, NibabelNifti1PairFromEitherFile) {
-    expect_matches_nibabel("nifti1_pair_uint8.hdr", "nifti1_pair_uint8.ref.txt");
-    expect_matches_nibabel("nifti1_pair_uint8.img", "nifti1_pair_uint8.ref.txt");
+    expect_matches_report("nifti1_pair_uint8.hdr", "nifti1_pair_uint8.ref.txt");
+    expect_matches_report("nifti1_pair_uint8.img", "nifti1_pair_uint8.ref.txt");
 }
-TEST(ToolVolumes, NibabelAnalyze75) { expect_matches_nibabel("analyze_int16.hdr", "analyze_int16.ref.txt"); }
+TEST(ToolVolumes, NibabelAnalyze75) { expect_matches_report("analyze_int16.hdr", "analyze_int16.ref.txt"); }
 
 // The "key: value" fields of `unu head` output.
 std::map<std::string, std::string> read_head(const fs::path& path) {
@@ -133,6 +134,28 @@ TEST(ToolVolumes, UnuAxisMinsMaxsWithCenters) {
     EXPECT_EQ(head.at("centerings"), "cell cell node");
     EXPECT_EQ(head.count("spacings"), 0u);
     expect_matches_unu("nrrd_int_minmax", {16.0 / 5.0, 12.800000000000001 / 4.0, 3.0 / 2.0});
+}
+
+// Written by VTK's own writers (vtkXMLImageDataWriter in every data mode, vtkStructuredPointsWriter binary and
+// ascii) and read back by VTK's readers for the report; the reports' zooms are VTK's doubles, printed exactly.
+TEST(ToolVolumes, VtkXmlAscii) { expect_matches_report("vtk_ascii_int16.vti", "vtk_ascii_int16.ref.txt"); }
+TEST(ToolVolumes, VtkXmlInlineBase64) {
+    expect_matches_report("vtk_base64_float32.vti", "vtk_base64_float32.ref.txt");
+}
+TEST(ToolVolumes, VtkXmlInlineBase64Zlib) {
+    expect_matches_report("vtk_base64_zlib_int16.vti", "vtk_base64_zlib_int16.ref.txt");
+}
+TEST(ToolVolumes, VtkXmlAppendedRaw) {
+    expect_matches_report("vtk_appended_raw_uint8.vti", "vtk_appended_raw_uint8.ref.txt");
+}
+TEST(ToolVolumes, VtkXmlAppendedZlib) {
+    expect_matches_report("vtk_appended_zlib_float32.vti", "vtk_appended_zlib_float32.ref.txt");
+}
+TEST(ToolVolumes, VtkLegacyBinary) {
+    expect_matches_report("vtk_legacy_binary_int16.vtk", "vtk_legacy_binary_int16.ref.txt");
+}
+TEST(ToolVolumes, VtkLegacyAscii) {
+    expect_matches_report("vtk_legacy_ascii_float32.vtk", "vtk_legacy_ascii_float32.ref.txt");
 }
 
 }  // namespace
