@@ -11,7 +11,9 @@ import vishist
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 NEGHIP = os.path.join(ROOT, "data", "neghip.nhdr")
 NEGHIP_TF = os.path.join(ROOT, "data", "neghip.tf.json")
-SHARED = os.environ.get("VISHIST_SHARED_DATA", os.path.join(ROOT, "..", "shared", "data"))
+# The datasets folder as the C++ tests find it: $VISHIST_DATA, else the default CTest passes, else ../shared/data.
+SHARED = (os.environ.get("VISHIST_DATA") or os.environ.get("VISHIST_SHARED_DATA")
+          or os.path.join(ROOT, "..", "shared", "data"))
 
 
 def cli_binary():
@@ -53,5 +55,5 @@ def shared(relative):
     path = os.path.join(SHARED, relative)
     # The larger datasets are optional (as the C++ tests labelled `datasets`): reported as skipped without them.
     if not os.path.exists(path):
-        pytest.skip("datasets folder not found (" + path + "): set VISHIST_SHARED_DATA to run this test")
+        pytest.skip("datasets folder not found (" + path + "): set VISHIST_DATA to run this test")
     return path
