@@ -27,12 +27,6 @@ struct ProcessResult {
     std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
@@ -74,8 +68,8 @@ protected:
         const int status = std::system(cmd.c_str());
         ProcessResult r;
         r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.out = slurp(out);
-        r.err = slurp(err);
+        r.out = test::read_file(out);
+        r.err = test::read_file(err);
         return r;
     }
 
@@ -143,7 +137,7 @@ TEST_F(DistanceCli, JsonOutputHasEveryField) {
     const std::string A = write_hist("a.json", {{1, 0, 0, 0}}), B = write_hist("b.json", {{0, 0, 0, 1}});
     const std::string out = path("out.json");
     EXPECT_NEAR(value_of(quote(A) + " " + quote(B) + " --json " + quote(out), "emd"), 3.0, 1e-12);
-    const nlohmann::json j = nlohmann::json::parse(slurp(out));
+    const nlohmann::json j = nlohmann::json::parse(test::read_file(out));
     EXPECT_EQ(j.at("metric"), "emd");
     EXPECT_EQ(j.at("solver"), "cdf");
     EXPECT_NEAR(j.at("distance").get<double>(), 3.0, 1e-12);
@@ -157,9 +151,9 @@ TEST_F(DistanceCli, JsonOutputHasEveryField) {
     // Unequal masses: the partial fast path; another metric: solver "-".
     const std::string C = write_hist("c.json", {{0, 0, 0, 2}});
     value_of(quote(A) + " " + quote(C) + " --json " + quote(out), "emd");
-    EXPECT_EQ(nlohmann::json::parse(slurp(out)).at("solver"), "line-partial");
+    EXPECT_EQ(nlohmann::json::parse(test::read_file(out)).at("solver"), "line-partial");
     value_of(quote(A) + " " + quote(C) + " --metric l1 --json " + quote(out), "l1");
-    const nlohmann::json l1 = nlohmann::json::parse(slurp(out));
+    const nlohmann::json l1 = nlohmann::json::parse(test::read_file(out));
     EXPECT_EQ(l1.at("solver"), "-");
     EXPECT_EQ(l1.at("metric"), "l1");
     EXPECT_NEAR(l1.at("distance").get<double>(), 3.0, 1e-12);
@@ -169,7 +163,7 @@ TEST_F(DistanceCli, OneEmptyHistogramIsInfiniteAndJsonSaysSo) {
     const std::string A = write_hist("a.json", {{0, 0, 0}}), B = write_hist("b.json", {{0, 1, 0}});
     const std::string out = path("out.json");
     EXPECT_TRUE(std::isinf(value_of(quote(A) + " " + quote(B) + " --json " + quote(out), "emd")));
-    const nlohmann::json j = nlohmann::json::parse(slurp(out));
+    const nlohmann::json j = nlohmann::json::parse(test::read_file(out));
     EXPECT_TRUE(j.at("distance").is_null());
     EXPECT_EQ(j.at("infinite"), true);
     EXPECT_EQ(j.at("solver"), "empty");
@@ -187,7 +181,7 @@ TEST_F(DistanceCli, ViewAndFieldSelectTheHistogram) {
     EXPECT_NEAR(value_of(ab + " --view 1 --field visibility_sum --metric l1", "l1"), 8.0, 1e-12);
     const std::string out = path("out.json");
     value_of(ab + " --view 1 --field visibility_sum --json " + quote(out), "emd");
-    const nlohmann::json j = nlohmann::json::parse(slurp(out));
+    const nlohmann::json j = nlohmann::json::parse(test::read_file(out));
     EXPECT_EQ(j.at("view"), 1);
     EXPECT_EQ(j.at("field"), "visibility_sum");
 }
@@ -242,7 +236,7 @@ TEST_F(DistanceCli, EmdHatByClosedFormWithGradientInJson) {
     EXPECT_NEAR(value_of(quote(A) + " " + quote(B) + " --metric emd-hat --json " + quote(out), "emd-hat"), 15.0, 1e-12);
     EXPECT_NEAR(value_of(quote(B) + " " + quote(A) + " --metric emd-hat --solver simplex", "emd-hat"), 15.0, 1e-12);
     EXPECT_NEAR(value_of(quote(A) + " " + quote(B) + " --metric emd-hat:0.5", "emd-hat:0.5"), 8.25, 1e-12);
-    const nlohmann::json j = nlohmann::json::parse(slurp(out));
+    const nlohmann::json j = nlohmann::json::parse(test::read_file(out));
     EXPECT_EQ(j.at("metric"), "emd-hat");
     EXPECT_EQ(j.at("solver"), "line-partial");
     // Dual certificate: sum a grad_a + sum b grad_b is the value.

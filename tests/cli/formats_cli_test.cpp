@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
-#include <iterator>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -13,26 +12,8 @@
 namespace vh {
 namespace {
 
-std::filesystem::path binary() {
-    return std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path() / "vishist";
-}
-
-struct Result {
-    int status;
-    std::string out, err;
-};
-
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream in(p);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-Result run(const std::string& args, const std::filesystem::path& dir) {
-    const std::string command = "cd '" + test::project_dir().string() + "' && '" + binary().string() + "' " + args +
-                                " > '" + (dir / "out.txt").string() + "' 2> '" + (dir / "err.txt").string() + "'";
-    const int status = std::system(command.c_str());
-    return {status, slurp(dir / "out.txt"), slurp(dir / "err.txt")};
-}
+using Result = test::CliRun;
+Result run(const std::string& args, const std::filesystem::path& dir) { return test::run_vishist(args, dir); }
 
 TEST(InfoCli, DicomSeriesAsJson) {
     const auto dir = test::temp_dir("info-cli");
@@ -82,7 +63,7 @@ TEST(TfConvertCli, ColourOnlyPresetWarnsAndConverts) {
               std::string::npos)
         << r.err;
     // the ramp over -1000..1000 as Slicer scalar opacity: two points
-    EXPECT_NE(slurp(out).find("\n4 -1000 0 1000 1\n"), std::string::npos) << slurp(out);
+    EXPECT_NE(test::read_file(out).find("\n4 -1000 0 1000 1\n"), std::string::npos) << test::read_file(out);
     r = run("tf convert " + out.string() + " - --to vishist", dir);
     ASSERT_EQ(r.status, 0) << r.err;
     const auto doc = nlohmann::json::parse(r.out);

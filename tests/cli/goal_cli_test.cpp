@@ -21,12 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 using Hist = std::vector<double>;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 std::string quote(const std::string& s) { return "'" + s + "'"; }
 
@@ -51,7 +45,7 @@ protected:
         const std::string cmd = quote(VISHIST_BINARY) + " " + args + " >" + quote(path("stdout")) + " 2>" +
                                 quote(path("stderr"));
         const int status = std::system(cmd.c_str());
-        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(path("stdout")), slurp(path("stderr"))};
+        return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, test::read_file(path("stdout")), test::read_file(path("stderr"))};
     }
     void expect_error(const std::string& args, const std::vector<std::string>& needles) {
         const Result r = run(args);
@@ -75,7 +69,7 @@ TEST_F(GoalCli, AllViewsMakesAMultiViewGoal) {
     const std::string h = histogram_file(), g = path("g.json");
     const Result r = run("goal " + quote(h) + " --interval 0 0.2 --scale 3 --all-views -o " + quote(g));
     ASSERT_EQ(r.code, 0) << r.err;
-    const nlohmann::json doc = nlohmann::json::parse(slurp(g));
+    const nlohmann::json doc = nlohmann::json::parse(test::read_file(g));
     ASSERT_EQ(doc.at("views").size(), 3u);
     for (int v = 0; v < 3; ++v) {
         EXPECT_EQ(doc["views"][v].at("yaw"), 120.0 * v);
@@ -92,7 +86,7 @@ TEST_F(GoalCli, CurveGoalByClosedForm) {
     const std::string c = write("c.csv", "x,factor\n0.25,1\n0.5,3\n0.75,1\n");
     const Result r = run("goal " + quote(h) + " --curve " + quote(c) + " --view 2 -o " + quote(g));
     ASSERT_EQ(r.code, 0) << r.err;
-    const nlohmann::json doc = nlohmann::json::parse(slurp(g));
+    const nlohmann::json doc = nlohmann::json::parse(test::read_file(g));
     EXPECT_EQ(doc.at("goal").get<Hist>(), (Hist{3, 4, 6, 4}));
     EXPECT_EQ(doc.at("view").at("yaw"), 240.0);
     EXPECT_EQ(doc.at("interval").get<Hist>(), (Hist{0.375, 0.625}));  // the bins the curve changes: 1 and 2
@@ -113,7 +107,7 @@ TEST_F(GoalCli, OptimizeSearchesEveryViewOfAMultiViewGoal) {
                          " --method ga --generations 3 --population 8 --excluded 2 --ray-spacing 3 --aggregate max"
                          " -o " + quote(out) + " --report " + quote(rep));
     ASSERT_EQ(r.code, 0) << r.err;
-    const nlohmann::json report = nlohmann::json::parse(slurp(rep));
+    const nlohmann::json report = nlohmann::json::parse(test::read_file(rep));
     EXPECT_EQ(report.at("metric"), "emd-hat");  // the default metric of optimize
     EXPECT_EQ(report.at("aggregate"), "max");
     ASSERT_EQ(report.at("views").size(), 2u);

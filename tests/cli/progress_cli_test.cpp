@@ -2,15 +2,11 @@
 // without it off a terminal (the outputs unchanged), Ctrl-C in the middle of histogram --views, render and optimize
 // (exit 130, one line, no output file); and VISHIST_KERNEL_CONFIG=gpu, which runs the GPU configuration on PoCL with
 // the CPU configuration's results.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <fstream>
-#include <iterator>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -20,36 +16,14 @@
 
 #include "support/test_support.hpp"
 
-extern char** environ;
-
 namespace vh {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path binary() { return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "vishist"; }
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-struct Result {
-    int status;
-    std::string out, err;
-};
-
-// `prefix vishist args` in the project folder, stdout and stderr into files (so stderr is not a terminal).
+using Result = test::CliRun;
 Result run(const std::string& args, const fs::path& dir, const std::string& prefix = "") {
-    const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-    const std::string command = "cd '" + test::project_dir().string() + "' && " + prefix + " '" + binary().string() +
-                                "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
-    const int raw = std::system(("bash -c \"" + command + "\"").c_str());
-    const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-    const Result r{status, slurp(out), slurp(err)};
-    fs::remove(out);
-    fs::remove(err);
-    return r;
+    return test::run_vishist(args, dir, prefix);
 }
 
 std::vector<std::string> lines_starting(const std::string& text, const std::string& start) {
@@ -85,7 +59,7 @@ TEST(ProgressCli, HistogramViewsReportDoneTotalAndTimeLeft) {
     ASSERT_EQ(shown.status, 0) << shown.err;
     expect_progress_lines(shown.err, "histogram", "views", 4);
     // The progress changes nothing else: the same histograms, and the same stderr once its lines are left out.
-    auto a = nlohmann::json::parse(slurp(dir / "a.json")), b = nlohmann::json::parse(slurp(dir / "b.json"));
+    auto a = nlohmann::json::parse(test::read_file(dir / "a.json")), b = nlohmann::json::parse(test::read_file(dir / "b.json"));
     EXPECT_EQ(a["views"], b["views"]);
     const Result off = run(kHistogram + " --no-progress --json " + (dir / "c.json").string(), dir);
     ASSERT_EQ(off.status, 0) << off.err;
@@ -118,7 +92,7 @@ TEST(ProgressCli, SweepRenderAndOptimizeReportProgress) {
     const Result quiet = run("render data/neghip.nhdr --size 64 40 -o " + (dir / "q.png").string(), dir);
     ASSERT_EQ(quiet.status, 0) << quiet.err;
     EXPECT_TRUE(lines_starting(quiet.err, "vishist: render:").empty()) << quiet.err;
-    EXPECT_EQ(slurp(dir / "r.png"), slurp(dir / "q.png"));
+    EXPECT_EQ(test::read_file(dir / "r.png"), test::read_file(dir / "q.png"));
     const Result optimize = run("optimize data/neghip.nhdr --method ga --interval 0.2 0.4 --scale 2 --population 8 --excluded 2 "
                                 "--generations 3 --ray-spacing 3 --progress -o " + (dir / "t.json").string(), dir);
     ASSERT_EQ(optimize.status, 0) << optimize.err;
@@ -130,22 +104,12 @@ TEST(ProgressCli, SweepRenderAndOptimizeReportProgress) {
 
 // Starts `args` with stderr into `err`, waits for a line starting with `wait_for` (the work under way), sends SIGINT.
 int interrupt_when(const std::vector<std::string>& args, const fs::path& err, const std::string& wait_for) {
-    const std::string bin = binary().string();
-    std::vector<std::string> all = {bin};
-    all.insert(all.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : all) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    pid_t pid = 0;
-    EXPECT_EQ(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
+    const pid_t pid = test::spawn_vishist(args, err);
+    EXPECT_GT(pid, 0);
     bool seen = false;
-    for (int i = 0; i < 1200 && !(seen = slurp(err).find(wait_for) != std::string::npos); ++i)
+    for (int i = 0; i < 1200 && !(seen = test::read_file(err).find(wait_for) != std::string::npos); ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    EXPECT_TRUE(seen) << "no '" << wait_for << "' in: " << slurp(err);
+    EXPECT_TRUE(seen) << "no '" << wait_for << "' in: " << test::read_file(err);
     EXPECT_EQ(::kill(pid, SIGINT), 0);
     int status = 0;
     EXPECT_EQ(::waitpid(pid, &status, 0), pid);
@@ -155,7 +119,7 @@ int interrupt_when(const std::vector<std::string>& args, const fs::path& err, co
 
 void expect_interrupted(const fs::path& dir, int status, const std::string& what) {
     EXPECT_EQ(status, 130);
-    const std::string message = slurp(dir / "stderr.txt");
+    const std::string message = test::read_file(dir / "stderr.txt");
     EXPECT_NE(message.find("vishist: error: interrupted (SIGINT)"), std::string::npos) << message;
     int errors = 0;
     std::istringstream lines(message);
@@ -206,7 +170,7 @@ TEST(KernelConfigCli, TheGpuConfigurationGivesTheSameHistograms) {
         ASSERT_EQ(cpu.status, 0) << cpu.err;
         const Result gpu = run(args + (dir / "gpu.json").string(), dir, "VISHIST_KERNEL_CONFIG=gpu");
         ASSERT_EQ(gpu.status, 0) << gpu.err;
-        const auto a = nlohmann::json::parse(slurp(dir / "cpu.json")), b = nlohmann::json::parse(slurp(dir / "gpu.json"));
+        const auto a = nlohmann::json::parse(test::read_file(dir / "cpu.json")), b = nlohmann::json::parse(test::read_file(dir / "gpu.json"));
         ASSERT_EQ(a["views"].size(), 3u);
         EXPECT_EQ(a["views"], b["views"]) << interpolation;  // JSON numbers round-trip doubles exactly
     }

@@ -1,16 +1,13 @@
 // The CLI's promises under faults (docs/reliability.md): outputs through symlinks, FIFOs and "-" go where the user
 // points; a full file system (RLIMIT_FSIZE), an unwritable folder, Ctrl-C during a sweep and a device too small for
 // the volume each end with one clear line, a non-zero exit and no partial output; the reproducers of issue 12 fail.
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <fstream>
-#include <iterator>
 #include <sstream>
 #include <thread>
 
@@ -19,33 +16,14 @@
 
 #include "support/test_support.hpp"
 
-extern char** environ;
-
 namespace vh {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path binary() { return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "vishist"; }
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-struct Result {
-    int status;  // exit status (128 + signal when killed)
-    std::string out, err;
-};
-
-// Runs `prefix vishist args` through the shell in the project folder (prefix: ulimit, env, setpriv).
+using Result = test::CliRun;
 Result run(const std::string& args, const fs::path& dir, const std::string& prefix = "") {
-    const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
-    const std::string command = "cd '" + test::project_dir().string() + "' && " + prefix + " '" + binary().string() +
-                                "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
-    const int raw = std::system(("bash -c \"" + command + "\"").c_str());
-    const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-    return {status, slurp(out), slurp(err)};
+    return test::run_vishist(args, dir, prefix);
 }
 
 int error_lines(const std::string& err) {
@@ -72,7 +50,7 @@ TEST(ReliabilityCli, JsonThroughASymlinkUpdatesTheTargetAndKeepsTheLink) {
     const Result r = run(kSmall + " --json " + (dir / "h.json").string(), dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(fs::is_symlink(dir / "h.json"));
-    EXPECT_EQ(nlohmann::json::parse(slurp(dir / "store/h.json"))["settings"]["bins"], 8);
+    EXPECT_EQ(nlohmann::json::parse(test::read_file(dir / "store/h.json"))["settings"]["bins"], 8);
     EXPECT_EQ(names_in(dir / "store"), std::vector<std::string>{"h.json"});
 }
 
@@ -81,7 +59,7 @@ TEST(ReliabilityCli, JsonIntoAFifoAndToStandardOutput) {
     const auto fifo = dir / "pipe";
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
     std::string received;
-    std::thread reader([&] { received = slurp(fifo); });
+    std::thread reader([&] { received = test::read_file(fifo); });
     const Result r = run(kSmall + " --json " + fifo.string(), dir);
     reader.join();
     ASSERT_EQ(r.status, 0) << r.err;
@@ -110,7 +88,7 @@ TEST(ReliabilityCli, FullFileSystemFailsCleanlyAndKeepsTheOldFile) {
     EXPECT_EQ(error_lines(r.err), 1) << r.err;
     EXPECT_NE(r.err.find("goal.json: write failed: File too large (the output was not changed)"), std::string::npos)
         << r.err;
-    EXPECT_EQ(slurp(dir / "goal.json"), "old contents");
+    EXPECT_EQ(test::read_file(dir / "goal.json"), "old contents");
     EXPECT_EQ(names_in(dir), (std::vector<std::string>{"goal.json", "h.json", "stderr.txt", "stdout.txt"}));
 }
 
@@ -135,20 +113,12 @@ TEST(ReliabilityCli, UnwritableFolderFailsCleanly) {
 TEST(ReliabilityCli, CtrlCDuringASweepLeavesNoOutput) {
     const auto dir = test::temp_dir("rel-sigint");
     const auto png = dir / "sweep.png", json = dir / "sweep.json", err = dir / "stderr.txt";
-    const std::string bin = binary().string(), vol = (test::project_dir() / "data/headsq_quarter.nhdr").string();
-    std::vector<std::string> args = {bin, "sweep", vol, "--views", "100000", "--ray-spacing", "0.5",
-                                     "-o", png.string(), "--json", json.string()};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-    pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&actions);
+    const std::string vol = (test::project_dir() / "data/headsq_quarter.nhdr").string();
+    const pid_t pid = test::spawn_vishist(
+        {"sweep", vol, "--views", "100000", "--ray-spacing", "0.5", "-o", png.string(), "--json", json.string()}, err);
+    ASSERT_GT(pid, 0);
     // Wait until it has opened the device (its first line), so the signal lands in the sweep, not in start-up.
-    for (int i = 0; i < 600 && slurp(err).find("device") == std::string::npos; ++i)
+    for (int i = 0; i < 600 && test::read_file(err).find("device") == std::string::npos; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
     std::this_thread::sleep_for(std::chrono::seconds(1));
     ASSERT_EQ(::kill(pid, SIGINT), 0);
@@ -156,7 +126,7 @@ TEST(ReliabilityCli, CtrlCDuringASweepLeavesNoOutput) {
     ASSERT_EQ(::waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
     EXPECT_EQ(WEXITSTATUS(status), 130);
-    const std::string message = slurp(err);
+    const std::string message = test::read_file(err);
     EXPECT_NE(message.find("interrupted (SIGINT)"), std::string::npos) << message;
     EXPECT_EQ(error_lines(message), 1) << message;
     EXPECT_EQ(names_in(dir), std::vector<std::string>{"stderr.txt"});  // no PNG, no JSON, no temporary file
@@ -184,7 +154,7 @@ TEST(ReliabilityCli, HistogramFilesWithOutOfRangeNumbersAreRejected) {
     const auto dir = test::temp_dir("rel-numbers");
     const Result good = run(kSmall + " --json " + (dir / "h.json").string(), dir);
     ASSERT_EQ(good.status, 0) << good.err;
-    auto doc = nlohmann::json::parse(slurp(dir / "h.json"));
+    auto doc = nlohmann::json::parse(test::read_file(dir / "h.json"));
     auto bins = doc;
     bins["settings"]["bins"] = 1e10;
     std::ofstream(dir / "bins.json") << bins.dump();

@@ -25,10 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 std::vector<std::string> names_in(const fs::path& dir) {
     std::vector<std::string> out;
@@ -41,10 +37,10 @@ TEST(OutputFile, RegularFileIsReplacedAtomicallyKeepingItsMode) {
     const auto dir = test::temp_dir("out-regular");
     const auto path = dir / "a.json";
     write_output_file(path.string(), "first");
-    EXPECT_EQ(slurp(path), "first");
+    EXPECT_EQ(test::read_file(path), "first");
     ::chmod(path.c_str(), 0640);
     write_output_file(path.string(), "second");
-    EXPECT_EQ(slurp(path), "second");
+    EXPECT_EQ(test::read_file(path), "second");
     struct stat st {};
     ASSERT_EQ(::stat(path.c_str(), &st), 0);
     EXPECT_EQ(st.st_mode & 07777, 0640u);
@@ -61,14 +57,14 @@ TEST(OutputFile, SymlinkIsFollowedAndKept) {
     write_output_file((dir / "links/chain.json").string(), "new");
     EXPECT_TRUE(fs::is_symlink(dir / "links/out.json"));
     EXPECT_TRUE(fs::is_symlink(dir / "links/chain.json"));
-    EXPECT_EQ(slurp(dir / "real/target.json"), "new");
+    EXPECT_EQ(test::read_file(dir / "real/target.json"), "new");
     EXPECT_EQ(names_in(dir / "real"), std::vector<std::string>{"target.json"});
     EXPECT_EQ(names_in(dir / "links"), (std::vector<std::string>{"chain.json", "out.json"}));
     // A dangling link: its target is created, the link stays.
     fs::create_symlink("../real/fresh.json", dir / "links/dangling.json");
     write_output_file((dir / "links/dangling.json").string(), "fresh");
     EXPECT_TRUE(fs::is_symlink(dir / "links/dangling.json"));
-    EXPECT_EQ(slurp(dir / "real/fresh.json"), "fresh");
+    EXPECT_EQ(test::read_file(dir / "real/fresh.json"), "fresh");
     // A loop is an error, not a hang.
     fs::create_symlink("loop2", dir / "links/loop1");
     fs::create_symlink("loop1", dir / "links/loop2");
@@ -85,7 +81,7 @@ TEST(OutputFile, FifoIsWrittenInPlace) {
     const auto fifo = dir / "pipe";
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
     std::string received;
-    std::thread reader([&] { received = slurp(fifo); });
+    std::thread reader([&] { received = test::read_file(fifo); });
     write_output_file(fifo.string(), std::string(200000, 'x'));  // more than a pipe buffer
     reader.join();
     EXPECT_EQ(received.size(), 200000u);
@@ -121,7 +117,7 @@ TEST(OutputFile, DashIsStandardOutput) {
     write_output_file("-", "to stdout\n");
     ::dup2(saved, 1);
     ::close(saved);
-    EXPECT_EQ(slurp(captured), "to stdout\n");
+    EXPECT_EQ(test::read_file(captured), "to stdout\n");
     EXPECT_EQ(names_in(dir), std::vector<std::string>{"stdout.txt"});
 }
 
@@ -157,7 +153,7 @@ TEST(OutputFile, FullFileSystemLeavesTheOldFile) {
         return 1;
     });
     EXPECT_EQ(status, 0) << "1: no error, 2: unclear error";
-    EXPECT_EQ(slurp(path), "old contents");
+    EXPECT_EQ(test::read_file(path), "old contents");
     EXPECT_EQ(names_in(dir), std::vector<std::string>{"h.json"});
 }
 

@@ -15,10 +15,6 @@
 namespace vh {
 namespace {
 
-std::string slurp(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 std::string quote(const std::filesystem::path& p) { return "'" + p.string() + "'"; }
 
@@ -42,13 +38,13 @@ Result run(int ranks, const std::string& args, const std::filesystem::path& dir,
     const std::string command = "cd " + quote(test::project_dir()) + " && " + prefix + args + " > " +
                                 quote(dir / "stdout.txt") + " 2> " + quote(err_path);
     const int status = std::system(command.c_str());
-    return {status, slurp(err_path)};
+    return {status, test::read_file(err_path)};
 }
 
 // A histogram JSON without its timings (wall clock, differs between any two runs), dumped again: every number
 // prints in its shortest round-trip form, so equal text means equal bits.
 std::string without_timing(const std::filesystem::path& path) {
-    nlohmann::json doc = nlohmann::json::parse(slurp(path));
+    nlohmann::json doc = nlohmann::json::parse(test::read_file(path));
     doc.erase("timing_ms");
     doc.erase("wall_seconds");
     return doc.dump(1);
@@ -63,7 +59,7 @@ TEST_F(MpiCli, HistogramOfEveryShippedVolumeIsByteIdenticalForOneTwoAndThreeRank
     for (const std::string volume : {"data/neghip.nhdr", "data/engine_crop.nhdr", "data/headsq_quarter.nhdr"}) {
         const std::string args = "histogram " + volume + " --views 5 --pitch 20 --bins 32 --step 1.5 --ray-spacing 2";
         ASSERT_EQ(run(0, args + " --json " + quote(dir / "one.json") + " --csv " + quote(dir / "one.csv"), dir).status, 0);
-        const std::string json = without_timing(dir / "one.json"), csv = slurp(dir / "one.csv");
+        const std::string json = without_timing(dir / "one.json"), csv = test::read_file(dir / "one.csv");
         ASSERT_GT(csv.size(), 100u);
         for (int n = 1; n <= 3; ++n) {
             const std::filesystem::path j = dir / ("n" + std::to_string(n) + ".json"),
@@ -71,7 +67,7 @@ TEST_F(MpiCli, HistogramOfEveryShippedVolumeIsByteIdenticalForOneTwoAndThreeRank
             const Result r = run(n, args + " --json " + quote(j) + " --csv " + quote(c), dir);
             ASSERT_EQ(r.status, 0) << volume << " -np " << n << ": " << r.err;
             EXPECT_EQ(without_timing(j), json) << volume << " -np " << n;
-            EXPECT_EQ(slurp(c), csv) << volume << " -np " << n;
+            EXPECT_EQ(test::read_file(c), csv) << volume << " -np " << n;
         }
     }
 }
@@ -80,11 +76,11 @@ TEST_F(MpiCli, StdoutJsonAndMoreRanksThanViewsAndFloatPrecision) {
     // JSON to stdout comes from rank 0 alone; 4 ranks for 3 views leave one rank without a view.
     const std::string args = "histogram data/neghip.nhdr --views 3 --yaw 10 --bins 16 --ray-spacing 3 --precision float";
     ASSERT_EQ(run(0, args, dir).status, 0);
-    const std::string one = slurp(dir / "stdout.txt");
+    const std::string one = test::read_file(dir / "stdout.txt");
     test::write_file(dir / "one.json", one);
     const Result r = run(4, args, dir);
     ASSERT_EQ(r.status, 0) << r.err;
-    test::write_file(dir / "four.json", slurp(dir / "stdout.txt"));
+    test::write_file(dir / "four.json", test::read_file(dir / "stdout.txt"));
     EXPECT_EQ(without_timing(dir / "four.json"), without_timing(dir / "one.json"));
 }
 
@@ -97,7 +93,7 @@ TEST_F(MpiCli, SweepFigureAndJsonAreByteIdentical) {
                                     json = dir / ("n" + std::to_string(n) + ".json");
         const Result r = run(n, args + " -o " + quote(png) + " --json " + quote(json), dir);
         ASSERT_EQ(r.status, 0) << r.err;
-        EXPECT_EQ(slurp(png), slurp(dir / "one.png")) << "-np " << n;
+        EXPECT_EQ(test::read_file(png), test::read_file(dir / "one.png")) << "-np " << n;
         EXPECT_EQ(without_timing(json), without_timing(dir / "one.json")) << "-np " << n;
     }
 }
@@ -132,10 +128,10 @@ TEST_F(MpiCli, OptimizeGaSingleAndMultiViewIsByteIdentical) {
             ASSERT_EQ(r.status, 0) << r.err;
             keep(tag);
             const std::string what = "search " + std::to_string(s) + ", -np " + std::to_string(n);
-            EXPECT_EQ(slurp(dir / (tag + ".tf.json")), slurp(dir / "one.tf.json")) << what;
+            EXPECT_EQ(test::read_file(dir / (tag + ".tf.json")), test::read_file(dir / "one.tf.json")) << what;
             EXPECT_EQ(without_timing(dir / (tag + ".report.json")), without_timing(dir / "one.report.json")) << what;
             for (const char* h : {".start.json", ".goal.json", ".result.json"})
-                EXPECT_EQ(slurp(dir / (tag + h)), slurp(dir / ("one" + std::string(h)))) << what << h;
+                EXPECT_EQ(test::read_file(dir / (tag + h)), test::read_file(dir / ("one" + std::string(h)))) << what << h;
         }
     }
 }

@@ -17,15 +17,7 @@
 namespace vh {
 namespace {
 
-const Volume& dataset(const std::string& relative) {
-    static std::map<std::string, Volume> cache;
-    auto it = cache.find(relative);
-    const bool shipped = relative.rfind("data/", 0) == 0;
-    if (it == cache.end())
-        it = cache.emplace(relative, read_volume((shipped ? test::project_dir() / relative : test::shared_data(relative))
-                                                     .string())).first;
-    return it->second;
-}
+const Volume& dataset(const std::string& relative) { return test::cached_volume(relative); }
 
 // Transparent below `cut` (air), a ramp and a bump above: the CT-like case the brick grid is for.
 TfTable air_clear_tf(int entries, double cut, double scale = 1.0) {

@@ -17,15 +17,7 @@
 namespace vh {
 namespace {
 
-// "data/..." is a volume shipped in the repository; anything else is relative to the datasets folder.
-const Volume& dataset(const std::string& relative) {
-    static std::map<std::string, Volume> cache;
-    auto it = cache.find(relative);
-    const bool shipped = relative.rfind("data/", 0) == 0;
-    const auto path = shipped ? test::project_dir() / relative : test::shared_data(relative);
-    if (it == cache.end()) it = cache.emplace(relative, read_volume(path.string())).first;
-    return it->second;
-}
+const Volume& dataset(const std::string& relative) { return test::cached_volume(relative); }
 
 bool is_shipped(const std::string& relative) { return relative.rfind("data/", 0) == 0; }
 

@@ -19,15 +19,7 @@
 namespace vh {
 namespace {
 
-// "data/..." is a volume shipped in the repository; anything else is relative to the datasets folder.
-const Volume& dataset(const std::string& relative) {
-    static std::map<std::string, Volume> cache;
-    auto it = cache.find(relative);
-    const bool shipped = relative.rfind("data/", 0) == 0;
-    const auto path = shipped ? test::project_dir() / relative : test::shared_data(relative);
-    if (it == cache.end()) it = cache.emplace(relative, read_volume(path.string())).first;
-    return it->second;
-}
+const Volume& dataset(const std::string& relative) { return test::cached_volume(relative); }
 
 // The voxels of a uint8 volume stored as `type` (v * 257 for uint16, v * 100 - 9000 for int16, v / 7 for float).
 Volume widened(const Volume& bytes, VoxelType type) {

@@ -1,10 +1,20 @@
 // Shared test helpers: paths into the datasets folder ($VISHIST_DATA or ../shared/data) and the project, temp dirs, synthetic volumes.
 #include "support/test_support.hpp"
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
-#include <unistd.h>
+#include <iterator>
+#include <map>
+
+#include "io/volume_reader.hpp"
+
+extern char** environ;
 
 namespace vh::test {
 
@@ -29,6 +39,51 @@ std::filesystem::path temp_dir(const std::string& tag) {
 void write_file(const std::filesystem::path& path, const std::string& bytes) {
     std::ofstream out(path, std::ios::binary);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+std::string read_file(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+const Volume& cached_volume(const std::string& relative) {
+    static std::map<std::string, Volume> cache;
+    auto it = cache.find(relative);
+    if (it == cache.end()) {
+        const bool shipped = relative.rfind("data/", 0) == 0;
+        const auto path = shipped ? project_dir() / relative : shared_data(relative);
+        it = cache.emplace(relative, read_volume(path.string())).first;
+    }
+    return it->second;
+}
+
+std::filesystem::path vishist_binary() {
+    return std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path() / "vishist";
+}
+
+CliRun run_vishist(const std::string& args, const std::filesystem::path& dir, const std::string& prefix) {
+    const auto out = dir / "stdout.txt", err = dir / "stderr.txt";
+    const std::string command = "cd '" + project_dir().string() + "' && " + prefix + " '" + vishist_binary().string() +
+                                "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+    const int raw = std::system(("bash -c \"" + command + "\"").c_str());
+    const int status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+    return {status, read_file(out), read_file(err)};
+}
+
+pid_t spawn_vishist(const std::vector<std::string>& args, const std::filesystem::path& stderr_path) {
+    const std::string bin = vishist_binary().string();
+    std::vector<std::string> all = {bin};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 2, stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    pid_t pid = -1;
+    if (posix_spawn(&pid, bin.c_str(), &actions, nullptr, argv.data(), environ) != 0) pid = -1;
+    posix_spawn_file_actions_destroy(&actions);
+    return pid;
 }
 
 Volume constant_volume(std::array<std::int64_t, 3> dims, double value, std::array<double, 3> spacing) {
