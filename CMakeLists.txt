@@ -87,6 +87,22 @@ add_executable(vishist ${VISHIST_CLI_SOURCES})
 target_link_libraries(vishist PRIVATE vishist_dist CLI11::CLI11)
 target_compile_options(vishist PRIVATE -Wall -Wextra)
 install(TARGETS vishist)
+
+# OpenImageIO as a module the executable loads on first use (src/cli/image_module.cpp defines the codec's functions
+# in place of src/image/oiio_codec.cpp, and --as-needed drops the unused OpenImageIO from its libraries): loading
+# OpenImageIO costs ~125 MB of resident memory that `histogram` does not need (docs/performance.md "Peak memory").
+include(GNUInstallDirs)
+add_library(vishist_oiio MODULE ${CMAKE_SOURCE_DIR}/src/image/oiio_codec.cpp)
+target_include_directories(vishist_oiio PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(vishist_oiio PRIVATE OpenImageIO::OpenImageIO)
+target_compile_options(vishist_oiio PRIVATE -Wall -Wextra)
+set_target_properties(vishist_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS vishist_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/vishist)
+file(RELATIVE_PATH VISHIST_OIIO_RELDIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/vishist)
+target_compile_definitions(vishist PRIVATE VISHIST_OIIO_MODULE_NAME="libvishist_oiio.so"
+  VISHIST_OIIO_MODULE_RELDIR="${VISHIST_OIIO_RELDIR}" VISHIST_OIIO_MODULE_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/vishist")
+target_link_options(vishist PRIVATE -Wl,--as-needed)
+add_dependencies(vishist vishist_oiio)
 include(cmake/vishist_api.cmake)
 
 if(VISHIST_BUILD_TESTS)

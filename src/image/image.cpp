@@ -1,4 +1,4 @@
-// RGB canvas drawing and PNG input/output through OpenImageIO.
+// RGB canvas drawing and PNG input/output through OpenImageIO (its calls in oiio_codec.cpp).
 #include "image/image.hpp"
 
 #include <algorithm>
@@ -6,13 +6,9 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
 #include "core/error.hpp"
 #include "core/output_file.hpp"
+#include "image/oiio_codec.hpp"
 
 namespace vh {
 
@@ -100,15 +96,15 @@ void RgbImage::paste(const RgbImage& src, int x, int y) {
 
 void RgbImage::draw_text(int x, int y, const std::string& text, int size, Rgb color, TextAlign align) {
     if (text.empty() || width_ == 0 || height_ == 0) return;
-    const OIIO::ROI box = OIIO::ImageBufAlgo::text_size(text, size, kFont);
-    if (!box.defined())
+    const oiio::TextBox box = oiio::text_size(text, size, kFont);
+    if (!box.defined)
         throw Error("cannot draw text: no font '" + std::string(kFont) + "' found (install fonts-dejavu-core)");
     // OpenImageIO asserts on text that leaves the image, so the text is drawn into a small canvas holding a copy of
     // the pixels under it, and the part inside the image is copied back.
-    const int left = align == TextAlign::Left ? x : align == TextAlign::Center ? x - box.width() / 2 : x - box.width();
+    const int left = align == TextAlign::Left ? x : align == TextAlign::Center ? x - box.width / 2 : x - box.width;
     const int pad = size / 2 + 2;
     const int ox = left + box.xbegin - pad, oy = y + box.ybegin - pad;
-    const int w = box.width() + 2 * pad, h = box.height() + 2 * pad;
+    const int w = box.width + 2 * pad, h = box.height + 2 * pad;
     std::vector<float> patch(static_cast<std::size_t>(w) * h * 3, 0.0f);
     for (int j = 0; j < h; ++j)
         for (int i = 0; i < w; ++i)
@@ -117,10 +113,10 @@ void RgbImage::draw_text(int x, int y, const std::string& text, int size, Rgb co
                 float* p = &patch[(static_cast<std::size_t>(j) * w + i) * 3];
                 p[0] = c.r, p[1] = c.g, p[2] = c.b;
             }
-    OIIO::ImageBuf buffer(OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::FLOAT), patch.data());
     const float rgb[3] = {color.r, color.g, color.b};
-    if (!OIIO::ImageBufAlgo::render_text(buffer, left - ox, y - oy, text, size, kFont, rgb))
-        throw Error("cannot draw text: " + buffer.geterror());
+    std::string error;
+    if (!oiio::render_text(patch.data(), w, h, left - ox, y - oy, text, size, kFont, rgb, error))
+        throw Error("cannot draw text: " + error);
     for (int j = 0; j < h; ++j)
         for (int i = 0; i < w; ++i) {
             const float* p = &patch[(static_cast<std::size_t>(j) * w + i) * 3];
@@ -139,8 +135,8 @@ std::vector<unsigned char> RgbImage::to_8bit() const {
 
 int text_width(const std::string& text, int size) {
     if (text.empty()) return 0;
-    const OIIO::ROI roi = OIIO::ImageBufAlgo::text_size(text, size, kFont);
-    return roi.defined() ? roi.width() : 0;
+    const oiio::TextBox box = oiio::text_size(text, size, kFont);
+    return box.defined ? box.width : 0;
 }
 
 void write_png(const RgbImage& image, const std::string& path) {
@@ -148,33 +144,27 @@ void write_png(const RgbImage& image, const std::string& path) {
     // Encoded in memory, then written by write_output_file (symlinks followed, FIFOs and "-" in place, atomic).
     const std::vector<unsigned char> bytes = image.to_8bit();
     std::vector<unsigned char> encoded;
-    {
-        OIIO::Filesystem::IOVecOutput memory(encoded);
-        auto out = OIIO::ImageOutput::create("png");
-        if (!out) throw InputError(path, "OpenImageIO has no PNG writer: " + OIIO::geterror());
-        OIIO::ImageSpec spec(image.width(), image.height(), 3, OIIO::TypeDesc::UINT8);
-        spec.attribute("png:compressionLevel", 6);
-        if (!out->set_ioproxy(&memory) || !out->open("memory.png", spec))
-            throw InputError(path, "cannot encode PNG: " + out->geterror());
-        const bool ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
-        const bool closed = out->close();
-        if (!ok || !closed) throw InputError(path, "PNG encoding failed: " + out->geterror());
+    std::string error;
+    switch (oiio::encode_png(bytes.data(), image.width(), image.height(), encoded, error)) {
+        case oiio::PngStatus::Ok: break;
+        case oiio::PngStatus::NoWriter: throw InputError(path, "OpenImageIO has no PNG writer: " + error);
+        case oiio::PngStatus::CannotOpen: throw InputError(path, "cannot encode PNG: " + error);
+        case oiio::PngStatus::WriteFailed: throw InputError(path, "PNG encoding failed: " + error);
     }
     write_output_file(path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 RgbImage read_image(const std::string& path) {
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) throw InputError(path, "cannot read image: " + OIIO::geterror());
-    const OIIO::ImageSpec& spec = in->spec();
-    std::vector<float> all(static_cast<std::size_t>(spec.width) * spec.height * spec.nchannels);
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, all.data()))
-        throw InputError(path, "cannot read image: " + in->geterror());
-    RgbImage image(spec.width, spec.height);
-    for (int y = 0; y < spec.height; ++y)
-        for (int x = 0; x < spec.width; ++x) {
-            const float* p = &all[(static_cast<std::size_t>(y) * spec.width + x) * spec.nchannels];
-            const float r = p[0], g = spec.nchannels > 1 ? p[1] : p[0], b = spec.nchannels > 2 ? p[2] : p[0];
+    int width = 0, height = 0, channels = 0;
+    std::vector<float> all;
+    std::string error;
+    if (!oiio::read_image(path, width, height, channels, all, error))
+        throw InputError(path, "cannot read image: " + error);
+    RgbImage image(width, height);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const float* p = &all[(static_cast<std::size_t>(y) * width + x) * channels];
+            const float r = p[0], g = channels > 1 ? p[1] : p[0], b = channels > 2 ? p[2] : p[0];
             image.set(x, y, {r, g, b});
         }
     return image;
