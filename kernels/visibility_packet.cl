@@ -28,6 +28,13 @@
 #define VH_GATHER 0
 #endif
 
+/* Software prefetch of the voxels VH_PREFETCH steps ahead (0: none). The gathers' hardware prefetch does not follow a
+   ray, and along an axis view every step enters a new slice (docs/performance.md, "Packets of rays"). Prefetches
+   change no value. */
+#ifndef VH_PREFETCH
+#define VH_PREFETCH 8
+#endif
+
 typedef double16 lane_real;
 typedef float16 lane_float;
 typedef int16 lane_int;
@@ -98,6 +105,17 @@ inline lane_int voxel_int(__global const VOXEL_T* volume, lane_int r, int count)
 #else
     return (first << 16) >> 16;
 #endif
+}
+
+/* Prefetches the voxel rows that lanes 0, 4, 8 and 12 (one per packet row when the packet is 4 x 4) and the row
+   after lane 15's will read at voxel index `ahead` (clamped into the volume). */
+inline void prefetch_rows(__global const VOXEL_T* volume, lane_int ahead, int row_step, int count) {
+    const lane_int at = clamp(ahead, 0, count - 1);
+    __builtin_prefetch(volume + at.s0);
+    __builtin_prefetch(volume + at.s4);
+    __builtin_prefetch(volume + at.s8);
+    __builtin_prefetch(volume + at.sC);
+    __builtin_prefetch(volume + min(at.sF + row_step, count - 1));
 }
 
 /* visibility.cl's classify for 16 lanes: trunc(double(rel) * factor / span) clamped to [0, top]. */
@@ -186,6 +204,34 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     const int3 top_cell = max(dims - 2, (int3)(0));
     const int sx = dims.x > 1 ? 1 : 0, sy = dims.y > 1 ? dims.x : 0, sz = dims.z > 1 ? dims.x * dims.y : 0;
 #endif
+#if VH_PREFETCH
+    /* VH_PREFETCH steps of the ray in voxel indices, rounded (only where to prefetch: no value depends on it) */
+    const int ahead = (int)rint(VH_PREFETCH * step.x) +
+                      dims.x * ((int)rint(VH_PREFETCH * step.y) + dims.y * (int)rint(VH_PREFETCH * step.z));
+#endif
+
+#if !VH_NEAREST
+    /* Axis-z packets (no x or y step, one start z for every lane: a view straight along the z axis): every lane
+       samples the same z at step k and its x, y, the x/y weights and the xy cell stay fixed along the ray. The
+       x-then-y interpolated values of the cell's two z planes are kept, so a step that stays in the cell gathers
+       nothing and a step into the next cell gathers the one new plane (2 gathers instead of 4). Each value comes
+       from the same operations on the same operands as in the general path, so the histograms do not change. */
+    const bool along_z = step.x == 0.0 && step.y == 0.0 && all(sz0 == (lane_real)(sz0.s0));
+    lane_int cell_xy = (lane_int)(0);
+    lane_float wx_z = (lane_float)(0.0f), wy_z = (lane_float)(0.0f);
+    if (along_z) {
+        const double kk = (double)k_lo + 0.5;
+        const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y;
+        const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1));
+        const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y);
+        wx_z = convert_float16(ccx - convert_double16(ix));
+        wy_z = convert_float16(ccy - convert_double16(iy));
+        cell_xy = ix + dims.x * iy;
+    }
+    const double sz0_uniform = sz0.s0;
+    int plane_iz = INT_MIN;
+    lane_float plane0 = (lane_float)(0.0f), plane1 = (lane_float)(0.0f);
+#endif
 
     lane_real transmittance = (lane_real)(1.0), run_sum = (lane_real)(0.0);
     lane_int run_bin = (lane_int)(-1), run_count = (lane_int)(0);
@@ -200,6 +246,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
         const lane_int iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);
         const lane_int index = ix + dims.x * (iy + dims.y * iz);
+#if VH_PREFETCH
+        prefetch_rows(volume, index + ahead, dims.x, count);
+#endif
 #if VH_CLASS_LUT
         const lane_int value_class = gather_words(class_lut, (voxel_int(volume, index, count) + VH_LUT_OFFSET) << 2);
         const lane_int entry = value_class & 0xffff, bin = (value_class >> 16) & 0xffff;
@@ -208,6 +257,34 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         voxel_pair(volume, index, 0, count, &f, &unused);
 #endif
 #else
+        lane_float f;
+        if (along_z) {
+            const double cz = sz0_uniform + kk * step.z;
+            const double ccz = clamp(cz, 0.0, (double)(dims.z - 1));
+            const int iz = min((int)ccz, top_cell.z);
+            const float wz = (float)(ccz - (double)iz);
+            if (iz != plane_iz) {
+                const lane_int base = cell_xy + dims.x * dims.y * iz;
+#if VH_PREFETCH
+                prefetch_rows(volume, base + ahead, sy + sz, count);
+#endif
+                lane_float c000, c100, c010, c110, c001, c101, c011, c111;
+                if (iz == plane_iz + 1 && sz != 0) {
+                    plane0 = plane1;
+                } else {
+                    voxel_pair(volume, base, sx, count, &c000, &c100);
+                    voxel_pair(volume, base + sy, sx, count, &c010, &c110);
+                    const lane_float c00 = mad(wx_z, c100 - c000, c000), c10 = mad(wx_z, c110 - c010, c010);
+                    plane0 = mad(wy_z, c10 - c00, c00);
+                }
+                voxel_pair(volume, base + sz, sx, count, &c001, &c101);
+                voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
+                const lane_float c01 = mad(wx_z, c101 - c001, c001), c11 = mad(wx_z, c111 - c011, c011);
+                plane1 = mad(wy_z, c11 - c01, c01);
+                plane_iz = iz;
+            }
+            f = mad((lane_float)(wz), plane1 - plane0, plane0);
+        } else {
         /* sample_field, trilinear */
         const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
                         ccz = clamp(cz, 0.0, (double)(dims.z - 1));
@@ -216,6 +293,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_float wx = convert_float16(ccx - convert_double16(ix)), wy = convert_float16(ccy - convert_double16(iy)),
                          wz = convert_float16(ccz - convert_double16(iz));
         const lane_int base = ix + dims.x * (iy + dims.y * iz);
+#if VH_PREFETCH
+        prefetch_rows(volume, base + ahead, sy + sz, count);
+#endif
         lane_float c000, c100, c010, c110, c001, c101, c011, c111;
         voxel_pair(volume, base, sx, count, &c000, &c100);
         voxel_pair(volume, base + sy, sx, count, &c010, &c110);
@@ -224,7 +304,8 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
         const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
         const lane_float c0 = mad(wy, c10 - c00, c00), c1 = mad(wy, c11 - c01, c01);
-        const lane_float f = mad(wz, c1 - c0, c0);
+        f = mad(wz, c1 - c0, c0);
+        }
 #endif
 #if !VH_CLASS_LUT
         const lane_float rel = f - lo;
