@@ -210,6 +210,25 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                       dims.x * ((int)rint(VH_PREFETCH * step.y) + dims.y * (int)rint(VH_PREFETCH * step.z));
 #endif
 
+#if VH_NEAREST
+    /* Axis-z packets (as for trilinear below): the lanes' x, y voxel stays fixed along the ray and every lane is in the
+       same z voxel at step k, so the index is the fixed xy part plus the step's slice, and a step that stays in the
+       slice reuses the previous step's value class. Same integer results as the general path. */
+    const bool along_z = step.x == 0.0 && step.y == 0.0 && all(sz0 == (lane_real)(sz0.s0));
+    lane_int cell_xy = (lane_int)(0);
+    if (along_z) {
+        const double kk = (double)k_lo + 0.5;
+        const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y;
+        const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
+        const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
+        cell_xy = ix + dims.x * iy;
+    }
+    const double sz0_uniform = sz0.s0;
+    int slice_iz = INT_MIN;
+#if VH_CLASS_LUT
+    lane_int slice_class = (lane_int)(0);
+#endif
+#endif
 #if !VH_NEAREST
     /* Axis-z packets (no x or y step, one start z for every lane: a view straight along the z axis): every lane
        samples the same z at step k and its x, y, the x/y weights and the xy cell stay fixed along the ray. The
@@ -242,15 +261,26 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
 #if VH_NEAREST
         /* nearest_index: c >= -0.5 inside the box, so truncation is floor */
-        const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
-        const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
-        const lane_int iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);
-        const lane_int index = ix + dims.x * (iy + dims.y * iz);
+        lane_int index;
+        bool same_slice = false;
+        if (along_z) {
+            const int iz = clamp((int)fmax(sz0_uniform + kk * step.z + 0.5, 0.0), 0, dims.z - 1);
+            same_slice = iz == slice_iz;
+            slice_iz = iz;
+            index = cell_xy + dims.x * dims.y * iz;
+        } else {
+            const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
+            const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
+            const lane_int iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);
+            index = ix + dims.x * (iy + dims.y * iz);
+        }
 #if VH_PREFETCH
         prefetch_rows(volume, index + ahead, dims.x, count);
 #endif
 #if VH_CLASS_LUT
-        const lane_int value_class = gather_words(class_lut, (voxel_int(volume, index, count) + VH_LUT_OFFSET) << 2);
+        if (!same_slice)
+            slice_class = gather_words(class_lut, (voxel_int(volume, index, count) + VH_LUT_OFFSET) << 2);
+        const lane_int value_class = slice_class;
         const lane_int entry = value_class & 0xffff, bin = (value_class >> 16) & 0xffff;
 #else
         lane_float f, unused;
