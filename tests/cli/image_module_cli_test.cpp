@@ -1,8 +1,6 @@
 // The executable loads OpenImageIO (the module libvishist_oiio.so, src/cli/image_module.cpp) only when it writes an
 // image: `histogram` never maps it (the peak-memory item of docs/performance.md), `render` loads it and writes a PNG.
-#include <cstdlib>
 #include <fstream>
-#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -11,24 +9,14 @@
 namespace vh {
 namespace {
 
-struct Result {
-    int status;
-    std::string err;
-};
-
 // Runs the executable with the dynamic loader's report of every library it opens (LD_DEBUG=files) on stderr.
-Result run_traced(const std::string& args, const std::filesystem::path& dir) {
-    const auto err_path = dir / "stderr.txt";
-    const std::string command = "cd '" + test::project_dir().string() + "' && LD_DEBUG=files '" VISHIST_BINARY "' " +
-                                args + " > '" + (dir / "stdout.txt").string() + "' 2> '" + err_path.string() + "'";
-    const int status = std::system(command.c_str());
-    std::ifstream in(err_path);
-    return {status, std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>())};
+test::CliRun run_traced(const std::string& args, const std::filesystem::path& dir) {
+    return test::run_vishist(args, dir, "LD_DEBUG=files");
 }
 
 TEST(ImageModuleCli, HistogramNeverLoadsOpenImageIO) {
     const auto dir = test::temp_dir("image-module-hist");
-    const Result r = run_traced("histogram data/neghip.nhdr --bins 8 --json " + (dir / "h.json").string(), dir);
+    const test::CliRun r = run_traced("histogram data/neghip.nhdr --bins 8 --json " + (dir / "h.json").string(), dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(std::filesystem::exists(dir / "h.json"));
     EXPECT_NE(r.err.find("libOpenCL"), std::string::npos) << "LD_DEBUG=files printed no library";
@@ -39,7 +27,7 @@ TEST(ImageModuleCli, HistogramNeverLoadsOpenImageIO) {
 TEST(ImageModuleCli, RenderLoadsTheModuleAndWritesAPng) {
     const auto dir = test::temp_dir("image-module-render");
     const auto png = dir / "r.png";
-    const Result r = run_traced("render data/neghip.nhdr -o " + png.string(), dir);
+    const test::CliRun r = run_traced("render data/neghip.nhdr -o " + png.string(), dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.err.find("libvishist_oiio.so"), std::string::npos);
     EXPECT_NE(r.err.find("libOpenImageIO"), std::string::npos);
