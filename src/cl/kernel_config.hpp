@@ -43,6 +43,9 @@ struct KernelConfig {
     // single_tf.cl: one TF at a view walks the compacted run cache instead of a population launch of VH_LANES lanes
     // (same sums bit for bit); off: the population launch serves one TF too.
     bool single_tf_path = true;
+    // The previous launch sequence of single_tf.cl (its buffers made per call, a wait after each kernel), kept to be
+    // measured against in bench/bench_single_tf.cpp; same kernels, same sums.
+    bool single_tf_per_call_buffers = false;
     // volume_renderer.cl and slice_counts.cl: one ray per work-item, image_group x image_group work-groups.
     int image_group = 8;
     // Launches of visibility.cl and volume_renderer.cl are split into chunks of about this many samples (rays x

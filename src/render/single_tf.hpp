@@ -20,6 +20,9 @@ struct SingleTfCache {
     std::uint64_t pairs = 0;
     cl::Buffer runs, pair_key, pair_bin;
     cl::Buffer factor;  // pairs x double2, rewritten per TF
+    // Rewritten per TF and kept, so that a call allocates no device memory: the per-class tables of the TF (alpha,
+    // keep, log keep) and the sums (bins, then the opacity sum).
+    cl::Buffer alpha, keep, log_keep, sums;
     std::uint64_t bytes = 0;  // device bytes of its own
     double build_ms = 0.0;
 };
