@@ -27,6 +27,13 @@ def timed(call):
     return time.perf_counter() - t0, out
 
 
+def timed_cpu(call):
+    """Wall and CPU seconds of call() (CPU: all threads of this process, the OpenCL device's included)."""
+    c0, t0 = time.process_time(), time.perf_counter()
+    call()
+    return time.perf_counter() - t0, time.process_time() - c0
+
+
 def main():
     argv = sys.argv[1:]
     out_json = None
@@ -44,10 +51,14 @@ def main():
 
     # One view: the first call builds the view's run cache; every later new TF re-evaluates from it.
     first, _ = timed(lambda: session.histogram(random_tf(rng), views=[(0, 0)], run_cache=True))
-    singles = [timed(lambda: session.histogram(random_tf(rng), views=[(0, 0)], run_cache=True))[0] for _ in range(30)]
+    single_runs = [timed_cpu(lambda: session.histogram(random_tf(rng), views=[(0, 0)], run_cache=True))
+                   for _ in range(60)]
+    singles = [w for w, _ in single_runs]
     full = [timed(lambda: session.histogram(random_tf(rng), views=[(0, 0)]))[0] for _ in range(5)]
     results["one_view"] = {"first_ms": first * 1e3, "new_tf_median_ms": statistics.median(singles) * 1e3,
-                           "new_tf_min_ms": min(singles) * 1e3, "full_kernel_median_ms": statistics.median(full) * 1e3}
+                           "new_tf_min_ms": min(singles) * 1e3,
+                           "new_tf_cpu_median_ms": statistics.median(c for _, c in single_runs) * 1e3,
+                           "full_kernel_median_ms": statistics.median(full) * 1e3}
 
     # A batch of TFs at the view (an editor previewing candidates, a search's population): one launch.
     batches = []

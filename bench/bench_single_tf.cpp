@@ -1,0 +1,174 @@
+// Where the time of one new TF at one view goes (kernels/single_tf.cl), on engine at view (0, 0) with the default
+// settings: the engine call with the launch sequence of now (kept buffers, one wait) and of before
+// (KernelConfig::single_tf_per_call_buffers) interleaved, run_single_tf alone, the walk kernel alone, a one-ray call
+// (the fixed cost of the launches), and the work of the walk (runs visited per TF). Median of several runs after a
+// warm-up; the process's CPU time (all threads) beside the wall time.
+// Usage: bench_single_tf [runs]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "cl/cl_runtime.hpp"
+#include "cl/kernel_launch.hpp"
+#include "io/volume_reader.hpp"
+#include "render/histogram_engine.hpp"
+#include "render/single_tf.hpp"
+
+namespace {
+
+using namespace vh;
+using Clock = std::chrono::steady_clock;
+
+double now_ms() { return std::chrono::duration<double, std::milli>(Clock::now().time_since_epoch()).count(); }
+double cpu_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+// As bench/session_speed.py: 9 control points, alpha = u^3, linear between them.
+TfTable random_tf(std::mt19937_64& rng, int entries) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    double a[9];
+    for (double& v : a) v = std::pow(u(rng), 3);
+    TfTable tf;
+    tf.entries = entries;
+    for (int i = 0; i < entries; ++i) {
+        const double x = (i + 0.5) / entries * 8.0;
+        const int k = std::min(7, static_cast<int>(x));
+        tf.alpha.push_back(a[k] + (a[k + 1] - a[k]) * (x - k));
+    }
+    return tf;
+}
+
+struct Stat {
+    std::vector<double> wall, cpu;
+    void add(double w, double c) { wall.push_back(w), cpu.push_back(c); }
+    static double median(std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[v.size() / 2];
+    }
+    void print(const char* what) const {
+        std::printf("%-34s wall median %7.3f ms  min %7.3f ms  cpu median %7.3f ms\n", what, median(wall),
+                    *std::min_element(wall.begin(), wall.end()), median(cpu));
+    }
+};
+
+template <typename F>
+Stat measure(int runs, F&& f) {
+    Stat s;
+    for (int i = 0; i < runs; ++i) {
+        const double w0 = now_ms(), c0 = cpu_ms();
+        f(i);
+        s.add(now_ms() - w0, cpu_ms() - c0);
+    }
+    return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const int runs = argc > 1 ? std::stoi(argv[1]) : 60;
+    ClRuntime runtime;
+    const Volume volume = read_volume(std::string(VISHIST_SHARED_DATA) + "/engine/engine.nhdr");
+    HistogramSettings settings;
+    const View view{0, 0};
+    std::mt19937_64 rng(1);
+    std::vector<TfTable> tfs;
+    for (int i = 0; i < 3 * runs + 10; ++i) tfs.push_back(random_tf(rng, settings.tf_entries));
+
+    KernelConfig config = device_kernel_config(runtime.info().type);
+    KernelConfig old_config = config;
+    old_config.single_tf_per_call_buffers = true;
+    HistogramEngine engine(runtime, volume, config), old_engine(runtime, volume, old_config);
+    engine.compute_many({tfs[0]}, settings, view);
+    old_engine.compute_many({tfs[0]}, settings, view);
+    const RunCache& cache = engine.run_cache(settings, view);
+    const auto compact = compact_run_cache(*engine.device_volume(), cache);
+    std::printf("%s\nengine, view (0, 0), %d bins, %d TF entries: %llu rays, %llu runs, %llu pairs, %d classes\n",
+                runtime.description().c_str(), settings.bins, settings.tf_entries,
+                static_cast<unsigned long long>(cache.info.rays), static_cast<unsigned long long>(cache.info.runs),
+                static_cast<unsigned long long>(compact->pairs), cache.partition.classes);
+
+    // Runs the walk visits per TF (early stop at T * scale < 1/4), from the host: the dependent updates per TF.
+    {
+        const auto ids = read_buffer<cl_ushort>(runtime, compact->runs, cache.info.runs, "ids");
+        const auto offsets = read_buffer<cl_ulong>(runtime, cache.offsets, cache.info.rays + 1, "offsets");
+        const auto keys = read_buffer<cl_uint>(runtime, compact->pair_key, compact->pairs, "keys");
+        double visited = 0;
+        const int sample = 10;
+        for (int t = 0; t < sample; ++t) {
+            const TfTable& tf = tfs[t];
+            std::vector<double> through(keys.size());
+            for (std::size_t p = 0; p < keys.size(); ++p) {
+                const double a = tf.alpha[cache.partition.class_entry[keys[p] >> 16]];
+                through[p] = a >= 1.0 ? 0.0 : std::exp((keys[p] & 0xffff) * settings.step * std::log1p(-a));
+            }
+            const double stop = 0.25 / cache.fixed_scale;
+            for (std::uint64_t r = 0; r < cache.info.rays; ++r) {
+                double tt = 1.0;
+                for (std::uint64_t i = offsets[r]; i < offsets[r + 1]; ++i) {
+                    ++visited;
+                    tt *= through[ids[i]];
+                    if (tt < stop) break;
+                }
+            }
+        }
+        std::printf("runs visited per TF (mean of %d TFs): %.0f (%.1f per ray); bytes of runs %.1f MB, offsets %.1f MB\n",
+                    sample, visited / sample, visited / sample / cache.info.rays, cache.info.runs * 2 / 1e6,
+                    (cache.info.rays + 1) * 8 / 1e6);
+    }
+
+    std::size_t next = 1;
+    for (int round = 0; round < 2; ++round) {
+        measure(5, [&](int) { engine.compute_many({tfs[next++ % tfs.size()]}, settings, view); });
+        measure(5, [&](int) { old_engine.compute_many({tfs[next++ % tfs.size()]}, settings, view); });
+    }
+    // Interleaved: new and old engine calls alternate.
+    Stat fresh, old;
+    for (int i = 0; i < runs; ++i) {
+        double w0 = now_ms(), c0 = cpu_ms();
+        engine.compute_many({tfs[next++ % tfs.size()]}, settings, view);
+        fresh.add(now_ms() - w0, cpu_ms() - c0);
+        w0 = now_ms(), c0 = cpu_ms();
+        old_engine.compute_many({tfs[next++ % tfs.size()]}, settings, view);
+        old.add(now_ms() - w0, cpu_ms() - c0);
+    }
+    fresh.print("compute_many, one TF (queued, kept buffers)");
+    old.print("compute_many, one TF (per-call buffers, waits)");
+    std::printf("ratio previous / new (median wall): %.2f, (median cpu): %.2f\n",
+                Stat::median(old.wall) / Stat::median(fresh.wall), Stat::median(old.cpu) / Stat::median(fresh.cpu));
+    measure(runs, [&](int) { run_single_tf(*engine.device_volume(), engine.config(), cache, *compact, tfs[next++ % tfs.size()]); })
+        .print("run_single_tf alone (queued, kept buffers)");
+    measure(runs, [&](int) {
+        run_single_tf(*engine.device_volume(), old_config, cache, *compact, tfs[next++ % tfs.size()]);
+    }).print("run_single_tf alone (per-call buffers, waits)");
+    // The walk kernel alone (launch and wait, the factors of the last TF): its wall and CPU time per TF.
+    {
+        const cl::Program program = runtime.program(
+            "single_tf.cl", population_build_options(volume, settings.interpolation, engine.config()));
+        VhSingleTfLaunch launch{};
+        launch.rays = static_cast<vh_int>(cache.info.rays);
+        launch.bins = settings.bins;
+        launch.pairs = static_cast<vh_int>(compact->pairs);
+        launch.fixed_scale = static_cast<vh_float>(cache.fixed_scale);
+        KernelLaunch walk(runtime, program, "single_tf_walk");
+        walk.args(compact->runs, cache.offsets, compact->pair_bin, compact->factor, launch, compact->sums,
+                  LocalMemory{page_padded(settings.bins * sizeof(cl_ulong))});
+        const LaunchRange range = population_range(engine.config(), cache.info.rays);
+        measure(runs, [&](int) { walk.run(range); }).print("single_tf_walk kernel alone");
+    }
+    // The fixed cost: a call over one ray costs what the tables, launches, waits and readback cost.
+    {
+        RunCache empty = cache;
+        empty.info.rays = 1;
+        measure(runs, [&](int) { run_single_tf(*engine.device_volume(), engine.config(), empty, *compact, tfs[next++ % tfs.size()]); })
+            .print("run_single_tf of one ray (fixed cost)");
+    }
+    return 0;
+}
