@@ -80,5 +80,32 @@ TEST(DatasetsSingleTf, EqualsThePopulationLaunchBitForBit) {
     }
 }
 
+// The queued sequence over buffers kept with the compacted cache equals the previous one (buffers made per call, a
+// wait per kernel) bit for bit, call after call: the kept sums are zeroed and the kept tables rewritten each time,
+// so a TF's result does not depend on the TF before it (the same TF again gives the same sums).
+TEST(SingleTf, KeptBuffersEqualPerCallBuffersCallAfterCall) {
+    const Volume volume = read_volume((test::project_dir() / "data/neghip.nhdr").string());
+    HistogramSettings settings;
+    settings.bins = 48;
+    KernelConfig kept = default_kernel_config(test::runtime().info().type), per_call = kept;
+    kept.single_tf_per_call_buffers = false;
+    per_call.single_tf_per_call_buffers = true;
+    HistogramEngine fast(test::runtime(), volume, kept), slow(test::runtime(), volume, per_call);
+    const auto tfs = single_tfs(settings.tf_entries, 9);
+    const ViewHistogram first = fast.compute_many({tfs[0]}, settings, {30, 15}).front();
+    for (std::size_t p = 0; p < tfs.size(); ++p) {
+        const ViewHistogram a = fast.compute_many({tfs[p]}, settings, {30, 15}).front();
+        const ViewHistogram b = slow.compute_many({tfs[p]}, settings, {30, 15}).front();
+        EXPECT_EQ(a.visibility_sum, b.visibility_sum) << "tf " << p;
+        EXPECT_EQ(a.ray_opacity_sum, b.ray_opacity_sum) << "tf " << p;
+    }
+    const ViewHistogram again = fast.compute_many({tfs[0]}, settings, {30, 15}).front();
+    EXPECT_EQ(again.visibility_sum, first.visibility_sum);
+    EXPECT_EQ(again.ray_opacity_sum, first.ray_opacity_sum);
+    double total = 0;
+    for (double v : first.visibility_sum) total += v;
+    EXPECT_GT(total, 0.0);  // the TF is visible at all: the comparison is not of zeros
+}
+
 }  // namespace
 }  // namespace vh
