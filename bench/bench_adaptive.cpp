@@ -1,5 +1,5 @@
-// The adaptive march (brick grid) against the full march, side by side in one run: per dataset, interleaved rounds of
-// one histogram each way (end to end: compute() including its uploads), medians, the speedup and the samples skipped
+// The adaptive march (brick grid) and the count cache against the full march (visibility.cl's and the packet
+// kernel's), side by side in one run: per dataset, interleaved rounds of one histogram each way (end to end: compute() including its uploads), medians, the speedup and the samples skipped
 // (docs/performance.md, "Adaptive marching"). CT volumes with a bone/soft-tissue TF whose air is transparent; the
 // 512 x 512 x 400 CT of scripts/make_ct512.py is read from $VISHIST_CT512 (an .nhdr) when set.
 #include <benchmark/benchmark.h>
@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -66,8 +67,14 @@ double median(std::vector<double> v) {
     return v[v.size() / 2];
 }
 
-// args: dataset index, interpolation (0 trilinear, 1 nearest), views (1 or 72). Each iteration: one compute with the
-// full march and one with the adaptive march on engines sharing the volume, alternating which goes first.
+// The contenders of BM_AdaptiveVsFull, on engines sharing one device volume.
+enum Contender { kScalarFull, kPacketFull, kAdaptive, kCached, kContenders };
+const char* const kContenderNames[kContenders] = {"scalar_full", "packet_full", "adaptive", "cached"};
+
+// args: dataset index, interpolation (0 trilinear, 1 nearest), views (1 or 72). Each iteration: one compute by each
+// contender, the order rotating per round: visibility.cl's full march (the full march when issue 11 was filed),
+// visibility_packet.cl's full march (the CPU default), the adaptive march counting (a first TF), and the adaptive
+// march with the counts of an earlier TF cached (a second TF: sums only, clear bricks skipped).
 void BM_AdaptiveVsFull(benchmark::State& state) {
     const std::vector<Dataset> all = datasets();
     if (state.range(0) >= static_cast<long>(all.size())) {
@@ -81,34 +88,51 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     const std::vector<View> views = state.range(2) > 1 ? view_sweep(static_cast<int>(state.range(2)), 20.0)
                                                        : std::vector<View>{{37, 23}};
     const auto device = upload_volume(runtime(), volume);
-    KernelConfig adaptive = default_kernel_config(runtime().info().type), full = adaptive;
-    adaptive.adaptive_march = true;
-    full.adaptive_march = false;
-    HistogramEngine a(device, adaptive), f(device, full);
+    KernelConfig base = default_kernel_config(runtime().info().type);
+    base.count_cache = false;
+    std::vector<KernelConfig> configs(kContenders, base);
+    configs[kScalarFull].packet_kernel = false;
+    configs[kAdaptive].adaptive_march = true;
+    configs[kCached].count_cache = true;
+    std::vector<std::unique_ptr<HistogramEngine>> engines;
+    for (const KernelConfig& c : configs) engines.push_back(std::make_unique<HistogramEngine>(device, c));
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
-    const double grid_ms = device->brick_grid(adaptive.brick_size)->build_ms;
-    const auto ra = a.compute(tf, settings, views), rf = f.compute(tf, settings, views);  // warm-up (program builds)
-    bool equal = true;
-    for (std::size_t v = 0; v < views.size(); ++v)
-        equal = equal && ra[v].visibility_sum == rf[v].visibility_sum && ra[v].count == rf[v].count;
-    std::vector<double> ta, tf_ms;
+    const double grid_ms = device->brick_grid(base.brick_size)->build_ms;
+    // Warm-up (program builds); the cached engine's first TF (a softer one) leaves the counts in its cache.
+    TfTable first_tf = tf;
+    for (double& a : first_tf.alpha) a *= 0.5;
+    engines[kCached]->compute(first_tf, settings, views);
+    std::vector<std::vector<ViewHistogram>> results;
+    for (auto& e : engines) results.push_back(e->compute(tf, settings, views));
+    bool equal = engines[kCached]->last_timing().counts_cached;
+    for (int c = 1; c < kContenders; ++c)
+        for (std::size_t v = 0; v < views.size(); ++v)
+            equal = equal && results[c][v].visibility_sum == results[0][v].visibility_sum &&
+                    results[c][v].count == results[0][v].count &&
+                    results[c][v].ray_opacity_sum == results[0][v].ray_opacity_sum;
+    std::vector<std::vector<double>> ms(kContenders);
     int round = 0;
     for (auto _ : state) {
-        for (int side = 0; side < 2; ++side) {
-            const bool adaptive_now = (side == 0) == (round % 2 == 0);
+        for (int i = 0; i < kContenders; ++i) {
+            const int c = (i + round) % kContenders;
             const auto t0 = Clock::now();
-            benchmark::DoNotOptimize((adaptive_now ? a : f).compute(tf, settings, views));
-            (adaptive_now ? ta : tf_ms).push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+            benchmark::DoNotOptimize(engines[c]->compute(tf, settings, views));
+            ms[c].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
         }
         ++round;
     }
-    const EngineTiming& t = a.last_timing();
-    state.counters["full_ms"] = median(tf_ms);
-    state.counters["adaptive_ms"] = median(ta);
-    state.counters["speedup"] = median(tf_ms) / median(ta);
-    state.counters["sampled_%"] = 100.0 * static_cast<double>(t.samples_sampled) / static_cast<double>(t.samples);
-    state.counters["composited_%"] = 100.0 * static_cast<double>(t.samples_composited) / static_cast<double>(t.samples);
-    state.counters["Msamples"] = static_cast<double>(t.samples) / 1e6;
+    for (int c = 0; c < kContenders; ++c) state.counters[std::string(kContenderNames[c]) + "_ms"] = median(ms[c]);
+    state.counters["adaptive/scalar"] = median(ms[kScalarFull]) / median(ms[kAdaptive]);
+    state.counters["adaptive/packet"] = median(ms[kPacketFull]) / median(ms[kAdaptive]);
+    state.counters["cached/scalar"] = median(ms[kScalarFull]) / median(ms[kCached]);
+    state.counters["cached/packet"] = median(ms[kPacketFull]) / median(ms[kCached]);
+    const EngineTiming& t = engines[kAdaptive]->last_timing();
+    const EngineTiming& tc = engines[kCached]->last_timing();
+    const double samples = static_cast<double>(t.samples);
+    state.counters["sampled_%"] = 100.0 * static_cast<double>(t.samples_sampled) / samples;
+    state.counters["composited_%"] = 100.0 * static_cast<double>(t.samples_composited) / samples;
+    state.counters["cached_sampled_%"] = 100.0 * static_cast<double>(tc.samples_sampled) / samples;
+    state.counters["Msamples"] = samples / 1e6;
     state.counters["grid_ms"] = grid_ms;
     state.counters["bitwise_equal"] = equal ? 1 : 0;
     state.SetLabel(d.name + (settings.interpolation == Interpolation::Nearest ? " nearest" : " trilinear") + " " +
@@ -120,7 +144,7 @@ BENCHMARK(BM_AdaptiveVsFull)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(5);
-// The 72-view sweep of the 512^2 CT (and cthead), full against adaptive.
+// The 72-view sweep of the 512^2 CT (and cthead), every contender once.
 BENCHMARK(BM_AdaptiveVsFull)
     ->ArgNames({"dataset", "nearest", "views"})
     ->Args({0, 0, 72})
@@ -140,6 +164,7 @@ void BM_BrickSize(benchmark::State& state) {
     KernelConfig adaptive = default_kernel_config(runtime().info().type), full = adaptive;
     adaptive.brick_size = static_cast<int>(state.range(1));
     adaptive.adaptive_march = true;
+    adaptive.count_cache = full.count_cache = false;
     full.adaptive_march = false;
     HistogramEngine a(device, adaptive), f(device, full);
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);

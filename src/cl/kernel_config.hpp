@@ -56,6 +56,10 @@ struct KernelConfig {
     // Bricks of brick_size^3 cells (a power of two).
     bool adaptive_march = false;
     int brick_size = 8;
+    // HistogramEngine::compute keeps the TF-independent counts of each (views, sampling settings, bins) and, for a
+    // later TF with the same ones, runs the adaptive march for the sums alone (render/count_cache.hpp); same
+    // histograms bit for bit.
+    bool count_cache = true;
 };
 
 // Global and local sizes of one launch (dimensions 1..3; unused axes are 1), and the global offset of a chunk

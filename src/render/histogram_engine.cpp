@@ -69,7 +69,19 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     in.alpha_prefix = alpha_prefix_table(in.tf_pairs, tf.entries, tf.rows, tf.row_kind == TfRows::PerSlice,
                                          config_.double_accumulation);
 
-    const VisibilitySums sums = run_visibility_histogram(*device_volume_, config_, settings.interpolation, in, progress_);
+    // Counts are TF-independent: a second TF with the same views and sampling settings reuses them, and the march
+    // makes the sums alone (VisibilityInputs::sums_only), skipping clear bricks and stopping rays at T = 0.
+    CountCache::Key key;
+    const std::vector<std::uint64_t>* cached = nullptr;
+    if (config_.count_cache) {
+        key = CountCache::key_of(in, settings.interpolation, config_.double_accumulation);
+        cached = count_cache_.find(key);
+    }
+    in.sums_only = cached != nullptr;
+    VisibilitySums sums = run_visibility_histogram(*device_volume_, config_, settings.interpolation, in, progress_);
+    if (cached) sums.counts = *cached;
+    else if (config_.count_cache) count_cache_.store(std::move(key), sums.counts);
+    timing_.counts_cached = cached != nullptr;
     timing_.upload_ms = sums.upload_ms;
     timing_.kernel_ms = sums.kernel_ms;
     timing_.readback_ms = sums.readback_ms;

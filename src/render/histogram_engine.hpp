@@ -10,6 +10,7 @@
 #include "core/progress.hpp"
 #include "core/tf_table.hpp"
 #include "core/volume.hpp"
+#include "render/count_cache.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/device_volume.hpp"
 #include "render/run_cache.hpp"
@@ -31,6 +32,8 @@ struct EngineTiming {
     // compute(): of those, the samples read from the volume (the rest were counted by brick, docs/semantics.md
     // "Adaptive marching") and the samples composited (opacity > 0 on a live ray).
     std::uint64_t samples_sampled = 0, samples_composited = 0;
+    // compute(): the counts came from the count cache (KernelConfig::count_cache) and the march made the sums alone.
+    bool counts_cached = false;
 };
 
 class HistogramEngine {
@@ -64,6 +67,9 @@ public:
     void add_evaluations(std::uint64_t count) { evaluations_ += count; }
 
     const EngineTiming& last_timing() const { return timing_; }
+    // The TF-independent counts of earlier computes, reused by compute for every later TF with the same views and
+    // sampling settings (KernelConfig::count_cache).
+    const CountCache& count_cache() const { return count_cache_; }
     const KernelConfig& config() const { return config_; }
     ClRuntime& runtime() const { return device_volume_->runtime(); }
     const Volume& volume() const { return device_volume_->volume(); }
@@ -112,6 +118,7 @@ private:
     std::shared_ptr<const SingleTfCache> single_tf_cache_;  // run_cache_ compacted for one-TF calls (single_tf.cl)
     bool single_tf_tried_ = false;                          // compaction of run_cache_ attempted
     std::shared_ptr<const MultiViewRunCache> multi_view_cache_;  // compute_many_views
+    CountCache count_cache_;                                     // compute
 };
 
 }  // namespace vh

@@ -9,6 +9,7 @@
 #include "cl/kernel_launch.hpp"
 #include "render/sample_rule.hpp"
 #include "render/visibility_packet.hpp"
+#include "vh_brick_codes.h"
 
 namespace vh {
 
@@ -16,6 +17,25 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+// The class code of every brick for every row of the alpha prefix table (kernel brick_class_codes), so the
+// adaptive march reads one int per brick visit instead of classifying the brick's range.
+cl::Buffer brick_class_codes(ClRuntime& runtime, const cl::Program& program, const BrickGrid& grid,
+                             const cl::Buffer& class_buffer, const VisibilityInputs& in) {
+    const std::uint64_t bricks = grid.brick_total();
+    const std::size_t rows = in.alpha_prefix.size() / static_cast<std::size_t>(in.launch.entries + 1);
+    const cl::Buffer prefix = input_buffer(runtime, in.alpha_prefix, "alpha prefix");
+    const cl::Buffer codes = zeroed_buffer(runtime, bricks * rows * sizeof(cl_int), "brick class codes");
+    LaunchRange range;
+    range.dimensions = 2;
+    constexpr std::size_t group = 64;  // bricks per work-group (the kernel skips the padding)
+    range.global = {(static_cast<std::size_t>(bricks) + group - 1) / group * group, rows, 1};
+    range.local = {group, 1, 1};
+    KernelLaunch(runtime, program, "brick_class_codes")
+        .args(grid.min_max, class_buffer, in.launch, prefix, static_cast<cl_int>(bricks), codes)
+        .run(range);
+    return codes;
+}
 
 
 }  // namespace
@@ -41,19 +61,22 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     const cl::Buffer counts = zeroed_buffer(runtime, views * bins * sizeof(cl_ulong), "sample counts");
     const cl::Buffer extras = zeroed_buffer(runtime, views * VH_EXTRA_COUNT * sizeof(cl_ulong), "ray extras");
     // The brick grid is built once per volume (DeviceVolume owns it); the full march reads neither table.
-    const std::shared_ptr<const BrickGrid> grid = config.adaptive_march ? volume.brick_grid(config.brick_size) : nullptr;
-    const cl::Buffer bricks = grid ? grid->min_max : input_buffer(runtime, nullptr, 0, "brick grid");
-    const cl::Buffer prefix = config.adaptive_march ? input_buffer(runtime, in.alpha_prefix, "alpha prefix")
-                                                    : input_buffer(runtime, nullptr, 0, "alpha prefix");
+    const bool adaptive = config.adaptive_march || in.sums_only;
+    const std::shared_ptr<const BrickGrid> grid = adaptive ? volume.brick_grid(config.brick_size) : nullptr;
     out.upload_ms = ms_since(t_upload);
 
     // The CPU packet variant (kernels/visibility_packet.cl) gives the same histograms bitwise as the full march;
     // uses_packet_kernel decides where it runs (never with the adaptive march).
-    const bool packet = uses_packet_kernel(volume.volume(), config);
+    KernelConfig march_config = config;
+    march_config.adaptive_march = adaptive;
+    const bool packet = uses_packet_kernel(volume.volume(), march_config);
     const cl::Program program =
         packet ? visibility_packet_program(volume, config, interpolation)
-               : runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, config));
+               : runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, march_config) +
+                                                      (in.sums_only ? " -DVH_SUMS_ONLY=1" : ""));
     const auto t_kernel = Clock::now();
+    const cl::Buffer codes = adaptive ? brick_class_codes(runtime, program, *grid, class_buffer, in)
+                                      : input_buffer(runtime, nullptr, 0, "brick class codes");
     KernelLaunch kernel(runtime, program, packet ? "visibility_histogram_packet" : "visibility_histogram");
     const LocalMemory local_sums{page_padded(bins * sizeof(cl_ulong))}, local_counts{page_padded(bins * sizeof(cl_uint))},
         local_extras{page_padded(VH_EXTRA_COUNT * sizeof(cl_ulong))};
@@ -61,7 +84,7 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
         kernel.args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras, local_sums,
                     local_counts, local_extras);
     else
-        kernel.args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras, bricks, prefix,
+        kernel.args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras, codes,
                     local_sums, local_counts, local_extras);
     // In chunks (KernelConfig::chunk_samples) so that progress is real and an interrupt lands between them; each
     // ray is marched by exactly one chunk and the sums are integer atomics, so the result is that of one launch.
@@ -85,6 +108,23 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     out.extras = read_buffer<std::uint64_t>(runtime, extras, views * VH_EXTRA_COUNT, "ray extras");
     out.readback_ms = ms_since(t_read);
     return out;
+}
+
+double clear_brick_share(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,
+                         const VisibilityInputs& in) {
+    ClRuntime& runtime = volume.runtime();
+    KernelConfig adaptive = config;
+    adaptive.adaptive_march = true;
+    const std::shared_ptr<const BrickGrid> grid = volume.brick_grid(config.brick_size);
+    const cl::Program program =
+        runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, adaptive));
+    const cl::Buffer class_buffer = input_buffer(runtime, in.class_table, "class table");
+    const std::size_t rows = in.alpha_prefix.size() / static_cast<std::size_t>(in.launch.entries + 1);
+    const std::vector<std::int32_t> codes = read_buffer<std::int32_t>(
+        runtime, brick_class_codes(runtime, program, *grid, class_buffer, in), grid->brick_total() * rows,
+        "brick class codes");
+    const auto clear = std::count_if(codes.begin(), codes.end(), [](std::int32_t c) { return (c & VH_BRICK_CLEAR) != 0; });
+    return codes.empty() ? 0.0 : static_cast<double>(clear) / static_cast<double>(codes.size());
 }
 
 double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,

@@ -18,6 +18,9 @@ struct VisibilityInputs {
     std::vector<double> tf_pairs;             // corrected_tf_pairs of the table (all rows)
     std::vector<std::uint16_t> class_table;   // value_class_table
     std::vector<std::int32_t> alpha_prefix;   // alpha_prefix_table (read by the adaptive march)
+    // The counts are known (HistogramEngine's count cache): the adaptive march makes the sums alone (VH_SUMS_ONLY),
+    // skipping clear bricks and stopping rays at T = 0; `counts` of the result are then not filled.
+    bool sums_only = false;
 };
 
 // What it writes, fixed point (scale launch.fixed_scale): views x bins sums and counts, views x VH_EXTRA_COUNT.
@@ -31,6 +34,11 @@ struct VisibilitySums {
 VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const KernelConfig& config,
                                         Interpolation interpolation, const VisibilityInputs& inputs,
                                         ProgressSink* progress = nullptr);
+
+// The share of bricks (over all TF rows) that no TF entry with opacity > 0 meets (kernel brick_class_codes): what
+// the sums-only march skips outright.
+double clear_brick_share(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,
+                         const VisibilityInputs& inputs);
 
 // The same rays and sampling with no histogram (a benchmark ceiling); milliseconds of the kernel.
 double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,

@@ -105,9 +105,14 @@ double expect_adaptive_equals_full(const Volume& volume, double ray_spacing, con
         config.adaptive_march = true;
         config.double_accumulation = c.double_accumulation;
         config.class_table = c.class_table;
-        KernelConfig full_config = config;
+        KernelConfig full_config = config, uncached_config = config;
         full_config.adaptive_march = false;
+        full_config.count_cache = false;  // the full march on every TF
+        uncached_config.count_cache = false;  // the adaptive march counting on every TF
+        // `adaptive` keeps the counts of its first TF: the later TFs (same views and settings) run the sums-only march.
         HistogramEngine adaptive(test::runtime(), volume, config), full(test::runtime(), volume, full_config);
+        HistogramEngine uncached(adaptive.device_volume(), uncached_config);
+        bool first_tf = true;
         HistogramSettings settings;
         settings.ray_spacing = ray_spacing;
         settings.bins = c.bins;
@@ -115,9 +120,13 @@ double expect_adaptive_equals_full(const Volume& volume, double ray_spacing, con
         settings.ert = ert;
         for (const auto& [name, tf] : tfs) {
             const auto a = adaptive.compute(tf, settings, views);
+            EXPECT_EQ(adaptive.last_timing().counts_cached, !first_tf) << describe(c, name);
+            first_tf = false;
             const auto f = full.compute(tf, settings, views);
-            expect_equal(a, f, volume.path + " " + describe(c, name));
+            expect_equal(a, f, volume.path + " " + describe(c, name) + " (counts cached after the first TF)");
             EXPECT_EQ(full.last_timing().samples_sampled, full.last_timing().samples);
+            expect_equal(uncached.compute(tf, settings, views), f, volume.path + " " + describe(c, name) + " counting");
+            EXPECT_FALSE(uncached.last_timing().counts_cached);
             sampled += adaptive.last_timing().samples_sampled;
             total += adaptive.last_timing().samples;
         }

@@ -1,0 +1,139 @@
+// The count cache (render/count_cache.hpp): a later TF with the same views and sampling settings reuses the counts
+// and runs the sums-only march, bit for bit what the counting march gives; a different view, step, ray spacing,
+// bin count or interpolation does not reuse them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "io/volume_reader.hpp"
+#include "render/histogram_engine.hpp"
+#include "render/visibility.hpp"
+#include "support/cl_fixture.hpp"
+#include "support/test_support.hpp"
+
+namespace vh {
+namespace {
+
+const Volume& neghip() {
+    static const Volume volume = read_volume((test::project_dir() / "data/neghip.nhdr").string());
+    return volume;
+}
+
+// Clear below `cut`, a bump above: a different `cut` is a different TF with the same counts.
+TfTable bump_tf(int entries, double cut) {
+    TfTable tf;
+    tf.entries = entries;
+    tf.alpha.resize(entries);
+    for (int i = 0; i < entries; ++i) {
+        const double x = (i + 0.5) / entries;
+        tf.alpha[i] = x < cut ? 0.0 : 0.02 + 0.4 * std::exp(-std::pow((x - cut - 0.15) / 0.1, 2));
+    }
+    return tf;
+}
+
+void expect_same(const std::vector<ViewHistogram>& a, const std::vector<ViewHistogram>& b, const std::string& what) {
+    ASSERT_EQ(a.size(), b.size()) << what;
+    for (std::size_t v = 0; v < a.size(); ++v) {
+        EXPECT_EQ(a[v].count, b[v].count) << what << " view " << v;
+        EXPECT_EQ(a[v].visibility_sum, b[v].visibility_sum) << what << " view " << v;
+        EXPECT_EQ(a[v].ray_opacity_sum, b[v].ray_opacity_sum) << what << " view " << v;
+        EXPECT_EQ(a[v].terminated_rays, b[v].terminated_rays) << what << " view " << v;
+    }
+}
+
+TEST(CountCache, ASecondTfReusesTheCountsAndEqualsTheCountingMarchBitForBit) {
+    const KernelConfig config = default_kernel_config(test::runtime().info().type);
+    KernelConfig uncached_config = config;
+    uncached_config.count_cache = false;
+    HistogramEngine cached(test::runtime(), neghip(), config);
+    HistogramEngine uncached(cached.device_volume(), uncached_config);
+    HistogramSettings settings;
+    settings.ray_spacing = 1.5;
+    const std::vector<View> views = {{30, 20}, {200, -35}};
+    for (Interpolation interpolation : {Interpolation::Trilinear, Interpolation::Nearest}) {
+        settings.interpolation = interpolation;
+        for (int t = 0; t < 4; ++t) {
+            const TfTable tf = bump_tf(settings.tf_entries, 0.1 + 0.15 * t);
+            const auto a = cached.compute(tf, settings, views);
+            EXPECT_EQ(cached.last_timing().counts_cached, t > 0);
+            expect_same(a, uncached.compute(tf, settings, views), to_string(interpolation) + " tf " + std::to_string(t));
+            EXPECT_FALSE(uncached.last_timing().counts_cached);
+            if (t > 0) EXPECT_LT(cached.last_timing().samples_sampled, cached.last_timing().samples);
+        }
+    }
+    EXPECT_EQ(cached.count_cache().size(), 2u);
+    EXPECT_EQ(uncached.count_cache().size(), 0u);
+    // Two keys of two views of 32 bins: counts of 2 x 32 x 8 bytes and two VhViews each.
+    EXPECT_GE(cached.count_cache().bytes(), 2 * (2 * 32 * 8 + 2 * sizeof(VhView)));
+    EXPECT_LT(cached.count_cache().bytes(), 4096u);
+}
+
+TEST(CountCache, ADifferentViewStepSpacingBinsOrInterpolationDoesNotReuse) {
+    HistogramEngine engine(test::runtime(), neghip(), default_kernel_config(test::runtime().info().type));
+    KernelConfig uncached_config = engine.config();
+    uncached_config.count_cache = false;
+    HistogramEngine reference(engine.device_volume(), uncached_config);
+    HistogramSettings base;
+    base.ray_spacing = 2.0;
+    const std::vector<View> views = {{40, 10}};
+    const TfTable first = bump_tf(base.tf_entries, 0.2), second = bump_tf(base.tf_entries, 0.4);
+    engine.compute(first, base, views);
+    ASSERT_FALSE(engine.last_timing().counts_cached);
+    struct Variant {
+        const char* what;
+        HistogramSettings settings;
+        std::vector<View> views;
+    };
+    std::vector<Variant> variants;
+    variants.push_back({"view", base, {{41, 10}}});
+    variants.push_back({"two views", base, {{40, 10}, {40, 10}}});
+    variants.push_back({"step", base, views});
+    variants.back().settings.step = 0.75;
+    variants.push_back({"ray spacing", base, views});
+    variants.back().settings.ray_spacing = 2.5;
+    variants.push_back({"bins", base, views});
+    variants.back().settings.bins = 64;
+    variants.push_back({"interpolation", base, views});
+    variants.back().settings.interpolation = Interpolation::Nearest;
+    for (const Variant& v : variants) {
+        // Each variant's first compute counts (a new key) and is right; its second TF then reuses its own counts.
+        expect_same(engine.compute(second, v.settings, v.views), reference.compute(second, v.settings, v.views),
+                    v.what);
+        EXPECT_FALSE(engine.last_timing().counts_cached) << v.what;
+        expect_same(engine.compute(first, v.settings, v.views), reference.compute(first, v.settings, v.views), v.what);
+        EXPECT_TRUE(engine.last_timing().counts_cached) << v.what;
+    }
+    // The first key is still held (up to CountCache::capacity), and early termination does not change the counts.
+    HistogramSettings with_ert = base;
+    with_ert.ert = 0.05;
+    expect_same(engine.compute(second, with_ert, views), reference.compute(second, with_ert, views), "ert");
+    EXPECT_TRUE(engine.last_timing().counts_cached);
+    EXPECT_EQ(engine.count_cache().size(), variants.size() + 1);
+}
+
+TEST(CountCache, HoldsAtMostItsCapacityDroppingTheOldest) {
+    CountCache cache;
+    VisibilityInputs in;
+    in.launch.bins = 4;
+    in.launch.entries = 16;
+    in.views.resize(1);
+    for (int i = 0; i < static_cast<int>(CountCache::capacity) + 3; ++i) {
+        in.launch.samples = 10 + i;
+        cache.store(CountCache::key_of(in, Interpolation::Trilinear, true), {std::uint64_t(i), 0, 0, 0});
+    }
+    EXPECT_EQ(cache.size(), CountCache::capacity);
+    in.launch.samples = 10;  // the first three were dropped
+    EXPECT_EQ(cache.find(CountCache::key_of(in, Interpolation::Trilinear, true)), nullptr);
+    in.launch.samples = 10 + static_cast<int>(CountCache::capacity) + 2;
+    const auto* last = cache.find(CountCache::key_of(in, Interpolation::Trilinear, true));
+    ASSERT_NE(last, nullptr);
+    EXPECT_EQ((*last)[0], CountCache::capacity + 2);
+    EXPECT_EQ(cache.find(CountCache::key_of(in, Interpolation::Nearest, true)), nullptr);
+    EXPECT_EQ(cache.find(CountCache::key_of(in, Interpolation::Trilinear, false)), nullptr);
+    in.launch.ert = 0.5f;  // TF-side fields are not part of the key
+    in.launch.tf_rows = 3;
+    EXPECT_NE(cache.find(CountCache::key_of(in, Interpolation::Trilinear, true)), nullptr);
+}
+
+}  // namespace
+}  // namespace vh
