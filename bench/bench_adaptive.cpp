@@ -94,6 +94,7 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     configs[kScalarFull].packet_kernel = false;
     configs[kAdaptive].adaptive_march = true;
     configs[kCached].count_cache = true;
+    configs[kCached].sums_only_min_clear = 0.0;  // the sums-only march whatever the share of clear bricks
     std::vector<std::unique_ptr<HistogramEngine>> engines;
     for (const KernelConfig& c : configs) engines.push_back(std::make_unique<HistogramEngine>(device, c));
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
@@ -133,6 +134,7 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     state.counters["composited_%"] = 100.0 * static_cast<double>(t.samples_composited) / samples;
     state.counters["cached_sampled_%"] = 100.0 * static_cast<double>(tc.samples_sampled) / samples;
     state.counters["Msamples"] = samples / 1e6;
+    state.counters["clear_bricks_%"] = 100.0 * tc.clear_brick_share;
     state.counters["grid_ms"] = grid_ms;
     state.counters["bitwise_equal"] = equal ? 1 : 0;
     state.SetLabel(d.name + (settings.interpolation == Interpolation::Nearest ? " nearest" : " trilinear") + " " +
@@ -144,11 +146,48 @@ BENCHMARK(BM_AdaptiveVsFull)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(5);
-// The 72-view sweep of the 512^2 CT (and cthead), every contender once.
-BENCHMARK(BM_AdaptiveVsFull)
-    ->ArgNames({"dataset", "nearest", "views"})
-    ->Args({0, 0, 72})
-    ->Args({3, 0, 72})
+// The 72-view sweep (one TF over all views in one compute): the first sweep on an engine with the CPU default
+// configuration counts (the packet kernel's full march: the time before), the same sweep again finds the counts
+// cached and runs the sums-only march (after; bitwise checked). One round each (a sweep of ct512 takes minutes).
+void BM_SweepCountCache(benchmark::State& state) {
+    const std::vector<Dataset> all = datasets();
+    if (state.range(0) >= static_cast<long>(all.size())) {
+        state.SkipWithError("dataset not available (set VISHIST_CT512)");
+        return;
+    }
+    const Dataset& d = all[state.range(0)];
+    HistogramSettings settings;
+    const std::vector<View> views = view_sweep(static_cast<int>(state.range(1)), 20.0);
+    KernelConfig config = default_kernel_config(runtime().info().type);
+    config.sums_only_min_clear = 0.0;
+    HistogramEngine engine(upload_volume(runtime(), volume_of(d)), config);
+    const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
+    engine.compute(tf, settings, {{37, 23}});  // program builds and the brick grid, outside the timings
+    double first_s = 0, second_s = 0;
+    bool equal = true, cached = false;
+    for (auto _ : state) {
+        const auto t0 = Clock::now();
+        const auto first = engine.compute(tf, settings, views);
+        const auto t1 = Clock::now();
+        const auto second = engine.compute(tf, settings, views);
+        const auto t2 = Clock::now();
+        cached = engine.last_timing().counts_cached;
+        for (std::size_t v = 0; v < views.size(); ++v)
+            equal = equal && first[v].visibility_sum == second[v].visibility_sum && first[v].count == second[v].count;
+        first_s = std::chrono::duration<double>(t1 - t0).count();
+        second_s = std::chrono::duration<double>(t2 - t1).count();
+    }
+    state.counters["counting_s"] = first_s;
+    state.counters["cached_s"] = second_s;
+    state.counters["speedup"] = first_s / second_s;
+    state.counters["bitwise_equal"] = equal && cached ? 1 : 0;
+    state.counters["cache_bytes"] = static_cast<double>(engine.count_cache().bytes());
+    state.SetLabel(d.name + " " + std::to_string(views.size()) + " views " + runtime().info().name);
+}
+BENCHMARK(BM_SweepCountCache)
+    ->ArgNames({"dataset", "views"})
+    ->Args({0, 72})
+    ->Args({3, 72})
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1);

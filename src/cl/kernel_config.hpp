@@ -60,6 +60,11 @@ struct KernelConfig {
     // later TF with the same ones, runs the adaptive march for the sums alone (render/count_cache.hpp); same
     // histograms bit for bit.
     bool count_cache = true;
+    // ... where at least this share of the bricks is clear for the TF (no entry with opacity > 0 meets their
+    // range); below it the counting march runs again (on CPUs the packet kernel is faster per sample than the
+    // sums-only march, docs/performance.md "Adaptive marching"). 0: always. Without the packet kernel the
+    // sums-only march beat visibility.cl's full march from 75 % clear (nearest; trilinear from 64 %).
+    double sums_only_min_clear = 0.75;
 };
 
 // Global and local sizes of one launch (dimensions 1..3; unused axes are 1), and the global offset of a chunk

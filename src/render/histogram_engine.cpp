@@ -77,11 +77,14 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
         key = CountCache::key_of(in, settings.interpolation, config_.double_accumulation);
         cached = count_cache_.find(key);
     }
-    in.sums_only = cached != nullptr;
+    // It pays where most bricks are clear for the TF (KernelConfig::sums_only_min_clear); elsewhere the counting
+    // march (the packet kernel on CPUs) is faster, and gives the same histograms.
+    timing_.clear_brick_share = cached ? clear_brick_share(*device_volume_, config_, settings.interpolation, in) : 0.0;
+    in.sums_only = cached != nullptr && timing_.clear_brick_share >= config_.sums_only_min_clear;
     VisibilitySums sums = run_visibility_histogram(*device_volume_, config_, settings.interpolation, in, progress_);
-    if (cached) sums.counts = *cached;
-    else if (config_.count_cache) count_cache_.store(std::move(key), sums.counts);
-    timing_.counts_cached = cached != nullptr;
+    if (in.sums_only) sums.counts = *cached;
+    else if (config_.count_cache && !cached) count_cache_.store(std::move(key), sums.counts);
+    timing_.counts_cached = in.sums_only;
     timing_.upload_ms = sums.upload_ms;
     timing_.kernel_ms = sums.kernel_ms;
     timing_.readback_ms = sums.readback_ms;

@@ -34,6 +34,8 @@ struct EngineTiming {
     std::uint64_t samples_sampled = 0, samples_composited = 0;
     // compute(): the counts came from the count cache (KernelConfig::count_cache) and the march made the sums alone.
     bool counts_cached = false;
+    // compute() with cached counts: the share of bricks clear for the TF (render/visibility.hpp, clear_brick_share).
+    double clear_brick_share = 0.0;
 };
 
 class HistogramEngine {

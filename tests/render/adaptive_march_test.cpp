@@ -103,6 +103,7 @@ double expect_adaptive_equals_full(const Volume& volume, double ray_spacing, con
     for (const Case& c : cases) {
         KernelConfig config = default_kernel_config(test::runtime().info().type);
         config.adaptive_march = true;
+        config.sums_only_min_clear = 0.0;  // the sums-only march for every TF after the first
         config.double_accumulation = c.double_accumulation;
         config.class_table = c.class_table;
         KernelConfig full_config = config, uncached_config = config;
@@ -156,6 +157,7 @@ TEST_P(AdaptiveMarch, WithEarlyTerminationEqualsTheFullMarchAndStaysWithinTheBou
     const TfTable tf = air_clear_tf(256, 0.25, 6.0);
     KernelConfig config = default_kernel_config(test::runtime().info().type);
     config.adaptive_march = true;
+    config.sums_only_min_clear = 0.0;
     HistogramEngine engine(test::runtime(), volume, config);
     const auto exact = engine.compute(tf, settings, kViews);
     for (double ert : {1e-3, 0.05, 0.3}) {

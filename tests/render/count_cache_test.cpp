@@ -42,7 +42,8 @@ void expect_same(const std::vector<ViewHistogram>& a, const std::vector<ViewHist
 }
 
 TEST(CountCache, ASecondTfReusesTheCountsAndEqualsTheCountingMarchBitForBit) {
-    const KernelConfig config = default_kernel_config(test::runtime().info().type);
+    KernelConfig config = default_kernel_config(test::runtime().info().type);
+    config.sums_only_min_clear = 0.0;  // the sums-only march whatever the share of clear bricks
     KernelConfig uncached_config = config;
     uncached_config.count_cache = false;
     HistogramEngine cached(test::runtime(), neghip(), config);
@@ -69,7 +70,9 @@ TEST(CountCache, ASecondTfReusesTheCountsAndEqualsTheCountingMarchBitForBit) {
 }
 
 TEST(CountCache, ADifferentViewStepSpacingBinsOrInterpolationDoesNotReuse) {
-    HistogramEngine engine(test::runtime(), neghip(), default_kernel_config(test::runtime().info().type));
+    KernelConfig config = default_kernel_config(test::runtime().info().type);
+    config.sums_only_min_clear = 0.0;
+    HistogramEngine engine(test::runtime(), neghip(), config);
     KernelConfig uncached_config = engine.config();
     uncached_config.count_cache = false;
     HistogramEngine reference(engine.device_volume(), uncached_config);
@@ -109,6 +112,34 @@ TEST(CountCache, ADifferentViewStepSpacingBinsOrInterpolationDoesNotReuse) {
     expect_same(engine.compute(second, with_ert, views), reference.compute(second, with_ert, views), "ert");
     EXPECT_TRUE(engine.last_timing().counts_cached);
     EXPECT_EQ(engine.count_cache().size(), variants.size() + 1);
+}
+
+TEST(CountCache, BelowTheClearShareTheCountingMarchRunsAgain) {
+    // A TF clear nowhere: no brick is clear, so with any positive threshold the counts are not used and the
+    // counting march runs (same histograms); with threshold 0 the sums-only march runs.
+    KernelConfig config = default_kernel_config(test::runtime().info().type);
+    config.sums_only_min_clear = 0.05;
+    HistogramEngine engine(test::runtime(), neghip(), config);
+    KernelConfig always = config;
+    always.sums_only_min_clear = 0.0;
+    HistogramEngine eager(engine.device_volume(), always);
+    HistogramSettings settings;
+    settings.ray_spacing = 2.0;
+    TfTable dense = bump_tf(settings.tf_entries, 0.0);
+    const std::vector<View> views = {{15, 25}};
+    const auto first = engine.compute(dense, settings, views);
+    const auto second = engine.compute(dense, settings, views);
+    EXPECT_FALSE(engine.last_timing().counts_cached);
+    EXPECT_EQ(engine.last_timing().clear_brick_share, 0.0);
+    expect_same(second, first, "dense, counting again");
+    eager.compute(dense, settings, views);
+    expect_same(eager.compute(dense, settings, views), first, "dense, sums only");
+    EXPECT_TRUE(eager.last_timing().counts_cached);
+    // A TF clear below 0.5 of the range: neghip's air is clear, so most bricks are.
+    const auto clear_air = engine.compute(bump_tf(settings.tf_entries, 0.5), settings, views);
+    EXPECT_TRUE(engine.last_timing().counts_cached);
+    EXPECT_GT(engine.last_timing().clear_brick_share, 0.05);
+    EXPECT_EQ(clear_air.front().count, first.front().count);
 }
 
 TEST(CountCache, HoldsAtMostItsCapacityDroppingTheOldest) {
