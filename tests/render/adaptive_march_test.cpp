@@ -95,11 +95,17 @@ double expect_adaptive_equals_full(const Volume& volume, double ray_spacing, con
     for (const Case& c : cases) {
         KernelConfig config = default_kernel_config(test::runtime().info().type);
         config.adaptive_march = true;
+        config.sums_only_min_clear = 0.0;  // the sums-only march for every TF after the first
         config.double_accumulation = c.double_accumulation;
         config.class_table = c.class_table;
-        KernelConfig full_config = config;
+        KernelConfig full_config = config, uncached_config = config;
         full_config.adaptive_march = false;
+        full_config.count_cache = false;  // the full march on every TF
+        uncached_config.count_cache = false;  // the adaptive march counting on every TF
+        // `adaptive` keeps the counts of its first TF: the later TFs (same views and settings) run the sums-only march.
         HistogramEngine adaptive(test::runtime(), volume, config), full(test::runtime(), volume, full_config);
+        HistogramEngine uncached(adaptive.device_volume(), uncached_config);
+        bool first_tf = true;
         HistogramSettings settings;
         settings.ray_spacing = ray_spacing;
         settings.bins = c.bins;
@@ -107,9 +113,13 @@ double expect_adaptive_equals_full(const Volume& volume, double ray_spacing, con
         settings.ert = ert;
         for (const auto& [name, tf] : tfs) {
             const auto a = adaptive.compute(tf, settings, views);
+            EXPECT_EQ(adaptive.last_timing().counts_cached, !first_tf) << describe(c, name);
+            first_tf = false;
             const auto f = full.compute(tf, settings, views);
-            expect_equal(a, f, volume.path + " " + describe(c, name));
+            expect_equal(a, f, volume.path + " " + describe(c, name) + " (counts cached after the first TF)");
             EXPECT_EQ(full.last_timing().samples_sampled, full.last_timing().samples);
+            expect_equal(uncached.compute(tf, settings, views), f, volume.path + " " + describe(c, name) + " counting");
+            EXPECT_FALSE(uncached.last_timing().counts_cached);
             sampled += adaptive.last_timing().samples_sampled;
             total += adaptive.last_timing().samples;
         }
@@ -139,6 +149,7 @@ TEST_P(AdaptiveMarch, WithEarlyTerminationEqualsTheFullMarchAndStaysWithinTheBou
     const TfTable tf = air_clear_tf(256, 0.25, 6.0);
     KernelConfig config = default_kernel_config(test::runtime().info().type);
     config.adaptive_march = true;
+    config.sums_only_min_clear = 0.0;
     HistogramEngine engine(test::runtime(), volume, config);
     const auto exact = engine.compute(tf, settings, kViews);
     for (double ert : {1e-3, 0.05, 0.3}) {
