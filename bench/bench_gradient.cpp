@@ -1,9 +1,15 @@
 // Cost of one adjoint gradient against one cached evaluation, side by side in one run (docs/search.md): the
-// engine's compute_many of one TF, the gradient path's forward sums, the adjoint launch, and value + gradient.
+// engine's compute_many of one TF, the gradient path's forward sums, the adjoint launch, and value + gradient; and
+// BM_Interleaved, which times them alternately in every iteration and reports medians of the per-iteration ratios
+// (on a shared machine the load changes between benchmarks, not within one iteration).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <array>
+#include <chrono>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "cl/cl_runtime.hpp"
 #include "io/volume_reader.hpp"
@@ -22,6 +28,7 @@ struct Scene {
     std::unique_ptr<HistogramGradient> gradient;
     TfTable tf;
     std::vector<double> weights;
+    double runs = 0.0;  // runs of the view's cache
 };
 
 // engine at ray spacing `spacing`, view (0, 0), 32 bins, 256 entries; the run cache is built outside the timing.
@@ -38,6 +45,7 @@ Scene& scene(int spacing) {
     s->gradient = std::make_unique<HistogramGradient>(*s->engine, s->settings, std::vector<View>{View{0, 0}});
     for (int b = 0; b < s->settings.bins; ++b) s->weights.push_back(std::sin(b + 1.0));
     s->engine->compute_many({s->tf}, s->settings, {0, 0});  // builds the engine's cache for this view
+    s->runs = static_cast<double>(s->gradient->host_runs(0).runs.size());
     return *s;
 }
 
@@ -49,7 +57,7 @@ void BM_GradientForward(benchmark::State& state) {
     Scene& s = scene(static_cast<int>(state.range(0)));
     for (auto _ : state) benchmark::DoNotOptimize(s.gradient->evaluate(s.tf));
 }
-// The adjoint alone: one backward pass per ray over the T_r stored by the forward pass of the same TF.
+// The adjoint alone: per ray a forward sweep of T_r and one backward pass.
 void BM_GradientAdjoint(benchmark::State& state) {
     Scene& s = scene(static_cast<int>(state.range(0)));
     s.gradient->evaluate(s.tf);
@@ -64,8 +72,65 @@ void BM_ValueAndGradient(benchmark::State& state) {
     }
 }
 
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+}
+
+// Per iteration: a cached evaluation, the forward sums and the adjoint, each timed, in alternating order (odd
+// iterations start with the gradient path). Counters: medians of the times (ms) and of the per-iteration ratios.
+void BM_Interleaved(benchmark::State& state) {
+    Scene& s = scene(static_cast<int>(state.range(0)));
+    using Clock = std::chrono::steady_clock;
+    auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+    std::vector<double> cached, forward, adjoint, both_ratio, adjoint_ratio;
+    std::array<std::vector<double>, 6> kernels;
+    bool gradient_first = false;
+    for (auto _ : state) {
+        double c = 0.0, f = 0.0, a = 0.0;
+        auto run_cached = [&] {
+            const auto t0 = Clock::now();
+            benchmark::DoNotOptimize(s.engine->compute_many({s.tf}, s.settings, {0, 0}));
+            c = ms(t0, Clock::now());
+        };
+        auto run_gradient = [&] {
+            const auto t0 = Clock::now();
+            benchmark::DoNotOptimize(s.gradient->evaluate(s.tf));
+            const auto t1 = Clock::now();
+            benchmark::DoNotOptimize(s.gradient->gradient_of_means(s.tf, {s.weights}));
+            f = ms(t0, t1);
+            a = ms(t1, Clock::now());
+        };
+        if (gradient_first) {
+            run_gradient();
+            run_cached();
+        } else {
+            run_cached();
+            run_gradient();
+        }
+        gradient_first = !gradient_first;
+        for (int k = 0; k < 4; ++k) kernels[k].push_back(s.gradient->last_kernel_ms()[k]);
+        kernels[4].push_back(s.gradient->last_forward_ms());
+        kernels[5].push_back(s.gradient->last_gradient_ms());
+        cached.push_back(c);
+        forward.push_back(f);
+        adjoint.push_back(a);
+        both_ratio.push_back((f + a) / c);
+        adjoint_ratio.push_back(a / c);
+    }
+    state.counters["cached_ms"] = median(cached);
+    state.counters["forward_ms"] = median(forward);
+    state.counters["adjoint_ms"] = median(adjoint);
+    state.counters["value_gradient_x"] = median(both_ratio);  // (forward + adjoint) / cached, median of iterations
+    state.counters["adjoint_x"] = median(adjoint_ratio);
+    state.counters["runs"] = s.runs;
+    const char* kernel_names[6] = {"k_pairs_value", "k_forward", "k_pairs_gradient", "k_backward", "cl_value", "cl_gradient"};
+    for (int k = 0; k < 6; ++k) state.counters[kernel_names[k]] = median(kernels[k]);
+}
+
 }  // namespace
 
+BENCHMARK(BM_Interleaved)->ArgName("ray_spacing")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_CachedEvaluation)->ArgName("ray_spacing")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_GradientForward)->ArgName("ray_spacing")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
 BENCHMARK(BM_GradientAdjoint)->ArgName("ray_spacing")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);

@@ -6,67 +6,115 @@
    g_b = dL/dS_b. Every run's K_r scales the transmittance of everything behind it, so with the suffix
        B_R = 0,   B_{r-1} = g_r (1 - K_r) + K_r B_r      (= sum_{q > r-1} g_q V_q / T_r, no division)
    the derivative is dL/dK_r = T_r (B_r - g_r) and dL/dk_c = sum_{r: c_r = c} n_r k_c^(n_r - 1) T_r (B_r - g_r).
-   The forward pass (which the loss needs anyway) stores T_r per run; one backward pass per ray then accumulates
-   the derivative while it builds B_r.
-   Per work-item sums are kept in double in local memory and written out per item; the host adds the items in a
+
+   The runs are walked as the ids of their distinct (class, length) pairs (the host compacts the cache once, as
+   single_tf.cl's cache is compacted), so a run is one table lookup and no branch: per TF, pair_tables gives every
+   pair its K (through), 1 - K (visible), dK/dk (slope) and, for a gradient, g of its bin.
+   Per work-item sums are kept in local memory (fixed point for the value, double for the gradient) and added in a
    fixed order, so the result does not depend on scheduling. */
 #include "vh_types.h"
 
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 
-/* VH_RAYS_PER_ITEM (consecutive rays one work-item handles, the split of population.cl) comes from KernelConfig
-   (gradient_build_options). */
+/* VH_RAYS_PER_ITEM (consecutive rays one work-item handles, the split of population.cl), VH_LANES (its vector
+   width: exp and expm1 are evaluated at the same width, so the sums equal population.cl's bit for bit) and
+   VH_PAIR_ID (ushort, or uint for a cache of more than 65536 pairs) come from gradient_build_options. */
+#ifndef VH_LANES
+#define VH_LANES 8
+#endif
+#ifndef VH_PAIR_ID
+#define VH_PAIR_ID ushort
+#endif
+typedef VH_PAIR_ID pair_id_t;
 
-/* S_b of one TF: per run round(V_r 2^s) in 64-bit fixed point, as evaluate_population does for each lane.
-   out_sum: bins, out_opacity: 1 (sum over rays of 1 - T_final). Reads 4 bytes per run and writes nothing per run
-   (the backward pass recomputes T_r itself, so the value pass stores no T). */
-__kernel void forward_sums(const VhGradientLaunch launch, __global const uint* runs, __global const ulong* run_offset,
-                           __global const double* alpha, __global const double* keep,
-                           __global const double* log_keep, __global const int* class_bin,
-                           __global ulong* out_sum, __global ulong* out_opacity, __local ulong* local_sum) {
-    const int rays = launch.rays, bins = launch.bins;
-    const double fixed_scale = (double)launch.fixed_scale;
-    for (int i = 0; i < bins; ++i) local_sum[i] = 0;
-    ulong opacity = 0;
+#define LANE_VEC_(n) double##n
+#define LANE_VEC(n) LANE_VEC_(n)
+#define VLOAD_(n) vload##n
+#define VLOAD(n) VLOAD_(n)
+#define VSTORE_(n) vstore##n
+#define VSTORE(n) VSTORE_(n)
+typedef LANE_VEC(VH_LANES) lanes_t;
+
+/* Per pair p (pair_key[p] = class << 16 | length n), VH_LANES pairs per work-item, as single_tf_pairs:
+   factor[p] = (through, visible) = (keep[c], alpha[c]) for n = 1, (exp(n log_keep[c]), -expm1(n log_keep[c]))
+   otherwise. With launch.with_step: step[p] = (through, visible g, dK/dk, g), g = bin_weight[bin of p] and
+   dK/dk = n k^(n-1) = n K / k (1 for n = 1; 0 at k = 0 for n > 1). */
+__kernel void pair_tables(const VhGradientLaunch launch, __global const uint* pair_key,
+                          __global const double* alpha, __global const double* keep,
+                          __global const double* log_keep, __global const ushort* pair_bin,
+                          __global const double* bin_weight, __global double2* factor, __global double4* step) {
+    const int p0 = get_global_id(0) * VH_LANES;
+    if (p0 >= launch.pairs) return;
+    double n[VH_LANES], logs[VH_LANES];
+    for (int l = 0; l < VH_LANES; ++l) {
+        const uint key = pair_key[min(p0 + l, launch.pairs - 1)];
+        n[l] = (double)(key & 0xffffu);
+        logs[l] = log_keep[key >> 16];
+    }
+    const lanes_t exponent = VLOAD(VH_LANES)(0, n) * VLOAD(VH_LANES)(0, logs);
+    double through[VH_LANES], visible[VH_LANES];
+    VSTORE(VH_LANES)(exp(exponent), 0, through);
+    VSTORE(VH_LANES)(-expm1(exponent), 0, visible);
+    for (int l = 0; l < VH_LANES && p0 + l < launch.pairs; ++l) {
+        const int p = p0 + l;
+        const uint key = pair_key[p];
+        const uint c = key >> 16, length = key & 0xffffu;
+        const double k = keep[c];
+        const double2 f = length == 1u ? (double2)(k, alpha[c]) : (double2)(through[l], visible[l]);
+        if (!launch.with_step) {
+            factor[p] = f;
+        } else {
+            const double slope = length == 1u ? 1.0 : (k > 0.0 ? (double)length * (f.x / k) : 0.0);
+            const double g = bin_weight[pair_bin[p]];
+            step[p] = (double4)(f.x, f.y * g, slope, g);
+        }
+    }
+}
+
+/* S_b of one TF: per run round(V_r 2^s) in 64-bit fixed point, as population.cl does for each lane, walked as
+   single_tf_walk walks it: once T 2^s < 1/4 every later run adds 0 and the ray's opacity term rounds to 2^s, so the
+   ray stops there with the same sums. out_sum: bins, then the opacity sum (over rays of 1 - T_final). Reads the
+   run's pair id per run and writes nothing per run (the backward pass recomputes T_r itself: keeping T_r of every
+   run for it, 8 bytes per run written and read back, measured slower in bench_gradient). */
+__kernel void forward_sums(const VhGradientLaunch launch, __global const pair_id_t* runs,
+                           __global const ulong* run_offset, __global const ushort* pair_bin,
+                           __global const double2* factor, __global ulong* out_sum, __local ulong* local_sum) {
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
-    const int ray1 = min(rays, ray0 + VH_RAYS_PER_ITEM);
+    const int ray1 = min(launch.rays, ray0 + VH_RAYS_PER_ITEM);
+    if (ray0 >= ray1) return;
+    for (int i = 0; i < launch.bins; ++i) local_sum[i] = 0;
+    const double scale = (double)launch.fixed_scale;
+    const double stop = 0.25 / scale; /* exact: scale is a power of two */
+    ulong opacity = 0;
     for (int ray = ray0; ray < ray1; ++ray) {
         const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
         if (r0 == r1) continue;
         double t = 1.0;
         for (ulong r = r0; r < r1; ++r) {
-            const uint run = runs[r];
-            const uint c = run >> 16, n = run & 0xffffu;
-            double v;
-            if (n == 1) { /* most runs: no transcendental, as evaluate_population */
-                v = t * alpha[c];
-                t *= keep[c];
-            } else {
-                const double exponent = (double)n * log_keep[c];
-                v = -t * expm1(exponent); /* T (1 - K) without cancellation at tiny alpha */
-                t *= exp(exponent);
-            }
-            local_sum[class_bin[c]] += (ulong)(v * fixed_scale + 0.5);
+            const pair_id_t p = runs[r];
+            const double2 f = factor[p];
+            const double v = t * f.y;
+            t = t * f.x;
+            local_sum[pair_bin[p]] += convert_ulong(v * scale + 0.5);
+            if (t < stop) break;
         }
-        opacity += (ulong)((1.0 - t) * fixed_scale + 0.5);
+        opacity += convert_ulong((1.0 - t) * scale + 0.5);
     }
-    if (ray0 >= ray1) return;
-    for (int i = 0; i < bins; ++i)
+    for (int i = 0; i < launch.bins; ++i)
         if (local_sum[i]) atom_add(&out_sum[i], local_sum[i]);
-    if (opacity) atom_add(out_opacity, opacity);
+    if (opacity) atom_add(&out_sum[launch.bins], opacity);
 }
 
-/* dL/dk_c per work-item: out_grad[item * classes + c]. alpha[c] = 1 - k_c (corrected opacity), keep[c] = k_c,
-   log_keep[c] = log k_c (-inf at alpha = 1), bin_weight[b] = g_b. Per ray: a forward sweep writes T_r (the same
-   arithmetic as forward_sums, so the same bits) into this work-item's slice of ray_scratch (launch.scratch_stride
-   doubles, at least the longest ray's runs; reused ray after ray, so it stays in cache and costs no memory traffic),
-   then one backward pass builds B_r and accumulates the derivative. The runs of the ray are read twice, the second
-   time from cache. Runs of one sample (most of them) need no transcendental. */
-__kernel void backward_keep(const VhGradientLaunch launch, __global const uint* runs, __global const ulong* run_offset,
-                            __global const double* alpha, __global const double* keep, __global const double* log_keep,
-                            __global const int* class_bin, __global const double* bin_weight,
-                            __global double* ray_scratch, __global double* out_grad, __local double* local_grad) {
+/* dL/dk_c per work-item: out_grad[item * classes + c], with step = pair_tables' (through, visible g, slope, g) and
+   pair_class[p] = c. Per ray: a forward sweep writes T_r into this work-item's slice of ray_scratch
+   (launch.scratch_stride doubles, at least the longest ray's runs; reused ray after ray, so it stays in cache), then
+   one backward pass builds B_r and accumulates the derivative. A run is a table lookup, a multiply-add for B and
+   one for the class's sum: no branch, no transcendental. */
+__kernel void backward_keep(const VhGradientLaunch launch, __global const pair_id_t* runs,
+                            __global const ulong* run_offset, __global const double4* step,
+                            __global const ushort* pair_class, __global double* ray_scratch,
+                            __global double* out_grad, __local double* local_grad) {
     const int rays = launch.rays, classes = launch.classes;
     for (int i = 0; i < classes; ++i) local_grad[i] = 0.0;
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
@@ -75,27 +123,16 @@ __kernel void backward_keep(const VhGradientLaunch launch, __global const uint* 
     for (int ray = ray0; ray < ray1; ++ray) {
         const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
         double t = 1.0;
-        for (ulong r = r0; r < r1; ++r) { /* T_r, as forward_sums */
-            const uint run = runs[r];
-            const uint c = run >> 16, n = run & 0xffffu;
+        for (ulong r = r0; r < r1; ++r) {
             transmittance[r - r0] = t;
-            t *= n == 1 ? keep[c] : exp((double)n * log_keep[c]);
+            t *= step[runs[r]].x;
         }
         double behind = 0.0; /* B_r: sum over the runs behind r of g V / T_{r+1} */
         for (ulong r = r1; r > r0; --r) {
-            const uint run = runs[r - 1];
-            const uint c = run >> 16, n = run & 0xffffu;
-            const double g = bin_weight[class_bin[c]], t = transmittance[r - 1 - r0];
-            if (n == 1) {
-                local_grad[c] += t * (behind - g);
-                behind = alpha[c] * g + keep[c] * behind;
-            } else {
-                /* n k^(n-1) = n K / k; at k = 0 it is 0 for n > 1. */
-                const double k = keep[c], exponent = (double)n * log_keep[c], through = exp(exponent);
-                const double d_keep = k > 0.0 ? (double)n * (through / k) : 0.0;
-                local_grad[c] += d_keep * t * (behind - g);
-                behind = -expm1(exponent) * g + through * behind;
-            }
+            const pair_id_t p = runs[r - 1];
+            const double4 s = step[p];
+            local_grad[pair_class[p]] += s.z * (transmittance[r - 1 - r0] * (behind - s.w));
+            behind = s.y + s.x * behind;
         }
     }
     __global double* out = out_grad + (size_t)get_global_id(0) * classes;

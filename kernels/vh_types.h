@@ -93,15 +93,18 @@ typedef struct VhSingleTfLaunch {
     vh_float fixed_scale;
 } VhSingleTfLaunch;
 
-/* forward_sums and backward_keep (gradient.cl): the rays of one view's run cache, its bins and classes, the
-   fixed-point scale of the sums (2^s, exact in float; the kernel works in double) and the doubles of T_r scratch
-   per work-item of backward_keep (at least the longest ray's runs). */
+/* pair_tables, forward_sums and backward_keep (gradient.cl): the rays of one view's run cache, its bins and
+   classes, the fixed-point scale of the sums (2^s, exact in float; the kernel works in double), the doubles of T_r
+   scratch per work-item of backward_keep (at least the longest ray's runs), the distinct (class, length) pairs of
+   its runs and whether pair_tables writes the gradient's step table (1) or the value's factors (0). */
 typedef struct VhGradientLaunch {
     vh_int rays;
     vh_int bins;
     vh_int classes;
     vh_float fixed_scale;
     vh_int scratch_stride;
+    vh_int pairs;
+    vh_int with_step;
 } VhGradientLaunch;
 
 #define VH_TF_SINGLE 0
@@ -135,8 +138,8 @@ static_assert(sizeof(VhPopulationViewsLaunch) == 16 && offsetof(VhPopulationView
               "VhPopulationViewsLaunch layout must match OpenCL C");
 static_assert(sizeof(VhSingleTfLaunch) == 16 && offsetof(VhSingleTfLaunch, fixed_scale) == 12,
               "VhSingleTfLaunch layout must match OpenCL C");
-static_assert(sizeof(VhGradientLaunch) == 20 && offsetof(VhGradientLaunch, fixed_scale) == 12 &&
-                  offsetof(VhGradientLaunch, scratch_stride) == 16,
+static_assert(sizeof(VhGradientLaunch) == 28 && offsetof(VhGradientLaunch, fixed_scale) == 12 &&
+                  offsetof(VhGradientLaunch, scratch_stride) == 16 && offsetof(VhGradientLaunch, with_step) == 24,
               "VhGradientLaunch layout must match OpenCL C");
 #endif
 

@@ -151,8 +151,10 @@ LaunchRange population_range(const KernelConfig& config, std::uint64_t rays) {
     return r;
 }
 
-std::string gradient_build_options(const KernelConfig& config) {
-    return "-cl-std=CL1.2 -DVH_RAYS_PER_ITEM=" + std::to_string(config.population_rays_per_item);
+std::string gradient_build_options(const KernelConfig& config, bool wide_pair_ids) {
+    return "-cl-std=CL1.2 -DVH_RAYS_PER_ITEM=" + std::to_string(config.population_rays_per_item) +
+           " -DVH_LANES=" + std::to_string(config.population_lanes) +
+           (wide_pair_ids ? " -DVH_PAIR_ID=uint" : " -DVH_PAIR_ID=ushort");
 }
 
 std::size_t population_per_launch(const KernelConfig& config, int bins, std::size_t local_budget) {

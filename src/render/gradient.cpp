@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 #include "cl/cl_error.hpp"
 #include "cl/kernel_launch.hpp"
@@ -15,10 +16,11 @@ namespace vh {
 namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-// The launch constants of one view's cache; fixed_scale is 2^s, exact in float.
-VhGradientLaunch gradient_launch(const HistogramEngine::RunCacheBuffers& cache, int bins, std::uint64_t scratch_stride) {
-    return {static_cast<vh_int>(cache.rays), static_cast<vh_int>(bins), static_cast<vh_int>(cache.classes),
-            static_cast<vh_float>(cache.fixed_scale), static_cast<vh_int>(scratch_stride)};
+// pair_tables: VH_LANES pairs per work-item.
+LaunchRange pair_range(std::uint64_t pairs, const KernelConfig& config) {
+    LaunchRange range;
+    range.global[0] = static_cast<std::size_t>((pairs + config.population_lanes - 1) / config.population_lanes);
+    return range;
 }
 LaunchRange item_range(std::size_t items) {
     LaunchRange range;
@@ -56,66 +58,113 @@ HistogramGradient::HistogramGradient(HistogramEngine& engine, const HistogramSet
     if (views.empty()) throw UsageError("the gradient needs at least one view");
     if (!engine.run_cache_applies({}, settings))
         throw UsageError("the gradient method needs the run cache: a device with fp64, --ert 0 and bins + entries < 65536");
-    program_ = runtime_.program("gradient.cl", gradient_build_options(config_));
-    const auto& ctx = runtime_.context();
-    for (const View& view : views) {
+    bool wide_ids = false;
+    std::vector<std::vector<cl_uint>> pair_ids(views.size());
+    for (std::size_t v = 0; v < views.size(); ++v) {
         ViewCache vc;
-        vc.view = view;
-        vc.cache = engine.run_cache_buffers(settings, view);
+        vc.view = views[v];
+        vc.cache = engine.run_cache_buffers(settings, views[v]);
         vc.counts = vc.cache.counts;
         vc.items = population_range(config_, vc.cache.rays).global[0];
-        // backward_keep keeps T_r of one ray at a time per work-item: the longest ray's runs (offsets read once).
+        // The runs and offsets read once: the runs compacted to pair ids, the offsets give the longest ray (the T_r
+        // scratch of backward_keep, one ray at a time per work-item).
         std::vector<std::uint64_t> offsets(vc.cache.rays + 1);
-        cl_call(runtime_, "clEnqueueReadBuffer(run offsets)", [&] {
-            runtime_.queue().enqueueReadBuffer(vc.cache.offsets, CL_TRUE, 0, offsets.size() * sizeof(cl_ulong),
-                                               offsets.data());
+        std::vector<cl_uint> runs(vc.cache.runs_total);
+        cl_call(runtime_, "clEnqueueReadBuffer(run cache)", [&] {
+            auto& q = runtime_.queue();
+            if (!runs.empty())
+                q.enqueueReadBuffer(vc.cache.runs, CL_FALSE, 0, runs.size() * sizeof(cl_uint), runs.data());
+            q.enqueueReadBuffer(vc.cache.offsets, CL_TRUE, 0, offsets.size() * sizeof(cl_ulong), offsets.data());
         });
         for (std::size_t r = 0; r + 1 < offsets.size(); ++r)
             vc.scratch_stride = std::max(vc.scratch_stride, offsets[r + 1] - offsets[r]);
         vc.scratch_stride = std::max<std::uint64_t>(1, vc.scratch_stride);
         if (vc.scratch_stride > static_cast<std::uint64_t>(std::numeric_limits<vh_int>::max()))
             throw Error("gradient: a ray of " + std::to_string(vc.scratch_stride) + " runs is too long");
-        cl_call(runtime_, "clCreateBuffer(gradient scratch)", [&] {
-            vc.scratch = cl::Buffer(ctx, CL_MEM_READ_WRITE,
-                                    std::max<std::size_t>(1, vc.items) * vc.scratch_stride * sizeof(double));
-            vc.item_grad = cl::Buffer(ctx, CL_MEM_READ_WRITE,
-                                      std::max<std::size_t>(1, vc.items) * vc.cache.classes * sizeof(double));
-            vc.sums = cl::Buffer(ctx, CL_MEM_READ_WRITE, settings.bins * sizeof(cl_ulong));
-            vc.opacity = cl::Buffer(ctx, CL_MEM_READ_WRITE, sizeof(cl_ulong));
-        });
+        // Pair ids in order of first appearance (deterministic).
+        std::unordered_map<std::uint32_t, std::uint32_t> id_of;
+        std::vector<cl_uint> keys;
+        std::vector<cl_uint>& ids = pair_ids[v];
+        ids.resize(runs.size());
+        for (std::size_t r = 0; r < runs.size(); ++r) {
+            const auto [it, added] = id_of.try_emplace(runs[r], static_cast<std::uint32_t>(keys.size()));
+            if (added) keys.push_back(runs[r]);
+            ids[r] = it->second;
+        }
+        vc.pairs = keys.size();
+        if (vc.pairs > static_cast<std::uint64_t>(std::numeric_limits<vh_int>::max()))
+            throw Error("gradient: " + std::to_string(vc.pairs) + " run pairs are too many");
+        wide_ids = wide_ids || vc.pairs > 65536;
+        if (keys.empty()) keys.push_back(1);  // a valid (unused) pair, so that no buffer is empty
+        std::vector<cl_ushort> bins(keys.size()), classes(keys.size());
+        for (std::size_t p = 0; p < keys.size(); ++p) {
+            classes[p] = static_cast<cl_ushort>(keys[p] >> 16);
+            bins[p] = static_cast<cl_ushort>(vc.cache.class_bin_host[keys[p] >> 16]);
+        }
+        vc.pair_key = input_buffer(runtime_, keys, "gradient run pairs");
+        vc.pair_bin = input_buffer(runtime_, bins, "gradient pair bins");
+        vc.pair_class = input_buffer(runtime_, classes, "gradient pair classes");
+        vc.factor = output_buffer(runtime_, keys.size() * 2 * sizeof(cl_double), "gradient pair factors");
+        vc.step = output_buffer(runtime_, keys.size() * 4 * sizeof(cl_double), "gradient pair steps");
+        const std::size_t items = std::max<std::size_t>(1, vc.items);
+        vc.scratch = output_buffer(runtime_, items * vc.scratch_stride * sizeof(double), "gradient scratch");
+        vc.item_grad = output_buffer(runtime_, items * vc.cache.classes * sizeof(double), "gradient item sums");
+        vc.sums = output_buffer(runtime_, (settings.bins + 1) * sizeof(cl_ulong), "gradient sums");
         caches_.push_back(std::move(vc));
     }
+    for (std::size_t v = 0; v < views.size(); ++v) {
+        std::vector<cl_uint>& ids = pair_ids[v];
+        if (ids.empty()) ids.push_back(0);
+        if (wide_ids) {
+            caches_[v].pair_runs = input_buffer(runtime_, ids, "gradient pair ids");
+        } else {
+            const std::vector<cl_ushort> narrow(ids.begin(), ids.end());
+            caches_[v].pair_runs = input_buffer(runtime_, narrow, "gradient pair ids");
+        }
+    }
+    program_ = runtime_.program("gradient.cl", gradient_build_options(config_, wide_ids));
 }
 
-std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
+// The launch constants of one view's cache; fixed_scale is 2^s, exact in float.
+VhGradientLaunch HistogramGradient::launch_of(const ViewCache& vc, bool with_step) const {
+    return {static_cast<vh_int>(vc.cache.rays), static_cast<vh_int>(settings_.bins), static_cast<vh_int>(vc.cache.classes),
+            static_cast<vh_float>(vc.cache.fixed_scale), static_cast<vh_int>(vc.scratch_stride),
+            static_cast<vh_int>(vc.pairs), with_step ? 1 : 0};
+}
+
+void HistogramGradient::check_tf(const TfTable& tf) const {
     validate(tf, "transfer function");
     if (tf.rows != 1 || tf.entries != settings_.tf_entries)
         throw UsageError("the gradient path takes a one-row TF of " + std::to_string(settings_.tf_entries) + " entries");
+}
+
+std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
+    check_tf(tf);
     const std::size_t bins = static_cast<std::size_t>(settings_.bins);
     ClassTables tables = class_tables(tf, caches_.front().cache.class_entry, settings_.step);
-    std::vector<std::vector<cl_ulong>> sums(caches_.size(), std::vector<cl_ulong>(bins));
-    std::vector<cl_ulong> opacity(caches_.size());
+    std::vector<std::vector<cl_ulong>> sums(caches_.size(), std::vector<cl_ulong>(bins + 1));
     const auto t0 = Clock::now();
+    const cl::Buffer alpha_buffer = input_buffer(runtime_, tables.alpha, "gradient alpha");
+    const cl::Buffer keep_buffer = input_buffer(runtime_, tables.keep, "gradient keep");
+    const cl::Buffer log_buffer = input_buffer(runtime_, tables.log_keep, "gradient log keep");
     cl_call(runtime_, "forward_sums", [&] {
-        const auto& ctx = runtime_.context();
         auto& q = runtime_.queue();
-        auto table = [&](std::vector<double>& v) {
-            return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(double), v.data());
-        };
-        cl::Buffer alpha_buffer = table(tables.alpha), keep_buffer = table(tables.keep),
-                   log_buffer = table(tables.log_keep);
-        // All views enqueued before one wait: the device works through them back to back.
+        // The views one after the other (KernelLaunch::run waits for each launch).
         for (std::size_t v = 0; v < caches_.size(); ++v) {
             ViewCache& vc = caches_[v];
-            q.enqueueFillBuffer(vc.sums, cl_ulong{0}, 0, bins * sizeof(cl_ulong));
-            q.enqueueFillBuffer(vc.opacity, cl_ulong{0}, 0, sizeof(cl_ulong));
-            KernelLaunch(runtime_, program_, "forward_sums")
-                .args(gradient_launch(vc.cache, static_cast<int>(bins), vc.scratch_stride), vc.cache.runs,
-                      vc.cache.offsets, alpha_buffer, keep_buffer, log_buffer, vc.cache.class_bin, vc.sums, vc.opacity,
-                      LocalMemory{page_padded(bins * sizeof(cl_ulong))})
-                .run(item_range(vc.items));
-            q.enqueueReadBuffer(vc.sums, CL_FALSE, 0, bins * sizeof(cl_ulong), sums[v].data());
-            q.enqueueReadBuffer(vc.opacity, CL_FALSE, 0, sizeof(cl_ulong), &opacity[v]);
+            const VhGradientLaunch launch = launch_of(vc, false);
+            q.enqueueFillBuffer(vc.sums, cl_ulong{0}, 0, (bins + 1) * sizeof(cl_ulong));
+            if (vc.pairs > 0) {
+                kernel_ms_[0] = KernelLaunch(runtime_, program_, "pair_tables")
+                    .args(launch, vc.pair_key, alpha_buffer, keep_buffer, log_buffer, vc.pair_bin, alpha_buffer,
+                          vc.factor, vc.step)
+                    .run(pair_range(vc.pairs, config_));
+                kernel_ms_[1] = KernelLaunch(runtime_, program_, "forward_sums")
+                    .args(launch, vc.pair_runs, vc.cache.offsets, vc.pair_bin, vc.factor, vc.sums,
+                          LocalMemory{page_padded(bins * sizeof(cl_ulong))})
+                    .run(item_range(vc.items));
+            }
+            q.enqueueReadBuffer(vc.sums, CL_FALSE, 0, (bins + 1) * sizeof(cl_ulong), sums[v].data());
         }
         q.finish();
     });
@@ -129,7 +178,7 @@ std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
         h.count = vc.counts;
         h.visibility_sum.resize(bins);
         for (std::size_t b = 0; b < bins; ++b) h.visibility_sum[b] = static_cast<double>(sums[v][b]) / vc.cache.fixed_scale;
-        h.ray_opacity_sum = static_cast<double>(opacity[v]) / vc.cache.fixed_scale;
+        h.ray_opacity_sum = static_cast<double>(sums[v][bins]) / vc.cache.fixed_scale;
         finish_means(h);
     }
     return out;
@@ -137,9 +186,7 @@ std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
 
 std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
                                                         const std::vector<std::vector<double>>& d_sum) {
-    validate(tf, "transfer function");
-    if (tf.rows != 1 || tf.entries != settings_.tf_entries)
-        throw UsageError("the gradient path takes a one-row TF of " + std::to_string(settings_.tf_entries) + " entries");
+    check_tf(tf);
     if (d_sum.size() != caches_.size()) throw Error("gradient: one dL/dS row per view expected");
     const std::size_t bins = static_cast<std::size_t>(settings_.bins);
     for (const auto& row : d_sum)
@@ -150,27 +197,30 @@ std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
     ClassTables tables = class_tables(tf, class_entry, settings_.step);
     std::vector<std::vector<double>> item_grads(caches_.size());
     const auto t0 = Clock::now();
+    const cl::Buffer alpha_buffer = input_buffer(runtime_, tables.alpha, "gradient alpha");
+    const cl::Buffer keep_buffer = input_buffer(runtime_, tables.keep, "gradient keep");
+    const cl::Buffer log_buffer = input_buffer(runtime_, tables.log_keep, "gradient log keep");
+    std::vector<cl::Buffer> weights;
+    for (std::size_t v = 0; v < caches_.size(); ++v) weights.push_back(input_buffer(runtime_, d_sum[v], "dL/dS"));
     cl_call(runtime_, "backward_keep", [&] {
-        const auto& ctx = runtime_.context();
         auto& q = runtime_.queue();
-        auto table = [&](const std::vector<double>& v) {
-            return cl::Buffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, v.size() * sizeof(double),
-                              const_cast<double*>(v.data()));
-        };
-        cl::Buffer alpha_buffer = table(tables.alpha), keep_buffer = table(tables.keep),
-                   log_buffer = table(tables.log_keep);
-        std::vector<cl::Buffer> weights;
         for (std::size_t v = 0; v < caches_.size(); ++v) {
             ViewCache& vc = caches_[v];
-            weights.push_back(table(d_sum[v]));
-            KernelLaunch(runtime_, program_, "backward_keep")
-                .args(gradient_launch(vc.cache, static_cast<int>(bins), vc.scratch_stride), vc.cache.runs,
-                      vc.cache.offsets, alpha_buffer, keep_buffer, log_buffer, vc.cache.class_bin, weights.back(),
-                      vc.scratch, vc.item_grad,
-                      LocalMemory{page_padded(classes * sizeof(double))})
-                .run(item_range(vc.items));
+            const VhGradientLaunch launch = launch_of(vc, true);
             const std::size_t items = std::max<std::size_t>(1, vc.items);
             item_grads[v].resize(items * classes);
+            if (vc.pairs == 0) {  // no runs: every derivative is 0
+                std::fill(item_grads[v].begin(), item_grads[v].end(), 0.0);
+                continue;
+            }
+            kernel_ms_[2] = KernelLaunch(runtime_, program_, "pair_tables")
+                .args(launch, vc.pair_key, alpha_buffer, keep_buffer, log_buffer, vc.pair_bin, weights[v], vc.factor,
+                      vc.step)
+                .run(pair_range(vc.pairs, config_));
+            kernel_ms_[3] = KernelLaunch(runtime_, program_, "backward_keep")
+                .args(launch, vc.pair_runs, vc.cache.offsets, vc.step, vc.pair_class, vc.scratch, vc.item_grad,
+                      LocalMemory{page_padded(classes * sizeof(double))})
+                .run(item_range(vc.items));
             q.enqueueReadBuffer(vc.item_grad, CL_FALSE, 0, item_grads[v].size() * sizeof(double), item_grads[v].data());
         }
         q.finish();

@@ -1,10 +1,12 @@
 // Adjoint gradients of the visibility histogram w.r.t. the TF opacities, over the engine's per-view run caches.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "cl/kernel_config.hpp"
 #include "render/histogram_engine.hpp"
+#include "vh_types.h"
 
 namespace vh {
 
@@ -33,10 +35,12 @@ class HistogramGradient {
 public:
     HistogramGradient(HistogramEngine& engine, const HistogramSettings& settings, const std::vector<View>& views);
 
-    // Histograms (S_b, C_b, M_b, ray_opacity_sum) of every view from the caches: kernels/gradient.cl forward_sums.
+    // Histograms (S_b, C_b, M_b, ray_opacity_sum) of every view from the caches: kernels/gradient.cl pair_tables and
+    // forward_sums (the sums of compute_many bit for bit).
     std::vector<ViewHistogram> evaluate(const TfTable& tf);
-    // d/d alpha_e of sum_v sum_b d_sum[v][b] S_vb (d_sum = dL/dS): kernels/gradient.cl backward_keep, per ray a
-    // forward sweep of T_r into cache-resident scratch and one backward pass (independent of evaluate).
+    // d/d alpha_e of sum_v sum_b d_sum[v][b] S_vb (d_sum = dL/dS): kernels/gradient.cl pair_tables and
+    // backward_keep, per ray a forward sweep of T_r into cache-resident scratch and one backward pass (independent
+    // of evaluate).
     std::vector<double> gradient_of_sums(const TfTable& tf, const std::vector<std::vector<double>>& d_sum);
     // The same for a loss of the means: dL/dS_b = dL/dM_b / C_b (0 for empty bins, whose M_b is 0 for every TF).
     std::vector<double> gradient_of_means(const TfTable& tf, const std::vector<std::vector<double>>& d_mean);
@@ -46,6 +50,8 @@ public:
     HostRuns host_runs(std::size_t view);  // reads the view's runs back (tests, CPU adjoint)
     double last_forward_ms() const { return forward_ms_; }
     double last_gradient_ms() const { return gradient_ms_; }
+    // Milliseconds of the last launches: pair_tables and forward_sums of evaluate, pair_tables and the backward pass.
+    const std::array<double, 4>& last_kernel_ms() const { return kernel_ms_; }
     std::uint64_t forward_calls() const { return forward_calls_; }
     std::uint64_t gradient_calls() const { return gradient_calls_; }
 
@@ -54,16 +60,24 @@ private:
         HistogramEngine::RunCacheBuffers cache;
         std::vector<std::uint64_t> counts;
         View view;
-        cl::Buffer scratch, item_grad, sums, opacity;  // scratch: T_r of one ray per work-item
+        // The runs as ids of their distinct (class, length) pairs (ushort, or uint past 65536 pairs), and per pair
+        // its key (class << 16 | length), bin and class; factor/step are pair_tables' per-TF tables.
+        cl::Buffer pair_runs, pair_key, pair_bin, pair_class, factor, step;
+        std::uint64_t pairs = 0;
+        cl::Buffer scratch, item_grad, sums;  // scratch: T_r of one ray per work-item; sums: bins + opacity
         std::size_t items = 0;
         std::uint64_t scratch_stride = 0;  // doubles of scratch per work-item: the longest ray's runs
     };
+    void check_tf(const TfTable& tf) const;
+    VhGradientLaunch launch_of(const ViewCache& vc, bool with_step) const;
+
     ClRuntime& runtime_;
     KernelConfig config_;  // the engine's: rays per work-item and the launch range
     HistogramSettings settings_;
     std::vector<ViewCache> caches_;
     cl::Program program_;
     double forward_ms_ = 0.0, gradient_ms_ = 0.0;
+    std::array<double, 4> kernel_ms_{};
     std::uint64_t forward_calls_ = 0, gradient_calls_ = 0;
 };
 
