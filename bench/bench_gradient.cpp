@@ -84,7 +84,7 @@ void BM_Interleaved(benchmark::State& state) {
     using Clock = std::chrono::steady_clock;
     auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
     std::vector<double> cached, forward, adjoint, both_ratio, adjoint_ratio;
-    std::array<std::vector<double>, 6> kernels;
+    std::array<std::vector<double>, 2> device;  // the launches and reads alone (HistogramGradient's timers)
     bool gradient_first = false;
     for (auto _ : state) {
         double c = 0.0, f = 0.0, a = 0.0;
@@ -109,9 +109,8 @@ void BM_Interleaved(benchmark::State& state) {
             run_gradient();
         }
         gradient_first = !gradient_first;
-        for (int k = 0; k < 4; ++k) kernels[k].push_back(s.gradient->last_kernel_ms()[k]);
-        kernels[4].push_back(s.gradient->last_forward_ms());
-        kernels[5].push_back(s.gradient->last_gradient_ms());
+        device[0].push_back(s.gradient->last_forward_ms());
+        device[1].push_back(s.gradient->last_gradient_ms());
         cached.push_back(c);
         forward.push_back(f);
         adjoint.push_back(a);
@@ -124,8 +123,8 @@ void BM_Interleaved(benchmark::State& state) {
     state.counters["value_gradient_x"] = median(both_ratio);  // (forward + adjoint) / cached, median of iterations
     state.counters["adjoint_x"] = median(adjoint_ratio);
     state.counters["runs"] = s.runs;
-    const char* kernel_names[6] = {"k_pairs_value", "k_forward", "k_pairs_gradient", "k_backward", "cl_value", "cl_gradient"};
-    for (int k = 0; k < 6; ++k) state.counters[kernel_names[k]] = median(kernels[k]);
+    state.counters["forward_device_ms"] = median(device[0]);
+    state.counters["adjoint_device_ms"] = median(device[1]);
 }
 
 }  // namespace

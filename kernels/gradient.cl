@@ -107,10 +107,12 @@ __kernel void forward_sums(const VhGradientLaunch launch, __global const pair_id
 }
 
 /* dL/dk_c per work-item: out_grad[item * classes + c], with step = pair_tables' (through, visible g, slope, g) and
-   pair_class[p] = c. Per ray: a forward sweep writes T_r into this work-item's slice of ray_scratch
-   (launch.scratch_stride doubles, at least the longest ray's runs; reused ray after ray, so it stays in cache), then
-   one backward pass builds B_r and accumulates the derivative. A run is a table lookup, a multiply-add for B and
-   one for the class's sum: no branch, no transcendental. */
+   pair_class[p] = c. Two rays at a time (a, b; the last one alone when the item's count is odd), so that the two
+   rays' dependency chains (T_{r+1} = T_r K_r forwards, B_{r-1} = g (1 - K) + K B_r backwards: a multiply and an add
+   of latency each per run) overlap: a forward sweep writes both rays' T_r into this work-item's two slices of
+   ray_scratch (launch.scratch_stride doubles each, at least the longest ray's runs; reused, so they stay in cache),
+   then one backward pass over both, each ray from its last run, accumulates the derivative. A run is a table
+   lookup, a multiply-add for B and one for the class's sum: no transcendental. */
 __kernel void backward_keep(const VhGradientLaunch launch, __global const pair_id_t* runs,
                             __global const ulong* run_offset, __global const double4* step,
                             __global const ushort* pair_class, __global double* ray_scratch,
@@ -119,20 +121,38 @@ __kernel void backward_keep(const VhGradientLaunch launch, __global const pair_i
     for (int i = 0; i < classes; ++i) local_grad[i] = 0.0;
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
     const int ray1 = min(rays, ray0 + VH_RAYS_PER_ITEM);
-    __global double* transmittance = ray_scratch + (size_t)get_global_id(0) * launch.scratch_stride;
-    for (int ray = ray0; ray < ray1; ++ray) {
-        const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
-        double t = 1.0;
-        for (ulong r = r0; r < r1; ++r) {
-            transmittance[r - r0] = t;
-            t *= step[runs[r]].x;
+    __global double* ta = ray_scratch + (size_t)get_global_id(0) * 2 * launch.scratch_stride;
+    __global double* tb = ta + launch.scratch_stride;
+    for (int ray = ray0; ray < ray1; ray += 2) {
+        const ulong a0 = run_offset[ray], na = run_offset[ray + 1] - a0;
+        const ulong b0 = ray + 1 < ray1 ? run_offset[ray + 1] : 0;
+        const ulong nb = ray + 1 < ray1 ? run_offset[ray + 2] - b0 : 0;
+        const ulong n = max(na, nb);
+        double t_a = 1.0, t_b = 1.0;
+        for (ulong i = 0; i < n; ++i) {
+            if (i < na) {
+                ta[i] = t_a;
+                t_a *= step[runs[a0 + i]].x;
+            }
+            if (i < nb) {
+                tb[i] = t_b;
+                t_b *= step[runs[b0 + i]].x;
+            }
         }
-        double behind = 0.0; /* B_r: sum over the runs behind r of g V / T_{r+1} */
-        for (ulong r = r1; r > r0; --r) {
-            const pair_id_t p = runs[r - 1];
-            const double4 s = step[p];
-            local_grad[pair_class[p]] += s.z * (transmittance[r - 1 - r0] * (behind - s.w));
-            behind = s.y + s.x * behind;
+        double behind_a = 0.0, behind_b = 0.0; /* B_r: sum over the runs behind r of g V / T_{r+1} */
+        for (ulong i = n; i > 0; --i) {
+            if (i <= na) {
+                const pair_id_t p = runs[a0 + i - 1];
+                const double4 s = step[p];
+                local_grad[pair_class[p]] += s.z * (ta[i - 1] * (behind_a - s.w));
+                behind_a = s.y + s.x * behind_a;
+            }
+            if (i <= nb) {
+                const pair_id_t p = runs[b0 + i - 1];
+                const double4 s = step[p];
+                local_grad[pair_class[p]] += s.z * (tb[i - 1] * (behind_b - s.w));
+                behind_b = s.y + s.x * behind_b;
+            }
         }
     }
     __global double* out = out_grad + (size_t)get_global_id(0) * classes;

@@ -48,6 +48,16 @@ double KernelLaunch::run(const LaunchRange& range) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+void KernelLaunch::enqueue(const LaunchRange& range) {
+    const std::string call = "clEnqueueNDRangeKernel(" + name_ + ")";
+    cl_call(runtime_, call.c_str(), [&] {
+        const bool offset = range.offset != std::array<std::size_t, 3>{0, 0, 0};
+        runtime_.queue().enqueueNDRangeKernel(kernel_, offset ? nd_range(range.offset, range.dimensions) : cl::NullRange,
+                                              nd_range(range.global, range.dimensions),
+                                              nd_range(range.local, range.dimensions));
+    });
+}
+
 cl::Buffer input_buffer(ClRuntime& runtime, const void* data, std::size_t bytes, const char* what) {
     cl::Buffer buffer;
     const std::string call = std::string("clCreateBuffer(") + what + ")";

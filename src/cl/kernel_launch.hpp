@@ -36,6 +36,8 @@ public:
 
     // Enqueues the kernel over `range` and waits for it; returns the milliseconds from enqueue to completion.
     double run(const LaunchRange& range);
+    // Enqueues the kernel over `range` without waiting (the caller waits once for several launches and reads).
+    void enqueue(const LaunchRange& range);
 
     const std::string& name() const { return name_; }
 

@@ -107,7 +107,8 @@ HistogramGradient::HistogramGradient(HistogramEngine& engine, const HistogramSet
         vc.factor = output_buffer(runtime_, keys.size() * 2 * sizeof(cl_double), "gradient pair factors");
         vc.step = output_buffer(runtime_, keys.size() * 4 * sizeof(cl_double), "gradient pair steps");
         const std::size_t items = std::max<std::size_t>(1, vc.items);
-        vc.scratch = output_buffer(runtime_, items * vc.scratch_stride * sizeof(double), "gradient scratch");
+        // Two rays' T_r per work-item (backward_keep walks two rays at a time).
+        vc.scratch = output_buffer(runtime_, items * 2 * vc.scratch_stride * sizeof(double), "gradient scratch");
         vc.item_grad = output_buffer(runtime_, items * vc.cache.classes * sizeof(double), "gradient item sums");
         vc.sums = output_buffer(runtime_, (settings.bins + 1) * sizeof(cl_ulong), "gradient sums");
         caches_.push_back(std::move(vc));
@@ -149,20 +150,20 @@ std::vector<ViewHistogram> HistogramGradient::evaluate(const TfTable& tf) {
     const cl::Buffer log_buffer = input_buffer(runtime_, tables.log_keep, "gradient log keep");
     cl_call(runtime_, "forward_sums", [&] {
         auto& q = runtime_.queue();
-        // The views one after the other (KernelLaunch::run waits for each launch).
+        // All views enqueued before one wait: the device works through them back to back.
         for (std::size_t v = 0; v < caches_.size(); ++v) {
             ViewCache& vc = caches_[v];
             const VhGradientLaunch launch = launch_of(vc, false);
             q.enqueueFillBuffer(vc.sums, cl_ulong{0}, 0, (bins + 1) * sizeof(cl_ulong));
             if (vc.pairs > 0) {
-                kernel_ms_[0] = KernelLaunch(runtime_, program_, "pair_tables")
+                KernelLaunch(runtime_, program_, "pair_tables")
                     .args(launch, vc.pair_key, alpha_buffer, keep_buffer, log_buffer, vc.pair_bin, alpha_buffer,
                           vc.factor, vc.step)
-                    .run(pair_range(vc.pairs, config_));
-                kernel_ms_[1] = KernelLaunch(runtime_, program_, "forward_sums")
+                    .enqueue(pair_range(vc.pairs, config_));
+                KernelLaunch(runtime_, program_, "forward_sums")
                     .args(launch, vc.pair_runs, vc.cache.offsets, vc.pair_bin, vc.factor, vc.sums,
                           LocalMemory{page_padded(bins * sizeof(cl_ulong))})
-                    .run(item_range(vc.items));
+                    .enqueue(item_range(vc.items));
             }
             q.enqueueReadBuffer(vc.sums, CL_FALSE, 0, (bins + 1) * sizeof(cl_ulong), sums[v].data());
         }
@@ -213,14 +214,14 @@ std::vector<double> HistogramGradient::gradient_of_sums(const TfTable& tf,
                 std::fill(item_grads[v].begin(), item_grads[v].end(), 0.0);
                 continue;
             }
-            kernel_ms_[2] = KernelLaunch(runtime_, program_, "pair_tables")
+            KernelLaunch(runtime_, program_, "pair_tables")
                 .args(launch, vc.pair_key, alpha_buffer, keep_buffer, log_buffer, vc.pair_bin, weights[v], vc.factor,
                       vc.step)
-                .run(pair_range(vc.pairs, config_));
-            kernel_ms_[3] = KernelLaunch(runtime_, program_, "backward_keep")
+                .enqueue(pair_range(vc.pairs, config_));
+            KernelLaunch(runtime_, program_, "backward_keep")
                 .args(launch, vc.pair_runs, vc.cache.offsets, vc.step, vc.pair_class, vc.scratch, vc.item_grad,
                       LocalMemory{page_padded(classes * sizeof(double))})
-                .run(item_range(vc.items));
+                .enqueue(item_range(vc.items));
             q.enqueueReadBuffer(vc.item_grad, CL_FALSE, 0, item_grads[v].size() * sizeof(double), item_grads[v].data());
         }
         q.finish();

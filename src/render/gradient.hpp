@@ -1,6 +1,5 @@
 // Adjoint gradients of the visibility histogram w.r.t. the TF opacities, over the engine's per-view run caches.
 #pragma once
-#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -50,8 +49,6 @@ public:
     HostRuns host_runs(std::size_t view);  // reads the view's runs back (tests, CPU adjoint)
     double last_forward_ms() const { return forward_ms_; }
     double last_gradient_ms() const { return gradient_ms_; }
-    // Milliseconds of the last launches: pair_tables and forward_sums of evaluate, pair_tables and the backward pass.
-    const std::array<double, 4>& last_kernel_ms() const { return kernel_ms_; }
     std::uint64_t forward_calls() const { return forward_calls_; }
     std::uint64_t gradient_calls() const { return gradient_calls_; }
 
@@ -77,7 +74,6 @@ private:
     std::vector<ViewCache> caches_;
     cl::Program program_;
     double forward_ms_ = 0.0, gradient_ms_ = 0.0;
-    std::array<double, 4> kernel_ms_{};
     std::uint64_t forward_calls_ = 0, gradient_calls_ = 0;
 };
 
