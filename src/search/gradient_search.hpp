@@ -19,7 +19,7 @@ namespace vh {
 enum class GradientLossKind { SmoothL1, L2, EmdHat };
 
 // One value-and-gradient call costs one forward evaluation and one adjoint launch; bench/bench_gradient.cpp measures
-// the adjoint at <= 2 cached evaluations, so a call is counted as 3 evaluations.
+// the two at 2.3-2.5 cached evaluations (docs/search.md), so a call is counted as 3 evaluations.
 inline constexpr int kGradientCallCost = 3;
 
 struct GradientOptions {
