@@ -116,7 +116,7 @@ std::string population_build_options(const Volume& volume, Interpolation interpo
 LaunchRange population_range(const KernelConfig& config, std::uint64_t rays);
 // gradient.cl (pair_tables, forward_sums, backward_keep): the rays per work-item and the lanes of population.cl
 // (its range is population_range), and 32-bit pair ids where a cache has more than 65536 pairs.
-std::string gradient_build_options(const KernelConfig& config, bool wide_pair_ids);
+std::string gradient_build_options(const KernelConfig& config, bool wide_pair_ids = false);
 // TFs evaluated by one population launch: at most lanes * max_chunks, as many whole vectors as `bins` x lanes
 // fixed-point sums fit in `local_budget` bytes, at least one vector.
 std::size_t population_per_launch(const KernelConfig& config, int bins, std::size_t local_budget);
