@@ -53,12 +53,12 @@ double d_keep_d_alpha(double alpha, double step_ratio) {
 }
 
 HistogramGradient::HistogramGradient(HistogramEngine& engine, const HistogramSettings& settings,
-                                     const std::vector<View>& views)
+                                     const std::vector<View>& views, bool wide_pair_ids)
     : runtime_(engine.runtime()), config_(engine.config()), settings_(settings) {
     if (views.empty()) throw UsageError("the gradient needs at least one view");
     if (!engine.run_cache_applies({}, settings))
         throw UsageError("the gradient method needs the run cache: a device with fp64, --ert 0 and bins + entries < 65536");
-    bool wide_ids = false;
+    bool wide_ids = wide_pair_ids;
     std::vector<std::vector<cl_uint>> pair_ids(views.size());
     for (std::size_t v = 0; v < views.size(); ++v) {
         ViewCache vc;

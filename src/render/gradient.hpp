@@ -32,7 +32,9 @@ double d_keep_d_alpha(double alpha, double step_ratio);
 // evaluates, for one 1D TF, the histograms of every view and the gradient of sum_v sum_b w_vb S_vb w.r.t. alpha.
 class HistogramGradient {
 public:
-    HistogramGradient(HistogramEngine& engine, const HistogramSettings& settings, const std::vector<View>& views);
+    // wide_pair_ids: 32-bit pair ids even where 16 bits would do (tests; taken anyway past 65536 pairs).
+    HistogramGradient(HistogramEngine& engine, const HistogramSettings& settings, const std::vector<View>& views,
+                      bool wide_pair_ids = false);
 
     // Histograms (S_b, C_b, M_b, ray_opacity_sum) of every view from the caches: kernels/gradient.cl pair_tables and
     // forward_sums (the sums of compute_many bit for bit).

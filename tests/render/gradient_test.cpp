@@ -217,5 +217,24 @@ TEST(Gradient, IsDeterministicAndAddsOverViews) {
     }
 }
 
+// The 32-bit pair ids (taken for caches of more than 65536 distinct (class, length) pairs) give the same bits as the
+// 16-bit ones.
+TEST(Gradient, WidePairIdsGiveTheSameBits) {
+    const Volume volume = read_volume((test::project_dir() / "data/neghip.nhdr").string());
+    HistogramEngine engine(test::runtime(), volume);
+    HistogramSettings settings;
+    settings.ray_spacing = 2.0;
+    const std::vector<View> views{{0, 0}, {45, 10}};
+    HistogramGradient narrow(engine, settings, views), wide(engine, settings, views, true);
+    const TfTable tf = test_tfs(settings.tf_entries)[1].second;
+    const std::vector<std::vector<double>> w{random_weights(settings.bins, 31), random_weights(settings.bins, 32)};
+    EXPECT_EQ(narrow.gradient_of_sums(tf, w), wide.gradient_of_sums(tf, w));
+    const auto a = narrow.evaluate(tf), b = wide.evaluate(tf);
+    for (std::size_t v = 0; v < views.size(); ++v) {
+        EXPECT_EQ(a[v].visibility_sum, b[v].visibility_sum);
+        EXPECT_EQ(a[v].ray_opacity_sum, b[v].ray_opacity_sum);
+    }
+}
+
 }  // namespace
 }  // namespace vh
