@@ -5,6 +5,7 @@
 
 #include "cl/kernel_config.hpp"
 #include "render/histogram_engine.hpp"
+#include "vh_types.h"
 
 namespace vh {
 
@@ -31,12 +32,16 @@ double d_keep_d_alpha(double alpha, double step_ratio);
 // evaluates, for one 1D TF, the histograms of every view and the gradient of sum_v sum_b w_vb S_vb w.r.t. alpha.
 class HistogramGradient {
 public:
-    HistogramGradient(HistogramEngine& engine, const HistogramSettings& settings, const std::vector<View>& views);
+    // wide_pair_ids: 32-bit pair ids even where 16 bits would do (tests; taken anyway past 65536 pairs).
+    HistogramGradient(HistogramEngine& engine, const HistogramSettings& settings, const std::vector<View>& views,
+                      bool wide_pair_ids = false);
 
-    // Histograms (S_b, C_b, M_b, ray_opacity_sum) of every view from the caches: kernels/gradient.cl forward_sums.
+    // Histograms (S_b, C_b, M_b, ray_opacity_sum) of every view from the caches: kernels/gradient.cl pair_tables and
+    // forward_sums (the sums of compute_many bit for bit).
     std::vector<ViewHistogram> evaluate(const TfTable& tf);
-    // d/d alpha_e of sum_v sum_b d_sum[v][b] S_vb (d_sum = dL/dS): kernels/gradient.cl backward_keep, per ray a
-    // forward sweep of T_r into cache-resident scratch and one backward pass (independent of evaluate).
+    // d/d alpha_e of sum_v sum_b d_sum[v][b] S_vb (d_sum = dL/dS): kernels/gradient.cl pair_tables and
+    // backward_keep, per ray a forward sweep of T_r into cache-resident scratch and one backward pass (independent
+    // of evaluate).
     std::vector<double> gradient_of_sums(const TfTable& tf, const std::vector<std::vector<double>>& d_sum);
     // The same for a loss of the means: dL/dS_b = dL/dM_b / C_b (0 for empty bins, whose M_b is 0 for every TF).
     std::vector<double> gradient_of_means(const TfTable& tf, const std::vector<std::vector<double>>& d_mean);
@@ -54,10 +59,17 @@ private:
         HistogramEngine::RunCacheBuffers cache;
         std::vector<std::uint64_t> counts;
         View view;
-        cl::Buffer scratch, item_grad, sums, opacity;  // scratch: T_r of one ray per work-item
+        // The runs as ids of their distinct (class, length) pairs (ushort, or uint past 65536 pairs), and per pair
+        // its key (class << 16 | length), bin and class; factor/step are pair_tables' per-TF tables.
+        cl::Buffer pair_runs, pair_key, pair_bin, pair_class, factor, step;
+        std::uint64_t pairs = 0;
+        cl::Buffer scratch, item_grad, sums;  // scratch: T_r of one ray per work-item; sums: bins + opacity
         std::size_t items = 0;
         std::uint64_t scratch_stride = 0;  // doubles of scratch per work-item: the longest ray's runs
     };
+    void check_tf(const TfTable& tf) const;
+    VhGradientLaunch launch_of(const ViewCache& vc, bool with_step) const;
+
     ClRuntime& runtime_;
     KernelConfig config_;  // the engine's: rays per work-item and the launch range
     HistogramSettings settings_;
