@@ -36,15 +36,10 @@ void KernelLaunch::set_bytes(cl_uint index, std::size_t size, const void* value)
 }
 
 double KernelLaunch::run(const LaunchRange& range) {
-    const std::string call = "clEnqueueNDRangeKernel(" + name_ + ")";
     const auto t0 = std::chrono::steady_clock::now();
-    cl_call(runtime_, call.c_str(), [&] {
-        const bool offset = range.offset != std::array<std::size_t, 3>{0, 0, 0};
-        runtime_.queue().enqueueNDRangeKernel(kernel_, offset ? nd_range(range.offset, range.dimensions) : cl::NullRange,
-                                              nd_range(range.global, range.dimensions),
-                                              nd_range(range.local, range.dimensions));
-        runtime_.queue().finish();
-    });
+    enqueue(range);
+    const std::string call = "clFinish(" + name_ + ")";
+    cl_call(runtime_, call.c_str(), [&] { runtime_.queue().finish(); });
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
