@@ -23,9 +23,13 @@ if(VISHIST_FUZZ)
   set(VISHIST_SANITIZE ON)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+# One list of sanitizer flags: the build uses it, and the install test (tests/api) builds the installed example with it
+# (an uninstrumented program cannot load the instrumented libvishist.so: the ASan runtime must come first).
+set(VISHIST_SANITIZE_COMPILE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+set(VISHIST_SANITIZE_LINK_FLAGS -fsanitize=address,undefined)
 if(VISHIST_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(${VISHIST_SANITIZE_COMPILE_FLAGS})
+  add_link_options(${VISHIST_SANITIZE_LINK_FLAGS})
 endif()
 
 find_package(OpenCL REQUIRED)

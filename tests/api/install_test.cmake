@@ -1,6 +1,7 @@
 # CTest: install vishist to a temporary prefix, configure and build examples/cpp against the installed package
 # (find_package(vishist) + vishist::vishist), run it on a volume. -DBUILD=<build dir> -DSOURCE=<source> -DWORK=<tmp>
 # -DVOLUME=<volume file>
+# [-DEXAMPLE_CXX=... -DEXAMPLE_CXX_FLAGS=... -DEXAMPLE_LINK_FLAGS=...] (sanitized builds)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 function(run)
@@ -24,8 +25,15 @@ foreach(h ${installed_headers})
     message(FATAL_ERROR "${h} includes an internal header: ${internal}")
   endif()
 endforeach()
+# A sanitized build passes -DEXAMPLE_CXX/-DEXAMPLE_CXX_FLAGS/-DEXAMPLE_LINK_FLAGS: the example is instrumented like the
+# library, so it still runs (and is checked) under ASan + UBSan.
+set(example_options "")
+if(EXAMPLE_CXX_FLAGS)
+  set(example_options -DCMAKE_CXX_COMPILER=${EXAMPLE_CXX} "-DCMAKE_CXX_FLAGS=${EXAMPLE_CXX_FLAGS}"
+      "-DCMAKE_EXE_LINKER_FLAGS=${EXAMPLE_LINK_FLAGS}")
+endif()
 run(${CMAKE_COMMAND} -S ${SOURCE}/examples/cpp -B ${WORK}/example -DCMAKE_PREFIX_PATH=${WORK}/prefix
-    -DCMAKE_BUILD_TYPE=Release)
+    -DCMAKE_BUILD_TYPE=Release ${example_options})
 run(${CMAKE_COMMAND} --build ${WORK}/example)
 run(${WORK}/example/histogram_example ${VOLUME} ${TF})
 message(STATUS "${last_output}")
