@@ -4,7 +4,7 @@
 #        vti vtk nifti2 tf_xml tf_1dt tf_vp)
 # New inputs go to build-fuzz/corpus/<target>/ (the repository's seeds are not touched); crashes to build-fuzz/crashes/.
 # Prints one line per target: "fuzz <target>: <executions> executions in <s> s, <n> corpus inputs, <k> crashes".
-# FUZZ_NO_BUILD=1 runs the fuzzers as built. FUZZ_MERGE=1 merges the new inputs that add coverage back into tests/fuzz/corpus/.
+# FUZZ_NO_BUILD=1 runs the fuzzers as built; FUZZ_JOBS=N runs N targets at once. FUZZ_MERGE=1 merges the new inputs that add coverage back into tests/fuzz/corpus/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -25,7 +25,8 @@ mkdir -p "$build/crashes"
 echo "$seconds" > "$build/fuzz_seconds"
 export ASAN_OPTIONS="detect_leaks=0:allocator_may_return_null=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
-for t in "${targets[@]}"; do
+fuzz_one() {
+  local t=$1 log status execs crashes
   mkdir -p "$build/corpus/$t"
   log="$build/fuzz_$t.log"
   status=0
@@ -37,4 +38,13 @@ for t in "${targets[@]}"; do
   if [ "${FUZZ_MERGE:-0}" = 1 ]; then
     "$build/tests/fuzz/fuzz_$t" -merge=1 "tests/fuzz/corpus/$t" "$build/corpus/$t" >>"$log" 2>&1
   fi
+}
+# FUZZ_JOBS=N fuzzes N targets at a time (each for SECONDS of wall time; default 1, one after another).
+jobs="${FUZZ_JOBS:-1}"
+running=0
+for t in "${targets[@]}"; do
+  if [ "$running" -ge "$jobs" ]; then wait -n || true; running=$((running - 1)); fi
+  fuzz_one "$t" &
+  running=$((running + 1))
 done
+wait
