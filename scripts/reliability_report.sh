@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${BUILD_DIR:-build}"
 tiles="${1:-350}"
-cmake --build "$build" -j"$(nproc)" --target read_volume_probe fuzz_corpus_replay test_core test_cli test_render vishist >/dev/null
+cmake --build "$build" -j"$(nproc)" --target read_volume_probe fuzz_corpus_replay test_core test_io test_cli test_render vishist >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 machine="$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, $(free -g | awk '/Mem:/{print $2}') GiB"
@@ -63,11 +63,18 @@ if [ -f build-asan/sanitize.log ]; then
   sanitize=$(grep -E "tests passed|tests failed" build-asan/sanitize.log | tail -1)
   sanitize_failed=$(sed -n '/The following tests FAILED/,$p' build-asan/sanitize.log | grep -E '^\s+[0-9]+ - ' | sed 's/^\s*/    /' || true)
   sanitize_date=$(date -u -r build-asan/sanitize.log +%Y-%m-%d)
+  sanitize_command=$(sed -n 's/^sanitize: command: //p' build-asan/sanitize.log)
+  sanitize_started=$(sed -n 's/^sanitize: started //p' build-asan/sanitize.log)
+  sanitize_wall=$(sed -n 's/^sanitize: wall time //p' build-asan/sanitize.log)
+  sanitize_total=$(grep -o 'Total Test time (real) = *[0-9.]* sec' build-asan/sanitize.log | tail -1 | grep -o '[0-9.]* sec')
+  sanitize_labels=$(sed -n '/^Label Time Summary/,/^$/p' build-asan/sanitize.log | grep -E '^\s*\S+\s*=' | sed 's/^\s*/    /' || true)
+  sanitize_python=$(grep -E 'Test +#[0-9]+: python\.' build-asan/sanitize.log | sed -E 's/^ *[0-9]+\/[0-9]+ Test +#[0-9]+: //; s/ \.+ */: /; s/^/    /' || true)
 else
   sanitize_options="the script sets ASAN_OPTIONS=detect_leaks=0, UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
   sanitize="not run here (scripts/sanitize.sh writes build-asan/sanitize.log)"
   sanitize_failed=""
   sanitize_date="-"
+  sanitize_command="" sanitize_started="" sanitize_wall="" sanitize_total="" sanitize_labels="" sanitize_python=""
 fi
 
 # What these tests and campaigns found and what was fixed (kept here so the report stays generated).
@@ -230,13 +237,28 @@ $tie_lines
 
 ## Sanitizers
 
-\`nice -n 10 scripts/sanitize.sh\` builds everything but the Python module with ASan + UBSan (g++ 12,
+\`nice -n 10 scripts/sanitize.sh\` builds everything, the Python module included, with ASan + UBSan (g++ 12,
 \`-fsanitize=address,undefined -fno-sanitize-recover=undefined\`, RelWithDebInfo) into \`build-asan\` and runs the
-whole CTest suite once. Runtime options (${sanitize_options:-none recorded}): leak detection is off because PoCL and
-LLVM keep their compiler caches and threads until exit; every other finding aborts the test. Last run ${sanitize_date}:
+whole CTest suite once: the tests labelled \`datasets\` too when the data folder is there (\`../shared/data\` or
+\`\$VISHIST_DATA\`). The installed example of \`api.install_and_build_example\` is built with the same compiler and
+sanitizer flags (it loads the instrumented \`libvishist.so\`), and python3, which is not instrumented, runs pytest
+and the \`pip install\` test with g++'s \`libasan.so\` in \`LD_PRELOAD\`, so the module's C++ is checked too. Runtime
+options (${sanitize_options:-none recorded}): leak detection is off because PoCL and LLVM keep their compiler
+caches and threads until exit; every other finding aborts the test. PoCL's kernels are compiled by PoCL's own LLVM
+and are not instrumented: the CPU reference paths and every host-side access are. Last run ${sanitize_date}${sanitize_started:+
+(started ${sanitize_started}, the machine shared with other jobs)}${sanitize_command:+, command \`${sanitize_command}\`}:
 
     $sanitize
-${sanitize_failed:+
+${sanitize_total:+    Total test time ${sanitize_total} (ctest), wall time ${sanitize_wall}
+}${sanitize_labels:+
+Per CTest label (the time is summed over tests run side by side):
+
+$sanitize_labels
+}${sanitize_python:+
+The Python tests, under the preloaded runtime:
+
+$sanitize_python
+}${sanitize_failed:+
 Failed under the sanitizers:
 $sanitize_failed
 }
