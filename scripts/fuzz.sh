@@ -7,6 +7,7 @@
 # FUZZ_NO_BUILD=1 runs the fuzzers as built; FUZZ_JOBS=N runs N targets at once. FUZZ_MERGE=1 merges the new inputs that add coverage back into tests/fuzz/corpus/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+invocation="scripts/fuzz.sh $*"
 seconds="${1:-60}"
 shift || true
 targets=("$@")
@@ -23,6 +24,8 @@ fi
 [ "${FUZZ_NO_BUILD:-0}" = 1 ] || cmake --build "$build" -j"$(nproc)" --target $(printf 'fuzz_%s ' "${targets[@]}")
 mkdir -p "$build/crashes"
 echo "$seconds" > "$build/fuzz_seconds"
+# What ran, for scripts/reliability_report.sh.
+echo "FUZZ_JOBS=${FUZZ_JOBS:-1} $invocation, started $(date -u '+%Y-%m-%d %H:%M UTC'), load average $(cut -d' ' -f1-3 /proc/loadavg)" > "$build/fuzz_run"
 export ASAN_OPTIONS="detect_leaks=0:allocator_may_return_null=1:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
 fuzz_one() {

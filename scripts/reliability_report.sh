@@ -58,6 +58,7 @@ for t in nrrd metaimage nifti nifti_gz tf histogram vti vtk nifti2 tf_xml tf_1dt
     fuzz_rows+="| $t | | not run here (scripts/fuzz.sh) | | |"$'\n'
   fi
 done
+fuzz_run=$(cat build-fuzz/fuzz_run 2>/dev/null || true)
 if [ -f build-asan/sanitize.log ]; then
   sanitize_options=$(sed -n '1s/^sanitize: //p' build-asan/sanitize.log)
   sanitize=$(grep -E "tests passed|tests failed" build-asan/sanitize.log | tail -1)
@@ -213,7 +214,8 @@ $replay
 \`scripts/fuzz.sh SECONDS\` builds \`build-fuzz\` with clang (\`-DVISHIST_FUZZ=ON\`) and fuzzes each target SECONDS
 seconds from \`tests/fuzz/corpus\` (the seconds column is libFuzzer's own "Done N runs in S seconds"). Each
 execution writes the input to a file and reads it through the CLI's readers, under ASan + UBSan, on the shared
-machine, so a few to a few tens of executions per second are expected there. No crash, sanitizer report or broken promise
+machine, so a few to a few tens of executions per second are expected there.${fuzz_run:+ Last campaign: \`${fuzz_run}\`
+(with FUZZ_JOBS=N, N targets share the machine at once, each for SECONDS of wall time).} No crash, sanitizer report or broken promise
 (an error that is not one line naming the file) was found where the crash column says 0.
 
 | target | seconds | executions | corpus inputs | crashes |
