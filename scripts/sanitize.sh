@@ -25,7 +25,7 @@ fi
 export ASAN_OPTIONS="detect_leaks=0:${ASAN_OPTIONS:-}"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:${UBSAN_OPTIONS:-}"
 echo "sanitize: ASAN_OPTIONS=$ASAN_OPTIONS UBSAN_OPTIONS=$UBSAN_OPTIONS compiler=$cxx" > "$build/sanitize.log"
-echo "sanitize: command: scripts/sanitize.sh $*" >> "$build/sanitize.log"
+echo "sanitize: command: scripts/sanitize.sh${*:+ $*}" >> "$build/sanitize.log"
 echo "sanitize: started $(date -u '+%Y-%m-%d %H:%M UTC'), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)" >> "$build/sanitize.log"
 start=$(date +%s)
 status=0
