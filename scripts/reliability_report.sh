@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${BUILD_DIR:-build}"
 tiles="${1:-350}"
-cmake --build "$build" -j"$(nproc)" --target read_volume_probe fuzz_corpus_replay test_core test_cli test_render vishist >/dev/null
+cmake --build "$build" -j"$(nproc)" --target read_volume_probe fuzz_corpus_replay test_core test_io test_cli test_render vishist >/dev/null
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 machine="$(lscpu | sed -n 's/^Model name: *//p' | head -1), $(nproc) cores, $(free -g | awk '/Mem:/{print $2}') GiB"
@@ -58,16 +58,24 @@ for t in nrrd metaimage nifti nifti_gz tf histogram vti vtk nifti2 tf_xml tf_1dt
     fuzz_rows+="| $t | | not run here (scripts/fuzz.sh) | | |"$'\n'
   fi
 done
+fuzz_run=$(cat build-fuzz/fuzz_run 2>/dev/null || true)
 if [ -f build-asan/sanitize.log ]; then
   sanitize_options=$(sed -n '1s/^sanitize: //p' build-asan/sanitize.log)
   sanitize=$(grep -E "tests passed|tests failed" build-asan/sanitize.log | tail -1)
   sanitize_failed=$(sed -n '/The following tests FAILED/,$p' build-asan/sanitize.log | grep -E '^\s+[0-9]+ - ' | sed 's/^\s*/    /' || true)
   sanitize_date=$(date -u -r build-asan/sanitize.log +%Y-%m-%d)
+  sanitize_command=$(sed -n 's/^sanitize: command: //p' build-asan/sanitize.log)
+  sanitize_started=$(sed -n 's/^sanitize: started //p' build-asan/sanitize.log)
+  sanitize_wall=$(sed -n 's/^sanitize: wall time //p' build-asan/sanitize.log)
+  sanitize_total=$(grep -o 'Total Test time (real) = *[0-9.]* sec' build-asan/sanitize.log | tail -1 | grep -o '[0-9.]* sec')
+  sanitize_labels=$(sed -n '/^Label Time Summary/,/^$/p' build-asan/sanitize.log | grep -E '^\s*\S+\s*=' | sed 's/^\s*/    /' || true)
+  sanitize_python=$(grep -E 'Test +#[0-9]+: python\.' build-asan/sanitize.log | sed -E 's/^ *[0-9]+\/[0-9]+ Test +#[0-9]+: //; s/ \.+ */: /; s/^/    /' || true)
 else
   sanitize_options="the script sets ASAN_OPTIONS=detect_leaks=0, UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1"
   sanitize="not run here (scripts/sanitize.sh writes build-asan/sanitize.log)"
   sanitize_failed=""
   sanitize_date="-"
+  sanitize_command="" sanitize_started="" sanitize_wall="" sanitize_total="" sanitize_labels="" sanitize_python=""
 fi
 
 # What these tests and campaigns found and what was fixed (kept here so the report stays generated).
@@ -206,7 +214,8 @@ $replay
 \`scripts/fuzz.sh SECONDS\` builds \`build-fuzz\` with clang (\`-DVISHIST_FUZZ=ON\`) and fuzzes each target SECONDS
 seconds from \`tests/fuzz/corpus\` (the seconds column is libFuzzer's own "Done N runs in S seconds"). Each
 execution writes the input to a file and reads it through the CLI's readers, under ASan + UBSan, on the shared
-machine, so a few to a few tens of executions per second are expected there. No crash, sanitizer report or broken promise
+machine, so a few to a few tens of executions per second are expected there.${fuzz_run:+ Last campaign: \`${fuzz_run}\`
+(with FUZZ_JOBS=N, N targets share the machine at once, each for SECONDS of wall time).} No crash, sanitizer report or broken promise
 (an error that is not one line naming the file) was found where the crash column says 0.
 
 | target | seconds | executions | corpus inputs | crashes |
@@ -230,13 +239,28 @@ $tie_lines
 
 ## Sanitizers
 
-\`nice -n 10 scripts/sanitize.sh\` builds everything but the Python module with ASan + UBSan (g++ 12,
+\`nice -n 10 scripts/sanitize.sh\` builds everything, the Python module included, with ASan + UBSan (g++ 12,
 \`-fsanitize=address,undefined -fno-sanitize-recover=undefined\`, RelWithDebInfo) into \`build-asan\` and runs the
-whole CTest suite once. Runtime options (${sanitize_options:-none recorded}): leak detection is off because PoCL and
-LLVM keep their compiler caches and threads until exit; every other finding aborts the test. Last run ${sanitize_date}:
+whole CTest suite once: the tests labelled \`datasets\` too when the data folder is there (\`../shared/data\` or
+\`\$VISHIST_DATA\`). The installed example of \`api.install_and_build_example\` is built with the same compiler and
+sanitizer flags (it loads the instrumented \`libvishist.so\`), and python3, which is not instrumented, runs pytest
+and the \`pip install\` test with g++'s \`libasan.so\` in \`LD_PRELOAD\`, so the module's C++ is checked too. Runtime
+options (${sanitize_options:-none recorded}): leak detection is off because PoCL and LLVM keep their compiler
+caches and threads until exit; every other finding aborts the test. PoCL's kernels are compiled by PoCL's own LLVM
+and are not instrumented: the CPU reference paths and every host-side access are. Last run ${sanitize_date}${sanitize_started:+
+(started ${sanitize_started}, the machine shared with other jobs)}${sanitize_command:+, command \`${sanitize_command}\`}:
 
     $sanitize
-${sanitize_failed:+
+${sanitize_total:+    Total test time ${sanitize_total} (ctest), wall time ${sanitize_wall}
+}${sanitize_labels:+
+Per CTest label (the time is summed over tests run side by side):
+
+$sanitize_labels
+}${sanitize_python:+
+The Python tests, under the preloaded runtime:
+
+$sanitize_python
+}${sanitize_failed:+
 Failed under the sanitizers:
 $sanitize_failed
 }
