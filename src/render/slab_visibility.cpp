@@ -1,5 +1,5 @@
 // The slab_histogram launches of kernels/slab_visibility.cl: slabs uploaded one at a time, ray state carried between
-// them (Carry) or restarted from the exclusive product of the slabs' transmittance images (TwoPass).
+// them (Carry) or restarted from the exclusive sum of the slabs' optical-depth images (TwoPass, TwoPassSlabs).
 #include "render/slab_visibility.hpp"
 
 #include <algorithm>
@@ -11,7 +11,6 @@
 #include "cl/kernel_launch.hpp"
 #include "core/error.hpp"
 #include "render/cpu_reference.hpp"
-#include "render/device_volume.hpp"
 #include "render/kernel_view.hpp"
 #include "render/view_geometry.hpp"
 #include "render/visibility.hpp"
@@ -28,15 +27,14 @@ int tf_row_kind(TfRows rows) {
     return rows == TfRows::Single ? VH_TF_SINGLE : rows == TfRows::PerSlice ? VH_TF_PER_SLICE : VH_TF_PER_VIEW;
 }
 
-// Per-ray state of `rays` rays in the accumulation precision: T = 1 - opacity (incoming opacity `opacity[r]`, or 0),
-// no open run, live.
+// Per-ray state of `rays` rays in the accumulation precision: T = 1, or exp(-depth) of the incoming depth image
+// (with its opacity, which the float path tracks while small); no open run.
 template <typename Real>
-std::vector<Real> fresh_reals(std::size_t rays, const std::vector<double>* transmittance,
-                              const std::vector<double>* opacity) {
+std::vector<Real> fresh_reals(std::size_t rays, const DepthImage* incoming) {
     std::vector<Real> out(rays * kStateReals, Real(0));
     for (std::size_t r = 0; r < rays; ++r) {
-        out[r * kStateReals] = transmittance ? static_cast<Real>((*transmittance)[r]) : Real(1);
-        out[r * kStateReals + 1] = opacity ? static_cast<Real>((*opacity)[r]) : Real(0);
+        out[r * kStateReals] = incoming ? static_cast<Real>(depth_transmittance((*incoming)[r])) : Real(1);
+        out[r * kStateReals + 1] = incoming ? static_cast<Real>(depth_opacity((*incoming)[r])) : Real(0);
     }
     return out;
 }
@@ -60,26 +58,85 @@ cl::Buffer read_write_copy(ClRuntime& runtime, const void* data, std::size_t byt
     return buffer;
 }
 
-// Everything a slab launch shares across slabs for one group of views.
+// What every slab launch of a run shares, and the views grouped by the direction they cross the slabs.
+struct SlabSetup {
+    VhLaunch launch{};
+    std::vector<double> pairs;
+    std::vector<std::uint16_t> classes;
+    double fixed_scale = 1.0;
+    std::size_t bins = 0, rays_per_view = 0;
+    bool dbl = true;
+    std::vector<VhView> views;                       // every view, kernel form
+    std::vector<std::vector<std::size_t>> members;   // per non-empty group (z step up or flat; down): view indices
+    std::vector<bool> descends;
+};
+
+SlabSetup make_setup(const ClRuntime& runtime, const Volume& volume, KernelConfig& config, const TfTable& tf,
+                     const HistogramSettings& settings, std::pair<double, double> range, const std::vector<View>& views) {
+    validate(settings);
+    validate(tf, "transfer function");
+    if (!runtime.info().fp64) config.double_accumulation = false;
+    SlabSetup s;
+    const ViewGeometry g0 = make_view_geometry(volume, views[0], settings.step, settings.ray_spacing);
+    s.fixed_scale = std::ldexp(1.0, fixed_bits_for(g0, config.max_fixed_bits));
+    s.launch = sampling_launch(volume, g0, settings, range, s.fixed_scale);
+    s.launch.tf_rows = tf.rows;
+    s.launch.tf_row_kind = tf_row_kind(tf.row_kind);
+    s.pairs = corrected_tf_pairs(tf, settings.step);
+    s.classes = value_class_table(volume, settings, range, config);
+    s.bins = static_cast<std::size_t>(settings.bins);
+    s.rays_per_view = static_cast<std::size_t>(s.launch.width) * static_cast<std::size_t>(s.launch.height);
+    s.dbl = config.double_accumulation;
+    for (std::size_t i = 0; i < views.size(); ++i)
+        s.views.push_back(kernel_view(make_view_geometry(volume, views[i], settings.step, settings.ray_spacing), volume,
+                                      static_cast<int>(i)));
+    for (int down = 0; down <= 1; ++down) {
+        std::vector<std::size_t> members;
+        for (std::size_t i = 0; i < s.views.size(); ++i)
+            if ((s.views[i].step[2] < 0.0f) == (down == 1)) members.push_back(i);
+        if (members.empty()) continue;
+        s.members.push_back(std::move(members));
+        s.descends.push_back(down == 1);
+    }
+    return s;
+}
+
+struct Outputs {
+    cl::Buffer sums, counts, extras;
+};
+
+Outputs zeroed_outputs(ClRuntime& runtime, std::size_t views, std::size_t bins) {
+    return {zeroed_buffer(runtime, views * bins * sizeof(cl_ulong), "visibility sums"),
+            zeroed_buffer(runtime, views * bins * sizeof(cl_ulong), "sample counts"),
+            zeroed_buffer(runtime, views * VH_EXTRA_COUNT * sizeof(cl_ulong), "ray extras")};
+}
+
+// The launches of one group of views: its inputs on the device, one launch per slab and state.
 struct SlabJob {
+    SlabJob(ClRuntime& rt, const KernelConfig& cfg, Interpolation interp, const SlabSetup& setup,
+            const std::vector<std::size_t>& members, const std::vector<std::int64_t>& slab_bounds)
+        : runtime(rt), config(cfg), interpolation(interp), launch(setup.launch), bounds(slab_bounds) {
+        for (std::size_t i : members) views.push_back(setup.views[i]);
+        view_buffer = input_buffer(runtime, views, "views");
+        if (setup.dbl) tf = input_buffer(runtime, setup.pairs, "tf pairs");
+        else tf = input_buffer(runtime, std::vector<float>(setup.pairs.begin(), setup.pairs.end()), "tf pairs");
+        class_table = input_buffer(runtime, setup.classes, "class table");
+    }
+
     ClRuntime& runtime;
-    const Volume& volume;
     const KernelConfig& config;
     Interpolation interpolation;
     VhLaunch launch;
     std::vector<VhView> views;
     std::vector<std::int64_t> bounds;
-    cl::Buffer tf, class_table, sums, counts, extras;
-    std::uint64_t uploads = 0, largest_slab_bytes = 0;
+    cl::Buffer view_buffer, tf, class_table;
     double kernel_ms = 0.0;
 
-    // One launch over slab s with the state buffers given.
-    void run(int s, const cl::Buffer& state_real, const cl::Buffer& state_int, bool carry_runs) {
-        const int slabs = static_cast<int>(bounds.size()) - 1;
-        const Volume part = slab_volume(volume, bounds[s], bounds[s + 1]);
-        largest_slab_bytes = std::max<std::uint64_t>(largest_slab_bytes, part.data.size());
-        const DeviceVolume device(runtime, part);
-        ++uploads;
+    // One launch over `slab` with the state and output buffers given.
+    void run(const UploadedSlab& uploaded, const cl::Buffer& state_real, const cl::Buffer& state_int, bool carry_runs,
+             const Outputs& out) {
+        const int s = uploaded.index(), slabs = static_cast<int>(bounds.size()) - 1;
+        const Volume& part = uploaded.part();
         VhSlabLaunch slab{};
         slab.grid = launch;
         for (int a = 0; a < 3; ++a) slab.slab_dims[a] = static_cast<vh_int>(part.dims[a]);
@@ -89,22 +146,78 @@ struct SlabJob {
         slab.first = s == 0;
         slab.last = s == slabs - 1;
         slab.carry_runs = carry_runs ? 1 : 0;
-        const cl::Buffer view_buffer = input_buffer(runtime, views, "views");
         const cl::Program program =
             runtime.program("slab_visibility.cl", visibility_build_options(part, interpolation, config));
         const auto t0 = Clock::now();
         KernelLaunch(runtime, program, "slab_histogram")
-            .args(device.buffer(), tf, class_table, view_buffer, slab, state_real, state_int, sums, counts, extras)
+            .args(uploaded.device().buffer(), tf, class_table, view_buffer, slab, state_real, state_int, out.sums,
+                  out.counts, out.extras)
             .run(visibility_range(config, launch.width, launch.height, views.size()));
         kernel_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     }
+
+    cl::Buffer real_state(bool dbl, std::size_t rays, const DepthImage* incoming) const {
+        if (dbl) {
+            const std::vector<double> r = fresh_reals<double>(rays, incoming);
+            return read_write_copy(runtime, r.data(), r.size() * sizeof(double), "slab ray state");
+        }
+        const std::vector<float> r = fresh_reals<float>(rays, incoming);
+        return read_write_copy(runtime, r.data(), r.size() * sizeof(float), "slab ray state");
+    }
+    cl::Buffer int_state(std::size_t rays) const {
+        const std::vector<std::int32_t> ints = fresh_ints(rays);
+        return read_write_copy(runtime, ints.data(), ints.size() * 4, "slab ray flags");
+    }
 };
 
-// The order rays of a view with this z step cross the slabs (front to back).
-std::vector<int> crossing_order(int slabs, float step_z) {
+// The order rays of a view crossing the slabs down (or up) meet them, front to back.
+std::vector<int> crossing_order(int slabs, bool descends) {
     std::vector<int> order(static_cast<std::size_t>(slabs));
-    for (int s = 0; s < slabs; ++s) order[static_cast<std::size_t>(s)] = step_z < 0.0f ? slabs - 1 - s : s;
+    for (int s = 0; s < slabs; ++s) order[static_cast<std::size_t>(s)] = descends ? slabs - 1 - s : s;
     return order;
+}
+
+// Histograms from the totals of every view (layout of TwoPassSlabs::totals).
+std::vector<ViewHistogram> histograms_of(const std::vector<std::uint64_t>& totals, const std::vector<View>& views,
+                                         const HistogramSettings& settings, std::size_t bins, double fixed_scale) {
+    const std::size_t per_view = 2 * bins + VH_EXTRA_COUNT;
+    if (totals.size() != per_view * views.size())
+        throw Error("slab totals of " + std::to_string(totals.size()) + " numbers for " + std::to_string(views.size()) +
+                    " views");
+    std::vector<ViewHistogram> out(views.size());
+    for (std::size_t v = 0; v < views.size(); ++v) {
+        const std::uint64_t* t = totals.data() + v * per_view;
+        ViewHistogram& h = out[v];
+        h.view = views[v];
+        h.visibility_sum.resize(bins);
+        h.count.resize(bins);
+        for (std::size_t b = 0; b < bins; ++b) {
+            h.visibility_sum[b] = static_cast<double>(t[b]) / fixed_scale;
+            h.count[b] = t[bins + b];
+        }
+        h.ray_opacity_sum = static_cast<double>(t[2 * bins + VH_EXTRA_OPACITY]) / fixed_scale;
+        h.terminated_rays = t[2 * bins + VH_EXTRA_TERMINATED];
+        h.ert_bound = settings.ert * static_cast<double>(h.terminated_rays);
+        finish_means(h);
+    }
+    return out;
+}
+
+// Adds group outputs (views `members`) into totals laid out per view.
+void add_outputs(ClRuntime& runtime, const Outputs& out, const std::vector<std::size_t>& members, std::size_t bins,
+                 std::vector<std::uint64_t>& totals) {
+    const std::size_t nv = members.size(), per_view = 2 * bins + VH_EXTRA_COUNT;
+    const auto sums = read_buffer<std::uint64_t>(runtime, out.sums, nv * bins, "visibility sums");
+    const auto counts = read_buffer<std::uint64_t>(runtime, out.counts, nv * bins, "sample counts");
+    const auto extras = read_buffer<std::uint64_t>(runtime, out.extras, nv * VH_EXTRA_COUNT, "ray extras");
+    for (std::size_t j = 0; j < nv; ++j) {
+        std::uint64_t* t = totals.data() + members[j] * per_view;
+        for (std::size_t b = 0; b < bins; ++b) {
+            t[b] += sums[j * bins + b];
+            t[bins + b] += counts[j * bins + b];
+        }
+        for (std::size_t e = 0; e < VH_EXTRA_COUNT; ++e) t[2 * bins + e] += extras[j * VH_EXTRA_COUNT + e];
+    }
 }
 
 }  // namespace
@@ -131,126 +244,161 @@ Volume slab_volume(const Volume& volume, std::int64_t z_begin, std::int64_t z_en
     return out;
 }
 
+void add_depths(DepthImage& into, const DepthImage& from) {
+    if (into.size() != from.size())
+        throw Error("depth images of " + std::to_string(into.size()) + " and " + std::to_string(from.size()) + " rays");
+    for (std::size_t i = 0; i < into.size(); ++i) into[i] = depth_sum(into[i], from[i]);
+}
+
+std::uint64_t optical_depth(double transmittance, double opacity) {
+    // tau = -ln T, from the opacity where it is the accurate one (log1p near T = 1)
+    const double tau = opacity >= 0.0 && opacity < 0.5 ? -std::log1p(-opacity) : -std::log(transmittance);
+    if (!(tau > 0.0)) return 0;  // T = 1 (or a rounding above it)
+    const double fixed = std::ldexp(tau, kDepthFractionBits);
+    if (!(fixed < static_cast<double>(kDepthOpaque))) return kDepthOpaque;  // T = 0 or below exp(-1024)
+    return static_cast<std::uint64_t>(std::nearbyint(fixed));
+}
+
+double depth_transmittance(std::uint64_t depth) {
+    if (depth >= kDepthOpaque) return 0.0;
+    return std::exp(-std::ldexp(static_cast<double>(depth), -kDepthFractionBits));
+}
+
+double depth_opacity(std::uint64_t depth) {
+    if (depth >= kDepthOpaque) return 1.0;
+    return -std::expm1(-std::ldexp(static_cast<double>(depth), -kDepthFractionBits));
+}
+
+UploadedSlab::UploadedSlab(ClRuntime& runtime, const Volume& volume, const std::vector<std::int64_t>& bounds, int s)
+    : index_(s), part_(slab_volume(volume, bounds.at(static_cast<std::size_t>(s)), bounds.at(static_cast<std::size_t>(s) + 1))),
+      device_(runtime, part_) {}
+
+struct TwoPassSlabs::Group {
+    Group(ClRuntime& runtime, const KernelConfig& config, Interpolation interpolation, const SlabSetup& setup,
+          std::vector<std::size_t> views, bool down, const std::vector<std::int64_t>& bounds)
+        : members(std::move(views)), descends(down), job(runtime, config, interpolation, setup, members, bounds),
+          outputs(zeroed_outputs(runtime, members.size(), setup.bins)),
+          scratch(zeroed_outputs(runtime, members.size(), setup.bins)) {}
+    std::vector<std::size_t> members;
+    bool descends;
+    SlabJob job;
+    Outputs outputs, scratch;  // pass 2's sums; pass 1's (not read)
+};
+
+TwoPassSlabs::TwoPassSlabs(ClRuntime& runtime, const Volume& volume, KernelConfig config, const TfTable& tf,
+                           const HistogramSettings& settings, std::pair<double, double> range,
+                           const std::vector<View>& views, int slabs)
+    : bounds_(slab_bounds(volume.dims[2], slabs)), views_(views), settings_(settings) {
+    if (views.empty()) return;
+    const SlabSetup setup = make_setup(runtime, volume, config, tf, settings, range, views);
+    fixed_scale_ = setup.fixed_scale;
+    rays_per_view_ = setup.rays_per_view;
+    double_ = setup.dbl;
+    config_ = config;
+    for (std::size_t g = 0; g < setup.members.size(); ++g)
+        groups_.push_back(std::make_unique<Group>(runtime, config_, settings.interpolation, setup, setup.members[g],
+                                                  setup.descends[g], bounds_));
+}
+
+TwoPassSlabs::~TwoPassSlabs() = default;
+
+int TwoPassSlabs::groups() const { return static_cast<int>(groups_.size()); }
+bool TwoPassSlabs::descends(int g) const { return groups_.at(static_cast<std::size_t>(g))->descends; }
+std::size_t TwoPassSlabs::rays(int g) const {
+    return groups_.at(static_cast<std::size_t>(g))->members.size() * rays_per_view_;
+}
+
+DepthImage TwoPassSlabs::depth(int g, const UploadedSlab& slab) {
+    Group& group = *groups_.at(static_cast<std::size_t>(g));
+    const std::size_t rays = this->rays(g);
+    const cl::Buffer state_real = group.job.real_state(double_, rays, nullptr);
+    const cl::Buffer state_int = group.job.int_state(rays);
+    group.job.run(slab, state_real, state_int, false, group.scratch);
+    DepthImage depth(rays);
+    ClRuntime& runtime = group.job.runtime;
+    if (double_) {
+        const auto r = read_buffer<double>(runtime, state_real, rays * kStateReals, "slab ray state");
+        for (std::size_t i = 0; i < rays; ++i) depth[i] = optical_depth(r[i * kStateReals], -1.0);
+    } else {
+        const auto r = read_buffer<float>(runtime, state_real, rays * kStateReals, "slab ray state");
+        for (std::size_t i = 0; i < rays; ++i) depth[i] = optical_depth(r[i * kStateReals], r[i * kStateReals + 1]);
+    }
+    return depth;
+}
+
+void TwoPassSlabs::accumulate(int g, const UploadedSlab& slab, const DepthImage& incoming) {
+    Group& group = *groups_.at(static_cast<std::size_t>(g));
+    const std::size_t rays = this->rays(g);
+    if (incoming.size() != rays)
+        throw Error("incoming depth image of " + std::to_string(incoming.size()) + " rays for " +
+                    std::to_string(rays));
+    const cl::Buffer state_real = group.job.real_state(double_, rays, &incoming);
+    const cl::Buffer state_int = group.job.int_state(rays);
+    group.job.run(slab, state_real, state_int, false, group.outputs);
+}
+
+std::vector<std::uint64_t> TwoPassSlabs::totals() const {
+    const std::size_t bins = static_cast<std::size_t>(settings_.bins);
+    std::vector<std::uint64_t> out(views_.size() * (2 * bins + VH_EXTRA_COUNT), 0);
+    for (const auto& group : groups_) add_outputs(group->job.runtime, group->outputs, group->members, bins, out);
+    return out;
+}
+
+std::vector<ViewHistogram> TwoPassSlabs::histograms(const std::vector<std::uint64_t>& totals) const {
+    return histograms_of(totals, views_, settings_, static_cast<std::size_t>(settings_.bins), fixed_scale_);
+}
+
+double TwoPassSlabs::kernel_ms() const {
+    double ms = 0.0;
+    for (const auto& group : groups_) ms += group->job.kernel_ms;
+    return ms;
+}
+
 SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig config, const TfTable& tf,
                          const HistogramSettings& settings, const std::vector<View>& views, int slabs, SlabMode mode) {
     validate(settings);
     validate(tf, "transfer function");
-    if (!runtime.info().fp64) config.double_accumulation = false;
     SlabRun result;
     if (views.empty()) return result;
-    const std::vector<std::int64_t> bounds = slab_bounds(volume.dims[2], slabs);
     const std::pair<double, double> range = settings.range ? *settings.range : volume.min_max();
-    const ViewGeometry g0 = make_view_geometry(volume, views[0], settings.step, settings.ray_spacing);
-    const double fixed_scale = std::ldexp(1.0, fixed_bits_for(g0, config.max_fixed_bits));
-    VhLaunch launch = sampling_launch(volume, g0, settings, range, fixed_scale);
-    launch.tf_rows = tf.rows;
-    launch.tf_row_kind = tf_row_kind(tf.row_kind);
-    const std::vector<double> pairs = corrected_tf_pairs(tf, settings.step);
-    const std::vector<float> pairs_float(pairs.begin(), pairs.end());
-    const std::size_t bins = static_cast<std::size_t>(settings.bins);
-    const std::size_t rays_per_view = static_cast<std::size_t>(launch.width) * static_cast<std::size_t>(launch.height);
-    const bool dbl = config.double_accumulation;
-
-    // Views grouped by the direction they cross the slabs (z step up or flat, down): one sequence of launches each.
-    std::vector<VhView> all;
-    for (std::size_t i = 0; i < views.size(); ++i)
-        all.push_back(kernel_view(make_view_geometry(volume, views[i], settings.step, settings.ray_spacing), volume,
-                                  static_cast<int>(i)));
-    result.views.resize(views.size());
-    for (int down = 0; down <= 1; ++down) {
-        std::vector<std::size_t> members;
-        for (std::size_t i = 0; i < all.size(); ++i)
-            if ((all[i].step[2] < 0.0f) == (down == 1)) members.push_back(i);
-        if (members.empty()) continue;
-        const std::size_t nv = members.size(), rays = nv * rays_per_view;
-        SlabJob job{runtime, volume, config, settings.interpolation, launch, {}, bounds, {}, {}, {}, {}, {}};
-        for (std::size_t i : members) job.views.push_back(all[i]);
-        job.tf = dbl ? input_buffer(runtime, pairs, "tf pairs") : input_buffer(runtime, pairs_float, "tf pairs");
-        const std::vector<std::uint16_t> classes = value_class_table(volume, settings, range, config);
-        job.class_table = input_buffer(runtime, classes, "class table");
-        auto zero_outputs = [&] {
-            job.sums = zeroed_buffer(runtime, nv * bins * sizeof(cl_ulong), "visibility sums");
-            job.counts = zeroed_buffer(runtime, nv * bins * sizeof(cl_ulong), "sample counts");
-            job.extras = zeroed_buffer(runtime, nv * VH_EXTRA_COUNT * sizeof(cl_ulong), "ray extras");
-        };
-        const std::vector<int> order = crossing_order(slabs, down ? -1.0f : 1.0f);
-        const std::vector<std::int32_t> ints = fresh_ints(rays);
-        auto real_state = [&](const std::vector<double>* t, const std::vector<double>* o) {
-            if (dbl) {
-                const std::vector<double> r = fresh_reals<double>(rays, t, o);
-                return read_write_copy(runtime, r.data(), r.size() * sizeof(double), "slab ray state");
+    const std::vector<std::int64_t> bounds = slab_bounds(volume.dims[2], slabs);
+    auto upload = [&](int s) {
+        auto slab = std::make_unique<UploadedSlab>(runtime, volume, bounds, s);
+        ++result.uploads;
+        result.largest_slab_bytes = std::max<std::uint64_t>(result.largest_slab_bytes, slab->part().data.size());
+        return slab;
+    };
+    if (mode == SlabMode::TwoPass) {
+        // Out of core on one device: each slab uploaded for its pass-1 march and again for pass 2, per group.
+        TwoPassSlabs passes(runtime, volume, config, tf, settings, range, views, slabs);
+        for (int g = 0; g < passes.groups(); ++g) {
+            std::vector<DepthImage> depths(static_cast<std::size_t>(slabs));
+            for (int s = 0; s < slabs; ++s) depths[static_cast<std::size_t>(s)] = passes.depth(g, *upload(s));
+            DepthImage incoming(passes.rays(g), 0);  // exclusive front-to-back sum of the depths
+            for (int s : crossing_order(slabs, passes.descends(g))) {
+                passes.accumulate(g, *upload(s), incoming);
+                add_depths(incoming, depths[static_cast<std::size_t>(s)]);
             }
-            const std::vector<float> r = fresh_reals<float>(rays, t, o);
-            return read_write_copy(runtime, r.data(), r.size() * sizeof(float), "slab ray state");
-        };
-        if (mode == SlabMode::Carry) {
-            zero_outputs();
-            const cl::Buffer state_real = real_state(nullptr, nullptr);
-            const cl::Buffer state_int = read_write_copy(runtime, ints.data(), ints.size() * 4, "slab ray flags");
-            for (int s : order) job.run(s, state_real, state_int, true);
-        } else {
-            // Pass 1: each slab from T = 1; its outgoing T and opacity 1 - T per ray.
-            std::vector<std::vector<double>> slab_t(static_cast<std::size_t>(slabs)), slab_o(slab_t.size());
-            for (int s = 0; s < slabs; ++s) {
-                zero_outputs();  // pass 1's histograms are not used
-                const cl::Buffer state_real = real_state(nullptr, nullptr);
-                const cl::Buffer state_int = read_write_copy(runtime, ints.data(), ints.size() * 4, "slab ray flags");
-                job.run(s, state_real, state_int, false);
-                std::vector<double> t(rays), o(rays);
-                if (dbl) {
-                    const auto r = read_buffer<double>(runtime, state_real, rays * kStateReals, "slab ray state");
-                    for (std::size_t i = 0; i < rays; ++i) {
-                        t[i] = r[i * kStateReals];
-                        o[i] = 1.0 - t[i];
-                    }
-                } else {
-                    const auto r = read_buffer<float>(runtime, state_real, rays * kStateReals, "slab ray state");
-                    for (std::size_t i = 0; i < rays; ++i) {
-                        t[i] = r[i * kStateReals];
-                        o[i] = r[i * kStateReals + 1] < 0.5f ? r[i * kStateReals + 1] : 1.0 - t[i];
-                    }
-                }
-                slab_t[static_cast<std::size_t>(s)] = std::move(t);
-                slab_o[static_cast<std::size_t>(s)] = std::move(o);
-            }
-            // The exclusive front-to-back product: T_in(s) = prod of T over the slabs before s; opacity composes as
-            // 1 - (1 - a)(1 - b) = a + b - a b, accurate while small.
-            zero_outputs();
-            std::vector<double> t_in(rays, 1.0), o_in(rays, 0.0);
-            for (int s : order) {
-                const cl::Buffer state_real = real_state(&t_in, &o_in);
-                const cl::Buffer state_int = read_write_copy(runtime, ints.data(), ints.size() * 4, "slab ray flags");
-                job.run(s, state_real, state_int, false);
-                const auto& t = slab_t[static_cast<std::size_t>(s)];
-                const auto& o = slab_o[static_cast<std::size_t>(s)];
-                for (std::size_t i = 0; i < rays; ++i) {
-                    t_in[i] *= t[i];
-                    o_in[i] = o_in[i] + o[i] - o_in[i] * o[i];
-                }
-            }
-            result.boundary_bytes = rays_per_view * 2 * sizeof(double);
         }
-        const auto sums = read_buffer<std::uint64_t>(runtime, job.sums, nv * bins, "visibility sums");
-        const auto counts = read_buffer<std::uint64_t>(runtime, job.counts, nv * bins, "sample counts");
-        const auto extras = read_buffer<std::uint64_t>(runtime, job.extras, nv * VH_EXTRA_COUNT, "ray extras");
-        for (std::size_t j = 0; j < nv; ++j) {
-            ViewHistogram& h = result.views[members[j]];
-            h.view = views[members[j]];
-            h.visibility_sum.resize(bins);
-            h.count.resize(bins);
-            for (std::size_t b = 0; b < bins; ++b) {
-                h.visibility_sum[b] = static_cast<double>(sums[j * bins + b]) / fixed_scale;
-                h.count[b] = counts[j * bins + b];
-            }
-            h.ray_opacity_sum = static_cast<double>(extras[j * VH_EXTRA_COUNT + VH_EXTRA_OPACITY]) / fixed_scale;
-            h.terminated_rays = extras[j * VH_EXTRA_COUNT + VH_EXTRA_TERMINATED];
-            h.ert_bound = settings.ert * static_cast<double>(h.terminated_rays);
-            finish_means(h);
-        }
-        result.uploads += job.uploads;
-        result.largest_slab_bytes = std::max(result.largest_slab_bytes, job.largest_slab_bytes);
+        result.views = passes.histograms(passes.totals());
+        result.boundary_bytes = passes.rays_per_view() * sizeof(std::uint64_t);
+        result.kernel_ms = passes.kernel_ms();
+        return result;
+    }
+    const SlabSetup setup = make_setup(runtime, volume, config, tf, settings, range, views);
+    std::vector<std::uint64_t> totals(views.size() * (2 * setup.bins + VH_EXTRA_COUNT), 0);
+    for (std::size_t g = 0; g < setup.members.size(); ++g) {
+        // The whole ray state stays on the device while the group's slabs run in the order its rays cross them.
+        SlabJob job(runtime, config, settings.interpolation, setup, setup.members[g], bounds);
+        const std::size_t rays = setup.members[g].size() * setup.rays_per_view;
+        const Outputs out = zeroed_outputs(runtime, setup.members[g].size(), setup.bins);
+        const cl::Buffer state_real = job.real_state(setup.dbl, rays, nullptr);
+        const cl::Buffer state_int = job.int_state(rays);
+        for (int s : crossing_order(slabs, setup.descends[g])) job.run(*upload(s), state_real, state_int, true, out);
+        add_outputs(runtime, out, setup.members[g], setup.bins, totals);
         result.kernel_ms += job.kernel_ms;
     }
+    result.views = histograms_of(totals, views, settings, setup.bins, setup.fixed_scale);
     return result;
 }
 

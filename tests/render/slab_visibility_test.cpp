@@ -1,8 +1,11 @@
 // Depth slabs (render/slab_visibility.hpp) against the single-volume histograms: the carried march bit for bit, the
 // two-pass restart with counts exact and sums within the bound of docs/scale-out.md, for K = 2, 3, 5 and oblique
 // views on every shipped volume (and every shared dataset, Datasets*), and a volume over a forced small device limit.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -123,6 +126,114 @@ TEST(Slabs, AVolumeOverAForcedSmallDeviceLimitRunsInSlabs) {
     for (std::size_t v = 0; v < kViews.size(); ++v) {
         EXPECT_EQ(run.views[v].count, whole[v].count) << v;
         EXPECT_EQ(run.views[v].visibility_sum, whole[v].visibility_sum) << v;
+    }
+}
+
+// The depth images a slab boundary carries: integers whose saturating sum is exact and associative, exp(-tau) within a
+// few ulps of the transmittance it came from.
+TEST(SlabDepths, FixedPointDepthRoundTripsAndSumsAssociatively) {
+    EXPECT_EQ(optical_depth(1.0, -1.0), 0u);
+    EXPECT_EQ(optical_depth(1.0, 0.0), 0u);
+    EXPECT_EQ(optical_depth(0.0, -1.0), kDepthOpaque);
+    EXPECT_LT(optical_depth(1e-300, -1.0), kDepthOpaque);  // tau = 690.8: still a transmittance
+    EXPECT_EQ(depth_transmittance(0), 1.0);
+    EXPECT_EQ(depth_opacity(0), 0.0);
+    EXPECT_EQ(depth_transmittance(kDepthOpaque), 0.0);
+    EXPECT_EQ(depth_opacity(kDepthOpaque), 1.0);
+    // exp(-tau) loses about tau ulps of tau's own rounding (tau < 745 for any T > 0): (4 + 2 tau) ulps allowed
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    for (double t : {0.999999999, 0.75, 0.5, 0.125, 1e-3, 1e-9, 1e-100, 1e-300}) {
+        const std::uint64_t d = optical_depth(t, -1.0);
+        EXPECT_NEAR(depth_transmittance(d), t, (4 - 2 * std::log(t)) * eps * t) << t;
+        EXPECT_NEAR(depth_opacity(d), 1.0 - t, 8 * eps) << t;
+    }
+    // from a small opacity (the float path): tau = -log1p(-o), accurate to the opacity's own ulps
+    for (double o : {1e-12, 3e-7, 0.01, 0.49}) {
+        const std::uint64_t d = optical_depth(1.0 - o, o);
+        EXPECT_NEAR(depth_opacity(d), o, 8 * eps * o + 0x1p-52) << o;
+    }
+    // the product of transmittances is the sum of depths
+    const std::uint64_t a = optical_depth(0.3, -1.0), b = optical_depth(0.6, -1.0);
+    EXPECT_NEAR(depth_transmittance(depth_sum(a, b)), 0.18, 1e-15);
+    std::uint64_t x = 0x9e3779b97f4a7c15ull;
+    auto next = [&] {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        return x % (kDepthOpaque + 1);
+    };
+    for (int i = 0; i < 10000; ++i) {
+        const std::uint64_t p = next(), q = i % 2 ? next() >> 8 : next(), r = i % 3 ? next() >> 20 : next();
+        EXPECT_EQ(depth_sum(depth_sum(p, q), r), depth_sum(p, depth_sum(q, r)));
+        EXPECT_EQ(depth_sum(p, q), depth_sum(q, p));
+        EXPECT_LE(depth_sum(p, q), kDepthOpaque);
+    }
+    EXPECT_EQ(depth_sum(kDepthOpaque, kDepthOpaque), kDepthOpaque);
+}
+
+// Ranks holding blocks of the slabs, simulated in one process: N "ranks", each a TwoPassSlabs over its block only,
+// the exscan done by hand in the group's crossing order, the totals summed: bit for bit the one-device two passes
+// for every N (also N > K, ranks without a slab), on views crossing up, down and flat.
+TEST(Slabs, TwoPassesOverBlocksOfSlabsEqualOneDeviceForEveryBlocking) {
+    const Volume volume = read_volume((test::project_dir() / "data/engine_crop.nhdr").string());
+    HistogramSettings settings;
+    settings.bins = 40;
+    settings.step = 0.8;
+    settings.ray_spacing = 3.0;
+    const std::pair<double, double> range = volume.min_max();
+    const TfTable table = sample_table(ramp_transfer_function(), settings.tf_entries, range.first, range.second);
+    const KernelConfig config = default_kernel_config(test::runtime().info().type);
+    const int k = 5;
+    const SlabRun one = compute_in_slabs(test::runtime(), volume, config, table, settings, kViews, k, SlabMode::TwoPass);
+    EXPECT_EQ(one.uploads, 2u * 2u * k);  // two passes, two direction groups
+    for (int ranks : {1, 2, 3, 7}) {
+        std::vector<std::unique_ptr<TwoPassSlabs>> rank;
+        std::vector<std::vector<std::unique_ptr<UploadedSlab>>> own(static_cast<std::size_t>(ranks));
+        for (int r = 0; r < ranks; ++r) {
+            rank.push_back(std::make_unique<TwoPassSlabs>(test::runtime(), volume, config, table, settings, range,
+                                                          kViews, k));
+            for (int s = k * r / ranks; s < k * (r + 1) / ranks; ++s)
+                own[static_cast<std::size_t>(r)].push_back(
+                    std::make_unique<UploadedSlab>(test::runtime(), volume, rank[0]->bounds(), s));
+        }
+        for (int g = 0; g < rank[0]->groups(); ++g) {
+            const bool down = rank[0]->descends(g);
+            // per rank, its slabs front to back, their depths, and the block's sum
+            std::vector<std::vector<DepthImage>> depths(static_cast<std::size_t>(ranks));
+            std::vector<DepthImage> block(static_cast<std::size_t>(ranks), DepthImage(rank[0]->rays(g), 0));
+            for (int r = 0; r < ranks; ++r) {
+                auto& mine = own[static_cast<std::size_t>(r)];
+                if (down) std::reverse(mine.begin(), mine.end());
+                for (const auto& slab : mine) {
+                    depths[static_cast<std::size_t>(r)].push_back(rank[static_cast<std::size_t>(r)]->depth(g, *slab));
+                    add_depths(block[static_cast<std::size_t>(r)], depths[static_cast<std::size_t>(r)].back());
+                }
+            }
+            DepthImage before(rank[0]->rays(g), 0);  // the exscan, in rank order up, reverse rank order down
+            for (int i = 0; i < ranks; ++i) {
+                const std::size_t r = static_cast<std::size_t>(down ? ranks - 1 - i : i);
+                DepthImage incoming = before;
+                add_depths(before, block[r]);
+                for (std::size_t j = 0; j < own[r].size(); ++j) {
+                    rank[r]->accumulate(g, *own[r][j], incoming);
+                    add_depths(incoming, depths[r][j]);
+                }
+            }
+        }
+        std::vector<std::uint64_t> totals = rank[0]->totals();
+        for (int r = 1; r < ranks; ++r) {
+            const std::vector<std::uint64_t> t = rank[static_cast<std::size_t>(r)]->totals();
+            for (std::size_t i = 0; i < t.size(); ++i) totals[i] += t[i];
+        }
+        const std::vector<ViewHistogram> split = rank[0]->histograms(totals);
+        ASSERT_EQ(split.size(), kViews.size());
+        for (std::size_t v = 0; v < kViews.size(); ++v) {
+            const std::string at = std::to_string(ranks) + " ranks, view " + std::to_string(v);
+            EXPECT_EQ(split[v].count, one.views[v].count) << at;
+            EXPECT_EQ(split[v].visibility_sum, one.views[v].visibility_sum) << at;
+            EXPECT_EQ(split[v].ray_opacity_sum, one.views[v].ray_opacity_sum) << at;
+            EXPECT_EQ(split[v].terminated_rays, one.views[v].terminated_rays) << at;
+        }
     }
 }
 
