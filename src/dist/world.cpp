@@ -10,9 +10,29 @@
 #include <mpi.h>
 #endif
 
+#include "render/slab_visibility.hpp"
+
 namespace vh::dist {
 
+#ifdef VISHIST_HAVE_MPI
+struct World::Handles {
+    MPI_Comm reversed = MPI_COMM_NULL;  // the ranks of MPI_COMM_WORLD in reverse order
+    MPI_Op depth_sum = MPI_OP_NULL;     // depth_sum of MPI_UINT64_T images, element by element
+};
+#else
+struct World::Handles {};
+#endif
+
 namespace {
+
+#ifdef VISHIST_HAVE_MPI
+// The user-defined MPI_Op of exscan_depths: inout[i] = depth_sum(in[i], inout[i]) (associative and commutative).
+void depth_sum_op(void* in, void* inout, int* length, MPI_Datatype*) {
+    const auto* a = static_cast<const std::uint64_t*>(in);
+    auto* b = static_cast<std::uint64_t*>(inout);
+    for (int i = 0; i < *length; ++i) b[i] = depth_sum(a[i], b[i]);
+}
+#endif
 
 bool launched_by_mpi() {
     for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"})
@@ -33,6 +53,9 @@ World::World(int& argc, char**& argv) {
     MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &local);
     MPI_Comm_rank(local, &local_rank_);
     MPI_Comm_free(&local);
+    handles_ = std::make_unique<Handles>();
+    MPI_Comm_split(MPI_COMM_WORLD, 0, size_ - 1 - rank_, &handles_->reversed);
+    MPI_Op_create(&depth_sum_op, 1, &handles_->depth_sum);
 #else
     (void)argc;
     (void)argv;
@@ -42,7 +65,11 @@ World::World(int& argc, char**& argv) {
 
 World::~World() {
 #ifdef VISHIST_HAVE_MPI
-    if (mpi_) MPI_Finalize();
+    if (mpi_) {
+        MPI_Op_free(&handles_->depth_sum);
+        MPI_Comm_free(&handles_->reversed);
+        MPI_Finalize();
+    }
 #endif
 }
 
@@ -109,6 +136,40 @@ std::uint64_t World::sum(std::uint64_t mine) const {
     MPI_Allreduce(&mine, &total, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
 #endif
     return total;
+}
+
+void World::sum_to_root(std::vector<std::uint64_t>& values) const {
+    if (!mpi_) return;
+#ifdef VISHIST_HAVE_MPI
+    check_peers();
+    constexpr std::size_t kChunk = std::size_t{1} << 27;  // MPI counts are int
+    for (std::size_t at = 0; at < values.size(); at += kChunk) {
+        const int n = static_cast<int>(std::min(kChunk, values.size() - at));
+        if (rank_ == 0) MPI_Reduce(MPI_IN_PLACE, values.data() + at, n, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
+        else MPI_Reduce(values.data() + at, nullptr, n, MPI_UINT64_T, MPI_SUM, 0, MPI_COMM_WORLD);
+    }
+#endif
+}
+
+void World::exscan_depths(std::vector<std::uint64_t>& image, bool reverse) const {
+    if (!mpi_) {
+        std::fill(image.begin(), image.end(), 0);  // no rank before the only one
+        return;
+    }
+#ifdef VISHIST_HAVE_MPI
+    check_peers();
+    const MPI_Comm comm = reverse ? handles_->reversed : MPI_COMM_WORLD;
+    const bool first = (reverse ? size_ - 1 - rank_ : rank_) == 0;
+    constexpr std::size_t kChunk = std::size_t{1} << 27;
+    std::vector<std::uint64_t> before(std::min(kChunk, image.size()));
+    for (std::size_t at = 0; at < image.size(); at += kChunk) {
+        const int n = static_cast<int>(std::min(kChunk, image.size() - at));
+        MPI_Exscan(image.data() + at, before.data(), n, MPI_UINT64_T, handles_->depth_sum, comm);
+        // MPI_Exscan leaves the first rank's result undefined: its incoming image is no depth at all.
+        if (first) std::fill(image.begin() + static_cast<std::ptrdiff_t>(at), image.begin() + static_cast<std::ptrdiff_t>(at) + n, 0);
+        else std::copy(before.begin(), before.begin() + n, image.begin() + static_cast<std::ptrdiff_t>(at));
+    }
+#endif
 }
 
 int World::fail(const std::string& message) const {

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -43,6 +44,15 @@ public:
     std::vector<std::vector<std::byte>> all_gather(std::span<const std::byte> mine) const;
     // The sum over ranks. Throws PeerFailed when a rank has failed.
     std::uint64_t sum(std::uint64_t mine) const;
+    // Element by element, the sums of every rank's `values` on rank 0 (other ranks keep theirs): integers, so the
+    // same bits in any order of addition. Throws PeerFailed when a rank has failed.
+    void sum_to_root(std::vector<std::uint64_t>& values) const;
+    // The exclusive scan of depth images (render/slab_visibility.hpp): `image` becomes, ray by ray, the depth_sum of
+    // the images of the ranks before this one, in rank order or, when `reverse`, in reverse rank order (the first
+    // rank of that order gets zeros). One MPI_Exscan with a user-defined operator (depth_sum) per chunk of at most
+    // 2^27 rays, over MPI_COMM_WORLD or a communicator of the ranks in reverse order. All ranks pass images of the
+    // same length. Throws PeerFailed when a rank has failed.
+    void exscan_depths(std::vector<std::uint64_t>& image, bool reverse) const;
     // The rank's failure, agreed with all ranks: the lowest failing rank prints "vishist: error: [rank R: ]message"
     // to stderr, every rank gets the exit status 1.
     int fail(const std::string& message) const;
@@ -56,6 +66,9 @@ private:
 
     bool mpi_ = false;
     int rank_ = 0, size_ = 1, local_rank_ = 0;
+    // MPI handles (MPI_Comm, MPI_Op) of the reversed communicator and the depth operator, created with the world.
+    struct Handles;
+    std::unique_ptr<Handles> handles_;
 };
 
 }  // namespace vh::dist
