@@ -1,4 +1,5 @@
 // `vishist histogram`: visibility histograms of one view or a sweep, written as JSON and/or CSV.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "dist/slab_split.hpp"
 #include "dist/view_split.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
@@ -29,6 +31,7 @@ struct HistogramOptions {
     ProgressOptions progress;
     int slabs = 1;  // 0: 1 when the volume fits the device, else the fewest that fit
     std::string march = "full";
+    std::string split = "views";  // what the MPI ranks split: views, or the depth slabs (dist/slab_split.hpp)
 };
 
 // The views' histograms over depth slabs uploaded in turn (render/slab_visibility.hpp); with MPI each rank takes a
@@ -53,7 +56,47 @@ std::vector<ViewHistogram> slab_histograms(const dist::World& world, ClRuntime& 
     return out;
 }
 
+// --split slabs: the depth slabs across the ranks, two passes and an MPI_Exscan of depth images (docs/scale-out.md);
+// the same bytes for every number of ranks, one process included.
+void run_histogram_slab_split(const HistogramOptions& o, const dist::World& world) {
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    const HistogramSettings settings = resolve(o.settings);
+    Volume volume = load_volume(o.volume);
+    const TransferFunction tf = load_tf(o.tf, volume);
+    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
+    const KernelConfig config = kernel_config_for(runtime, o.precision, o.march);
+    const int slabs = o.slabs > 0 ? o.slabs : std::max(slabs_for_device(runtime, volume), world.size());
+    const auto range = settings.range ? *settings.range : volume.min_max();
+    const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
+    Volume header;  // the volume without its voxels, which the split drops after cutting this rank's slabs
+    header.path = volume.path;
+    header.dims = volume.dims;
+    header.spacing = volume.spacing;
+    header.type = volume.type;
+    const auto t_compute = Clock::now();
+    dist::SlabSplitStats stats;
+    std::vector<ViewHistogram> histograms = dist::compute_slabs_across_ranks(
+        world, runtime, std::move(volume), config, sample_table(tf, settings.tf_entries, range.first, range.second),
+        settings, range, views, slabs, &stats);
+    const double compute_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_compute).count();
+    if (!world.is_root()) return;  // rank 0 alone writes
+    HistogramRun run = make_histogram_run(header, settings, range, runtime.description(), tf.source, std::move(histograms));
+    run.timing_ms = {{"compute", compute_ms}, {"pass1", stats.pass1_ms}, {"exchange", stats.exchange_ms},
+                     {"pass2", stats.pass2_ms}, {"reduce", stats.reduce_ms}, {"kernel", stats.kernel_ms},
+                     {"total", std::chrono::duration<double, std::milli>(Clock::now() - t0).count()}};
+    if (!o.json.empty()) write_histogram_json(run, o.json);
+    if (!o.csv.empty()) write_histogram_csv(run, o.csv);
+    if (o.json.empty() && o.csv.empty()) std::cout << to_json(run).dump(1) << "\n";
+    std::fprintf(stderr,
+                 "vishist: %d depth slab(s) across %d rank(s) (rank 0: slabs [%d, %d), %llu bytes uploaded); "
+                 "%llu bytes per view and slab boundary, %.1f ms\n",
+                 slabs, world.size(), stats.first_slab, stats.last_slab, static_cast<unsigned long long>(stats.slab_bytes),
+                 static_cast<unsigned long long>(stats.boundary_bytes_per_view), compute_ms);
+}
+
 void run_histogram(const HistogramOptions& o, const dist::World& world) {
+    if (o.split == "slabs") return run_histogram_slab_split(o, world);
     const auto t0 = std::chrono::steady_clock::now();
     const HistogramSettings settings = resolve(o.settings);
     const Volume volume = load_volume(o.volume);
@@ -133,6 +176,12 @@ void add_histogram_command(CLI::App& app, const dist::World& world) {
                     "Depth slabs along z uploaded in turn, for volumes larger than the device (0: chosen from the "
                     "device's memory, 1 when the volume fits; docs/scale-out.md)")
         ->check(CLI::Range(0, 1 << 20))->capture_default_str();
+    cmd->add_option("--split", options->split,
+                    "What MPI ranks split: views (each rank a block of the views, each streaming the --slabs), or "
+                    "slabs (each rank a block of the --slabs depth slabs for every view, two passes with an "
+                    "MPI_Exscan; 0 slabs: at least one per rank). One process with slabs runs the same two passes, "
+                    "same bytes (docs/scale-out.md)")
+        ->check(CLI::IsMember({"views", "slabs"}))->capture_default_str();
     cmd->callback([options, &world] { run_histogram(*options, world); });
 }
 
