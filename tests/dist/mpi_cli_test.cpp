@@ -2,6 +2,7 @@
 // byte for byte (JSON compared with its timing_ms, the only run-dependent field, removed), and an error on one rank
 // ending every rank with that rank's message. Built only with MPI (VISHIST_MPI), where these runs must pass.
 #ifdef VISHIST_MPIEXEC
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -10,6 +11,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cl/kernel_config.hpp"
+#include "io/volume_reader.hpp"
+#include "render/kernel_view.hpp"
+#include "render/view_geometry.hpp"
 #include "support/test_support.hpp"
 
 namespace vh {
@@ -138,6 +143,89 @@ TEST_F(MpiCli, OptimizeGaSingleAndMultiViewIsByteIdentical) {
                 EXPECT_EQ(slurp(dir / (tag + h)), slurp(dir / ("one" + std::string(h)))) << what << h;
         }
     }
+}
+
+
+// The fixed-point unit 2^-f of a histogram run (render/kernel_view.hpp), for the two-pass bound of docs/scale-out.md.
+double fixed_unit(const std::string& volume_path, const nlohmann::json& run) {
+    const Volume volume = read_volume((test::project_dir() / volume_path).string());
+    const View first{run["views"][0]["yaw"].get<double>(), run["views"][0]["pitch"].get<double>()};
+    const ViewGeometry g = make_view_geometry(volume, first, run["settings"]["step"].get<double>(),
+                                              run["settings"]["ray_spacing"].get<double>());
+    return std::ldexp(1.0, -fixed_bits_for(g, KernelConfig{}.max_fixed_bits));
+}
+
+// `--split slabs` against the single volume: counts equal, sums within (K - 1) R 2^-f + 1e-12 sum S per bin and view,
+// plus K 2^-21 S_b in float precision (docs/scale-out.md).
+void expect_within_two_pass_bound(const std::string& volume, const nlohmann::json& slabs, const nlohmann::json& whole,
+                                  int k, bool float_precision, const std::string& what) {
+    const double unit = fixed_unit(volume, whole);
+    const double rays = whole["settings"]["image"][0].get<double>() * whole["settings"]["image"][1].get<double>();
+    ASSERT_EQ(slabs["views"].size(), whole["views"].size()) << what;
+    for (std::size_t v = 0; v < whole["views"].size(); ++v) {
+        const nlohmann::json &a = slabs["views"][v], &b = whole["views"][v];
+        EXPECT_EQ(a["count"], b["count"]) << what << ", view " << v;
+        double total = 0.0;
+        for (const auto& x : b["visibility_sum"]) total += x.get<double>();
+        EXPECT_GT(total, 0.0) << what;
+        const double bound = (k - 1) * rays * unit + 1e-12 * total;
+        for (std::size_t i = 0; i < b["visibility_sum"].size(); ++i) {
+            const double s_b = b["visibility_sum"][i].get<double>();
+            EXPECT_NEAR(a["visibility_sum"][i].get<double>(), s_b, bound + (float_precision ? k * 0x1p-21 * s_b : 0.0))
+                << what << ", view " << v << ", bin " << i;
+        }
+    }
+}
+
+// One case of the slab split: a volume, K slabs, the views.
+struct SlabCase {
+    std::string volume;
+    int slabs;
+    std::string views;
+};
+
+// `histogram --split slabs --slabs K` under mpirun -np 1, 2, 3: the JSON (less timings) and CSV byte for byte those of
+// one process without mpirun, whose counts equal the single-volume histogram's and sums lie within the bound.
+void expect_slab_split_identical(const std::filesystem::path& dir, const std::vector<SlabCase>& cases) {
+    for (const SlabCase& c : cases) {
+        const std::string what = c.volume + " K = " + std::to_string(c.slabs) + c.views;
+        const std::string args = "histogram " + quote(c.volume) + " --bins 32 --step 1.5 --ray-spacing 2" + c.views;
+        ASSERT_EQ(run(0, args + " --json " + quote(dir / "whole.json"), dir).status, 0) << what;
+        const std::string split = args + " --split slabs --slabs " + std::to_string(c.slabs);
+        const Result one = run(0, split + " --json " + quote(dir / "one.json") + " --csv " + quote(dir / "one.csv"), dir);
+        ASSERT_EQ(one.status, 0) << what << ": " << one.err;
+        EXPECT_NE(one.err.find(std::to_string(c.slabs) + " depth slab(s) across 1 rank(s)"), std::string::npos) << one.err;
+        expect_within_two_pass_bound(c.volume, nlohmann::json::parse(slurp(dir / "one.json")),
+                                     nlohmann::json::parse(slurp(dir / "whole.json")), c.slabs,
+                                     c.views.find("--precision float") != std::string::npos, what);
+        const std::string json = without_timing(dir / "one.json"), csv = slurp(dir / "one.csv");
+        for (int n = 1; n <= 3; ++n) {
+            const std::filesystem::path j = dir / ("n" + std::to_string(n) + ".json"),
+                                        cv = dir / ("n" + std::to_string(n) + ".csv");
+            const Result r = run(n, split + " --json " + quote(j) + " --csv " + quote(cv), dir);
+            ASSERT_EQ(r.status, 0) << what << " -np " << n << ": " << r.err;
+            EXPECT_NE(r.err.find("across " + std::to_string(n) + " rank(s)"), std::string::npos) << r.err;
+            EXPECT_EQ(without_timing(j), json) << what << " -np " << n;
+            EXPECT_EQ(slurp(cv), csv) << what << " -np " << n;
+        }
+    }
+}
+
+// Slabs across ranks: K = 2, 3, 5 over 1, 2, 3 ranks (K not a multiple of N; K = 2 on 3 ranks leaves one without a
+// slab), oblique sweeps crossing the slabs upward and downward, straight down the z axis, float precision.
+TEST_F(MpiCli, SlabsAcrossRanksAreByteIdenticalToOneProcessAndMatchTheSingleVolume) {
+    expect_slab_split_identical(dir, {{"data/neghip.nhdr", 5, " --views 4 --pitch 35"},
+                                      {"data/engine_crop.nhdr", 3, " --views 3 --pitch -50"},
+                                      {"data/headsq_quarter.nhdr", 2, " --yaw 20 --pitch -90"},
+                                      {"data/neghip.nhdr", 3, " --views 2 --pitch 60 --precision float"}});
+}
+
+class DatasetsMpiCli : public MpiCli {};
+
+TEST_F(DatasetsMpiCli, SlabsAcrossRanksAreByteIdenticalToOneProcess) {
+    VISHIST_REQUIRE_DATASETS();
+    expect_slab_split_identical(dir, {{test::shared_data("engine/engine.nhdr").string(), 5, " --views 3 --pitch 25"},
+                                      {test::shared_data("cthead/CThead.nhdr").string(), 4, " --views 2 --pitch -40"}});
 }
 
 // An error on rank 1 only (its kernels cannot be read) ends both ranks: non-zero exit, that rank's one line, no
