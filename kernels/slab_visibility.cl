@@ -195,3 +195,54 @@ __kernel void slab_histogram(__global const VOXEL_T* volume, __global const real
         si[3] = terminated ? 1 : 0;
     }
 }
+
+/* The two passes' per-ray state on the device (render/slab_visibility.hpp, TwoPassSlabs), so no per-ray work is left
+   on the host: slab_state_init sets every ray of `rays` to T = 1 (use_depth = 0) or to T = exp(-tau), opacity
+   -expm1(-tau) of its incoming depth image, no open run, live; slab_state_depth writes the depth image of the rays'
+   outgoing T (from the opacity the float path tracks while below 1/2). Global size: rays rounded up to the local
+   size. The host's optical_depth / depth_transmittance are their CPU reference. */
+#define VH_DEPTH_OPAQUE ((ulong)VH_DEPTH_OPAQUE_TAU << VH_DEPTH_FRACTION_BITS)
+
+__kernel void slab_state_init(__global const ulong* depth, const int use_depth, const ulong rays,
+                              __global real* state_real, __global int* state_int) {
+    const size_t r = get_global_id(0);
+    if (r >= rays) return;
+    real transmittance = (real)1, opacity = (real)0;
+    if (use_depth) {
+        const ulong d = depth[r];
+        if (d >= VH_DEPTH_OPAQUE) {
+            transmittance = (real)0;
+            opacity = (real)1;
+        } else if (d) {
+            const real tau = ldexp((real)d, -VH_DEPTH_FRACTION_BITS);
+            transmittance = exp(-tau);
+            opacity = -expm1(-tau);
+        }
+    }
+    __global real* sr = state_real + r * VH_SLAB_REALS;
+    __global int* si = state_int + r * VH_SLAB_INTS;
+    sr[0] = transmittance;
+    sr[1] = opacity;
+    for (int i = 2; i < VH_SLAB_REALS; ++i) sr[i] = (real)0;
+    si[0] = -1; /* no open run */
+    si[1] = 0;
+    si[2] = 1; /* live */
+    si[3] = 0;
+}
+
+__kernel void slab_state_depth(__global const real* state_real, const ulong rays, __global ulong* depth) {
+    const size_t r = get_global_id(0);
+    if (r >= rays) return;
+    __global const real* sr = state_real + r * VH_SLAB_REALS;
+#if VH_DOUBLE
+    const real tau = -log(sr[0]);
+#else
+    const real tau = sr[1] < 0.5f ? -log1p(-sr[1]) : -log(sr[0]);
+#endif
+    ulong d = 0;
+    if (tau > (real)0) {
+        const real fixed = ldexp(tau, VH_DEPTH_FRACTION_BITS);
+        d = fixed < (real)VH_DEPTH_OPAQUE ? convert_ulong_rte(fixed) : VH_DEPTH_OPAQUE;
+    }
+    depth[r] = d;
+}

@@ -158,4 +158,8 @@ typedef struct VhSlabLaunch {
 static_assert(sizeof(VhSlabLaunch) == 112 && offsetof(VhSlabLaunch, z0) == 80 && offsetof(VhSlabLaunch, carry_runs) == 100,
               "VhSlabLaunch layout must match OpenCL C");
 #endif
+/* The two passes' depth images (slab_state_init, slab_state_depth): per ray tau = -ln T in fixed point, unit
+   2^-VH_DEPTH_FRACTION_BITS, saturated at 1024 (T = 0). */
+#define VH_DEPTH_FRACTION_BITS 52
+#define VH_DEPTH_OPAQUE_TAU 1024
 #endif /* VH_TYPES_H */

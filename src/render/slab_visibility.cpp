@@ -20,6 +20,9 @@ namespace vh {
 namespace {
 
 constexpr std::size_t kStateReals = 6, kStateInts = 4;  // VH_SLAB_REALS, VH_SLAB_INTS of slab_visibility.cl
+static_assert(kDepthFractionBits == VH_DEPTH_FRACTION_BITS &&
+                  kDepthOpaque == std::uint64_t{VH_DEPTH_OPAQUE_TAU} << VH_DEPTH_FRACTION_BITS,
+              "the host's depth images must be the kernel's");
 
 using Clock = std::chrono::steady_clock;
 
@@ -27,15 +30,12 @@ int tf_row_kind(TfRows rows) {
     return rows == TfRows::Single ? VH_TF_SINGLE : rows == TfRows::PerSlice ? VH_TF_PER_SLICE : VH_TF_PER_VIEW;
 }
 
-// Per-ray state of `rays` rays in the accumulation precision: T = 1, or exp(-depth) of the incoming depth image
-// (with its opacity, which the float path tracks while small); no open run.
+// Per-ray state of `rays` rays in the accumulation precision: T = 1, no opacity, no compensations (Carry mode; the
+// two passes set their state on the device, slab_state_init).
 template <typename Real>
-std::vector<Real> fresh_reals(std::size_t rays, const DepthImage* incoming) {
+std::vector<Real> fresh_reals(std::size_t rays) {
     std::vector<Real> out(rays * kStateReals, Real(0));
-    for (std::size_t r = 0; r < rays; ++r) {
-        out[r * kStateReals] = incoming ? static_cast<Real>(depth_transmittance((*incoming)[r])) : Real(1);
-        out[r * kStateReals + 1] = incoming ? static_cast<Real>(depth_opacity((*incoming)[r])) : Real(0);
-    }
+    for (std::size_t r = 0; r < rays; ++r) out[r * kStateReals] = Real(1);
     return out;
 }
 
@@ -146,22 +146,37 @@ struct SlabJob {
         slab.first = s == 0;
         slab.last = s == slabs - 1;
         slab.carry_runs = carry_runs ? 1 : 0;
-        const cl::Program program =
-            runtime.program("slab_visibility.cl", visibility_build_options(part, interpolation, config));
         const auto t0 = Clock::now();
-        KernelLaunch(runtime, program, "slab_histogram")
+        KernelLaunch(runtime, program(part), "slab_histogram")
             .args(uploaded.device().buffer(), tf, class_table, view_buffer, slab, state_real, state_int, out.sums,
                   out.counts, out.extras)
             .run(visibility_range(config, launch.width, launch.height, views.size()));
         kernel_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     }
 
-    cl::Buffer real_state(bool dbl, std::size_t rays, const DepthImage* incoming) const {
+    cl::Program program(const Volume& part) const {
+        return runtime.program("slab_visibility.cl", visibility_build_options(part, interpolation, config));
+    }
+
+    // slab_state_init / slab_state_depth over `rays` rays (1D, rounded up to whole groups of kStateGroup).
+    void state_kernel(const Volume& part, const char* name, const cl::Buffer& a, const cl::Buffer& b,
+                      const cl::Buffer& c, std::size_t rays, bool init, bool use_depth) {
+        constexpr std::size_t kStateGroup = 64;
+        LaunchRange range;
+        range.local[0] = kStateGroup;
+        range.global[0] = std::max<std::size_t>(1, (rays + kStateGroup - 1) / kStateGroup) * kStateGroup;
+        KernelLaunch launch(runtime, program(part), name);
+        if (init) launch.args(a, static_cast<cl_int>(use_depth ? 1 : 0), static_cast<cl_ulong>(rays), b, c);
+        else launch.args(a, static_cast<cl_ulong>(rays), b);
+        kernel_ms += launch.run(range);
+    }
+
+    cl::Buffer real_state(bool dbl, std::size_t rays) const {
         if (dbl) {
-            const std::vector<double> r = fresh_reals<double>(rays, incoming);
+            const std::vector<double> r = fresh_reals<double>(rays);
             return read_write_copy(runtime, r.data(), r.size() * sizeof(double), "slab ray state");
         }
-        const std::vector<float> r = fresh_reals<float>(rays, incoming);
+        const std::vector<float> r = fresh_reals<float>(rays);
         return read_write_copy(runtime, r.data(), r.size() * sizeof(float), "slab ray state");
     }
     cl::Buffer int_state(std::size_t rays) const {
@@ -278,11 +293,16 @@ struct TwoPassSlabs::Group {
           std::vector<std::size_t> views, bool down, const std::vector<std::int64_t>& bounds)
         : members(std::move(views)), descends(down), job(runtime, config, interpolation, setup, members, bounds),
           outputs(zeroed_outputs(runtime, members.size(), setup.bins)),
-          scratch(zeroed_outputs(runtime, members.size(), setup.bins)) {}
+          scratch(zeroed_outputs(runtime, members.size(), setup.bins)), rays(members.size() * setup.rays_per_view),
+          state_real(output_buffer(runtime, rays * kStateReals * (setup.dbl ? 8 : 4), "slab ray state")),
+          state_int(output_buffer(runtime, rays * kStateInts * 4, "slab ray flags")),
+          depth(output_buffer(runtime, rays * sizeof(std::uint64_t), "slab depth image")) {}
     std::vector<std::size_t> members;
     bool descends;
     SlabJob job;
     Outputs outputs, scratch;  // pass 2's sums; pass 1's (not read)
+    std::size_t rays;
+    cl::Buffer state_real, state_int, depth;  // the rays' state and depth image, on the device between launches
 };
 
 TwoPassSlabs::TwoPassSlabs(ClRuntime& runtime, const Volume& volume, KernelConfig config, const TfTable& tf,
@@ -310,31 +330,30 @@ std::size_t TwoPassSlabs::rays(int g) const {
 
 DepthImage TwoPassSlabs::depth(int g, const UploadedSlab& slab) {
     Group& group = *groups_.at(static_cast<std::size_t>(g));
-    const std::size_t rays = this->rays(g);
-    const cl::Buffer state_real = group.job.real_state(double_, rays, nullptr);
-    const cl::Buffer state_int = group.job.int_state(rays);
-    group.job.run(slab, state_real, state_int, false, group.scratch);
-    DepthImage depth(rays);
     ClRuntime& runtime = group.job.runtime;
-    if (double_) {
-        const auto r = read_buffer<double>(runtime, state_real, rays * kStateReals, "slab ray state");
-        for (std::size_t i = 0; i < rays; ++i) depth[i] = optical_depth(r[i * kStateReals], -1.0);
-    } else {
-        const auto r = read_buffer<float>(runtime, state_real, rays * kStateReals, "slab ray state");
-        for (std::size_t i = 0; i < rays; ++i) depth[i] = optical_depth(r[i * kStateReals], r[i * kStateReals + 1]);
-    }
-    return depth;
+    const Volume& part = slab.part();
+    group.job.state_kernel(part, "slab_state_init", group.depth, group.state_real, group.state_int, group.rays, true,
+                           false);
+    group.job.run(slab, group.state_real, group.state_int, false, group.scratch);
+    group.job.state_kernel(part, "slab_state_depth", group.state_real, group.depth, group.depth, group.rays, false,
+                           false);
+    return read_buffer<std::uint64_t>(runtime, group.depth, group.rays, "slab depth image");
 }
 
 void TwoPassSlabs::accumulate(int g, const UploadedSlab& slab, const DepthImage& incoming) {
     Group& group = *groups_.at(static_cast<std::size_t>(g));
-    const std::size_t rays = this->rays(g);
-    if (incoming.size() != rays)
+    if (incoming.size() != group.rays)
         throw Error("incoming depth image of " + std::to_string(incoming.size()) + " rays for " +
-                    std::to_string(rays));
-    const cl::Buffer state_real = group.job.real_state(double_, rays, &incoming);
-    const cl::Buffer state_int = group.job.int_state(rays);
-    group.job.run(slab, state_real, state_int, false, group.outputs);
+                    std::to_string(group.rays));
+    ClRuntime& runtime = group.job.runtime;
+    cl_call(runtime, "clEnqueueWriteBuffer(slab depth image)", [&] {
+        if (!incoming.empty())
+            runtime.queue().enqueueWriteBuffer(group.depth, CL_TRUE, 0, incoming.size() * sizeof(std::uint64_t),
+                                               incoming.data());
+    });
+    group.job.state_kernel(slab.part(), "slab_state_init", group.depth, group.state_real, group.state_int, group.rays,
+                           true, true);
+    group.job.run(slab, group.state_real, group.state_int, false, group.outputs);
 }
 
 std::vector<std::uint64_t> TwoPassSlabs::totals() const {
@@ -392,7 +411,7 @@ SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig 
         SlabJob job(runtime, config, settings.interpolation, setup, setup.members[g], bounds);
         const std::size_t rays = setup.members[g].size() * setup.rays_per_view;
         const Outputs out = zeroed_outputs(runtime, setup.members[g].size(), setup.bins);
-        const cl::Buffer state_real = job.real_state(setup.dbl, rays, nullptr);
+        const cl::Buffer state_real = job.real_state(setup.dbl, rays);
         const cl::Buffer state_int = job.int_state(rays);
         for (int s : crossing_order(slabs, setup.descends[g])) job.run(*upload(s), state_real, state_int, true, out);
         add_outputs(runtime, out, setup.members[g], setup.bins, totals);
