@@ -220,6 +220,27 @@ TEST_F(MpiCli, SlabsAcrossRanksAreByteIdenticalToOneProcessAndMatchTheSingleVolu
                                       {"data/neghip.nhdr", 3, " --views 2 --pitch 60 --precision float"}});
 }
 
+// A device limit below the volume's size (which the whole-volume engine refuses): `--split slabs --slabs 0` on 2 ranks
+// takes the slab count from the device (at least one slab per rank) and writes the bytes of one process given that K.
+TEST_F(MpiCli, SlabsAcrossRanksFromAForcedSmallDeviceLimit) {
+    const std::string args = "histogram data/engine_crop.nhdr --views 3 --pitch -35 --bins 32 --ray-spacing 2 "
+                             "--split slabs --csv " + quote(dir / "limited.csv");
+    const std::string launch = "VISHIST_DEVICE_MEMORY_LIMIT=200K '" VISHIST_MPIEXEC "' --oversubscribe --bind-to none "
+                               "-np 2 '" VISHIST_BINARY "' ";
+    const Result r = run(2, args + " --slabs 0", dir, launch);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::size_t at = r.err.find(" depth slab(s) across 2 rank(s)");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const int k = std::stoi(r.err.substr(r.err.rfind(' ', at - 1) + 1));
+    EXPECT_GE(k, 3) << r.err;  // 278 528 voxel bytes in slabs of at most half of 200 KiB: at least 3
+    const Result one = run(0, "histogram data/engine_crop.nhdr --views 3 --pitch -35 --bins 32 --ray-spacing 2 "
+                              "--split slabs --slabs " + std::to_string(k) + " --csv " + quote(dir / "one.csv"), dir);
+    ASSERT_EQ(one.status, 0) << one.err;
+    EXPECT_EQ(slurp(dir / "limited.csv"), slurp(dir / "one.csv"));
+    const Result whole = run(2, "histogram data/engine_crop.nhdr --bins 32", dir, launch);
+    EXPECT_NE(whole.status, 0);  // without slabs the volume does not fit
+}
+
 class DatasetsMpiCli : public MpiCli {};
 
 TEST_F(DatasetsMpiCli, SlabsAcrossRanksAreByteIdenticalToOneProcess) {
