@@ -138,7 +138,7 @@ std::uint64_t World::sum(std::uint64_t mine) const {
     return total;
 }
 
-void World::sum_to_root(std::vector<std::uint64_t>& values) const {
+void World::sum_to_root([[maybe_unused]] std::vector<std::uint64_t>& values) const {
     if (!mpi_) return;
 #ifdef VISHIST_HAVE_MPI
     check_peers();
@@ -151,7 +151,7 @@ void World::sum_to_root(std::vector<std::uint64_t>& values) const {
 #endif
 }
 
-void World::exscan_depths(std::vector<std::uint64_t>& image, bool reverse) const {
+void World::exscan_depths(std::vector<std::uint64_t>& image, [[maybe_unused]] bool reverse) const {
     if (!mpi_) {
         std::fill(image.begin(), image.end(), 0);  // no rank before the only one
         return;
