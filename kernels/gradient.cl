@@ -28,13 +28,7 @@
 #endif
 typedef VH_PAIR_ID pair_id_t;
 
-#define LANE_VEC_(n) double##n
-#define LANE_VEC(n) LANE_VEC_(n)
-#define VLOAD_(n) vload##n
-#define VLOAD(n) VLOAD_(n)
-#define VSTORE_(n) vstore##n
-#define VSTORE(n) VSTORE_(n)
-typedef LANE_VEC(VH_LANES) lanes_t;
+#include "vh_pair_factors.h"
 
 /* Per pair p (pair_key[p] = class << 16 | length n), VH_LANES pairs per work-item, as single_tf_pairs:
    factor[p] = (through, visible) = (keep[c], alpha[c]) for n = 1, (exp(n log_keep[c]), -expm1(n log_keep[c]))
@@ -46,22 +40,13 @@ __kernel void pair_tables(const VhGradientLaunch launch, __global const uint* pa
                           __global const double* bin_weight, __global double2* factor, __global double4* step) {
     const int p0 = get_global_id(0) * VH_LANES;
     if (p0 >= launch.pairs) return;
-    double n[VH_LANES], logs[VH_LANES];
-    for (int l = 0; l < VH_LANES; ++l) {
-        const uint key = pair_key[min(p0 + l, launch.pairs - 1)];
-        n[l] = (double)(key & 0xffffu);
-        logs[l] = log_keep[key >> 16];
-    }
-    const lanes_t exponent = VLOAD(VH_LANES)(0, n) * VLOAD(VH_LANES)(0, logs);
-    double through[VH_LANES], visible[VH_LANES];
-    VSTORE(VH_LANES)(exp(exponent), 0, through);
-    VSTORE(VH_LANES)(-expm1(exponent), 0, visible);
+    double2 factors[VH_LANES];
+    pair_factors(pair_key, launch.pairs, p0, alpha, keep, log_keep, factors);
     for (int l = 0; l < VH_LANES && p0 + l < launch.pairs; ++l) {
         const int p = p0 + l;
-        const uint key = pair_key[p];
-        const uint c = key >> 16, length = key & 0xffffu;
-        const double k = keep[c];
-        const double2 f = length == 1u ? (double2)(k, alpha[c]) : (double2)(through[l], visible[l]);
+        const uint length = pair_key[p] & 0xffffu;
+        const double k = keep[pair_key[p] >> 16];
+        const double2 f = factors[l];
         if (!launch.with_step) {
             factor[p] = f;
         } else {

@@ -11,13 +11,7 @@
 #define VH_LANES 8 /* the vector width of population.cl: exp and expm1 are evaluated at the same width */
 #endif
 
-#define LANE_VEC_(n) double##n
-#define LANE_VEC(n) LANE_VEC_(n)
-#define VLOAD_(n) vload##n
-#define VLOAD(n) VLOAD_(n)
-#define VSTORE_(n) vstore##n
-#define VSTORE(n) VSTORE_(n)
-typedef LANE_VEC(VH_LANES) lanes_t;
+#include "vh_pair_factors.h"
 
 /* Per pair p (pair_key[p] = class << 16 | length n): factor[p] = (through, visible) with, as in population.cl,
    n = 1: through = keep[c], visible = alpha[c]; n > 1: through = exp(n log_keep[c]), visible = -expm1(n log_keep[c]).
@@ -27,21 +21,9 @@ __kernel void single_tf_pairs(__global const uint* pair_key, const VhSingleTfLau
                               __global const double* log_keep, __global double2* factor) {
     const int p0 = get_global_id(0) * VH_LANES;
     if (p0 >= launch.pairs) return;
-    double n[VH_LANES], logs[VH_LANES];
-    for (int l = 0; l < VH_LANES; ++l) {
-        const uint key = pair_key[min(p0 + l, launch.pairs - 1)];
-        n[l] = (double)(key & 0xffffu);
-        logs[l] = log_keep[key >> 16];
-    }
-    const lanes_t exponent = VLOAD(VH_LANES)(0, n) * VLOAD(VH_LANES)(0, logs);
-    double through[VH_LANES], visible[VH_LANES];
-    VSTORE(VH_LANES)(exp(exponent), 0, through);
-    VSTORE(VH_LANES)(-expm1(exponent), 0, visible);
-    for (int l = 0; l < VH_LANES && p0 + l < launch.pairs; ++l) {
-        const uint key = pair_key[p0 + l];
-        const uint c = key >> 16;
-        factor[p0 + l] = (key & 0xffffu) == 1u ? (double2)(keep[c], alpha[c]) : (double2)(through[l], visible[l]);
-    }
+    double2 f[VH_LANES];
+    pair_factors(pair_key, launch.pairs, p0, alpha, keep, log_keep, f);
+    for (int l = 0; l < VH_LANES && p0 + l < launch.pairs; ++l) factor[p0 + l] = f[l];
 }
 
 /* The walk: runs[r] is the pair id of run r, rays ray0 .. ray1-1 per work-item, sums fixed point per run as in
