@@ -191,10 +191,10 @@ void expect_slab_split_identical(const std::filesystem::path& dir, const std::ve
         const Result one = run(0, split + " --json " + quote(dir / "one.json") + " --csv " + quote(dir / "one.csv"), dir);
         ASSERT_EQ(one.status, 0) << what << ": " << one.err;
         EXPECT_NE(one.err.find(std::to_string(c.slabs) + " depth slab(s) across 1 rank(s)"), std::string::npos) << one.err;
-        expect_within_two_pass_bound(c.volume, nlohmann::json::parse(slurp(dir / "one.json")),
-                                     nlohmann::json::parse(slurp(dir / "whole.json")), c.slabs,
+        expect_within_two_pass_bound(c.volume, nlohmann::json::parse(test::read_file(dir / "one.json")),
+                                     nlohmann::json::parse(test::read_file(dir / "whole.json")), c.slabs,
                                      c.views.find("--precision float") != std::string::npos, what);
-        const std::string json = without_timing(dir / "one.json"), csv = slurp(dir / "one.csv");
+        const std::string json = without_timing(dir / "one.json"), csv = test::read_file(dir / "one.csv");
         for (int n = 1; n <= 3; ++n) {
             const std::filesystem::path j = dir / ("n" + std::to_string(n) + ".json"),
                                         cv = dir / ("n" + std::to_string(n) + ".csv");
@@ -202,7 +202,7 @@ void expect_slab_split_identical(const std::filesystem::path& dir, const std::ve
             ASSERT_EQ(r.status, 0) << what << " -np " << n << ": " << r.err;
             EXPECT_NE(r.err.find("across " + std::to_string(n) + " rank(s)"), std::string::npos) << r.err;
             EXPECT_EQ(without_timing(j), json) << what << " -np " << n;
-            EXPECT_EQ(slurp(cv), csv) << what << " -np " << n;
+            EXPECT_EQ(test::read_file(cv), csv) << what << " -np " << n;
         }
     }
 }
@@ -232,7 +232,7 @@ TEST_F(MpiCli, SlabsAcrossRanksFromAForcedSmallDeviceLimit) {
     const Result one = run(0, "histogram data/engine_crop.nhdr --views 3 --pitch -35 --bins 32 --ray-spacing 2 "
                               "--split slabs --slabs " + std::to_string(k) + " --csv " + quote(dir / "one.csv"), dir);
     ASSERT_EQ(one.status, 0) << one.err;
-    EXPECT_EQ(slurp(dir / "limited.csv"), slurp(dir / "one.csv"));
+    EXPECT_EQ(test::read_file(dir / "limited.csv"), test::read_file(dir / "one.csv"));
     const Result whole = run(2, "histogram data/engine_crop.nhdr --bins 32", dir, launch);
     EXPECT_NE(whole.status, 0);  // without slabs the volume does not fit
 }
