@@ -2,6 +2,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/checked_number.hpp"
 #include "core/error.hpp"
 #include "tf/tf_import.hpp"
 
@@ -25,8 +26,12 @@ std::vector<double> counted(const TfSource& src, const std::string& format, cons
                             const std::string& what) {
     auto v = whitespace_numbers(src, format, line, what);
     if (v.empty()) src.fail(format, what + " is empty");
-    const auto n = static_cast<std::size_t>(v[0]);
-    if (v[0] != static_cast<double>(n) || n + 1 != v.size() || n % group != 0)
+    // The count is checked before it is cast (a negative or huge count is refused, not wrapped).
+    const double count = v[0];
+    if (!(count >= 0 && count + 1 == static_cast<double>(v.size())))
+        src.fail(format, what + " must be a count N followed by N values in groups of " + std::to_string(group));
+    const auto n = checked_integer<std::size_t>(count, src.path, what + " count", 0, v.size() - 1);
+    if (n % group != 0)
         src.fail(format, what + " must be a count N followed by N values in groups of " + std::to_string(group));
     v.erase(v.begin());
     return v;
@@ -63,9 +68,13 @@ ImportedTf import_imagevis_1dt(const TfSource& src) {
     const std::string format = "ImageVis3D 1D transfer function (.1dt)";
     const auto v = whitespace_numbers(src, format, src.text, "the file");
     if (v.empty()) src.fail(format, "is empty");
-    const auto n = static_cast<std::size_t>(v[0]);
-    if (v[0] != static_cast<double>(n) || n < 2)
-        src.fail(format, "the first number must be the entry count (at least 2), not " + std::to_string(v[0]));
+    // The count is checked before it is cast (a negative or huge count is refused, not wrapped).
+    constexpr std::size_t kMaxEntries = 1 << 30;
+    const double count = v[0];
+    if (!(count >= 2 && count <= static_cast<double>(kMaxEntries)) || count != std::floor(count))
+        src.fail(format, "the first number must be the entry count (2 to " + std::to_string(kMaxEntries) + "), not " +
+                             std::to_string(count));
+    const auto n = checked_integer<std::size_t>(count, src.path, "entry count", 2, kMaxEntries);
     if (v.size() != 1 + 4 * n)
         src.fail(format, "holds " + std::to_string(v.size() - 1) + " values after the count " + std::to_string(n) +
                              ", expected " + std::to_string(4 * n) + " (r g b a per entry)");

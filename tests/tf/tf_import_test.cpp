@@ -161,6 +161,12 @@ TEST(TfImport, RefusedFilesGiveClearErrors) {
     expect_refused(put("l.txt", ""), "is empty");
     expect_refused(put("m.json", R"({"opacity": [[0, 0], [1, 1]]})") + "#name", "names no preset");
     expect_refused((dir / "missing.json").string(), "cannot open");
+    // Negative counts (found by scripts/fuzz.sh under UBSan: they were cast to size_t before the check).
+    expect_refused(put("n.1dt", "\n -4"), "the first number must be the entry count (2 to 1073741824), not -4");
+    expect_refused(put("o.1dt", "1e300 0 0 0 0"), "the first number must be the entry count");
+    expect_refused(put("p.vp", "1\n1\n0.1\n0.9\n0.2\n1.2\n -302486 3\n0.2\n1071 0.70\n0"),
+                   "line 7 (scalar opacity) must be a count N followed by N values in groups of 2");
+    expect_refused(put("q.vp", "1\n1\n0.1\n0.9\n0.2\n10\n1e300 0 0\n2 0 1\n4 0 1 1 1\n"), "line 7 (scalar opacity)");
 }
 
 // ours -> theirs -> ours: the sampled table is unchanged (Voreen stores 0..255 integers: within half a step).
