@@ -332,8 +332,10 @@ Volume read_dicom(const std::string& path, const ReadOptions& options) {
         converted = convert_stored(std::move(bytes), static_cast<std::size_t>(cols * rows * n), stored,
                                    kHostIsBigEndian, slices.front().rescale, false, src.fail_fn());
     } else {
-        // Per-slice rescales: whole results are held as integers, others as float32.
-        const bool whole = std::all_of(scaled.begin(), scaled.end(), [](double v) { return v == std::floor(v); });
+        // Per-slice rescales: whole results within +-2^53 are held as integers (so the cast below is exact and
+        // defined whatever slope and intercept the file holds), others as float32.
+        const bool whole = std::all_of(scaled.begin(), scaled.end(),
+                                       [](double v) { return v == std::floor(v) && std::abs(v) <= 0x1p53; });
         VoxelBytes values(scaled.size() * 8);
         for (std::size_t k = 0; k < scaled.size(); ++k) {
             if (whole) {

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/checked_number.hpp"
 #include "core/error.hpp"
 
 namespace vh {
@@ -30,6 +31,21 @@ std::vector<double> whitespace_numbers(const TfSource& src, const std::string& f
         out.push_back(v);
     }
     return out;
+}
+
+std::vector<double> counted_numbers(const TfSource& src, const std::string& format, const std::string& text,
+                                    std::size_t group, const std::string& what) {
+    auto v = whitespace_numbers(src, format, text, what);
+    if (v.empty()) src.fail(format, what + " is empty");
+    // The count is compared as a double first: a negative, fractional or huge count is refused, never cast.
+    const double count = v[0];
+    const bool whole_count = count >= 0 && count + 1 == static_cast<double>(v.size());
+    const std::size_t n = whole_count ? checked_integer<std::size_t>(count, src.path, what + " count", 0, v.size() - 1) : 0;
+    if (!whole_count || n % group != 0)
+        src.fail(format, what + " must be a count N followed by N values in groups of " + std::to_string(group) +
+                             " (it holds " + std::to_string(v.size() - 1) + " values, count " + std::to_string(count) + ")");
+    v.erase(v.begin());
+    return v;
 }
 
 }  // namespace tf_detail

@@ -34,6 +34,10 @@ struct TfSource {
 // number literal fails through `src`, naming `what`.
 std::vector<double> whitespace_numbers(const TfSource& src, const std::string& format, const std::string& text,
                                        const std::string& what);
+// Slicer's "N v1 v2 ..." lists (.vp lines, .mrml attributes): a count N, checked before any cast, then N values
+// in groups of `group`; returns the N values.
+std::vector<double> counted_numbers(const TfSource& src, const std::string& format, const std::string& text,
+                                    std::size_t group, const std::string& what);
 
 // Piecewise segments with VTK's midpoint/sharpness, sampled as vtkPiecewiseFunction does (SPEC-free; see
 // docs/formats.md): returns the value between nodes (x0,y0,m0,s0) and (x1,y1) at t in [0,1].

@@ -22,21 +22,6 @@ std::vector<std::string> lines_of(const std::string& text) {
     return out;
 }
 
-std::vector<double> counted(const TfSource& src, const std::string& format, const std::string& line, std::size_t group,
-                            const std::string& what) {
-    auto v = whitespace_numbers(src, format, line, what);
-    if (v.empty()) src.fail(format, what + " is empty");
-    // The count is checked before it is cast (a negative or huge count is refused, not wrapped).
-    const double count = v[0];
-    if (!(count >= 0 && count + 1 == static_cast<double>(v.size())))
-        src.fail(format, what + " must be a count N followed by N values in groups of " + std::to_string(group));
-    const auto n = checked_integer<std::size_t>(count, src.path, what + " count", 0, v.size() - 1);
-    if (n % group != 0)
-        src.fail(format, what + " must be a count N followed by N values in groups of " + std::to_string(group));
-    v.erase(v.begin());
-    return v;
-}
-
 }  // namespace
 
 ImportedTf import_slicer_vp(const TfSource& src) {
@@ -50,10 +35,10 @@ ImportedTf import_slicer_vp(const TfSource& src) {
         if (whitespace_numbers(src, format, lines[i], "line " + std::to_string(i + 1)).size() != 1)
             src.fail(format, "line " + std::to_string(i + 1) + " must hold one number");
     ImportedTf out;
-    const auto o = counted(src, format, lines[6], 2, "line 7 (scalar opacity)");
+    const auto o = counted_numbers(src, format, lines[6], 2, "line 7 (scalar opacity)");
     for (std::size_t i = 0; i < o.size(); i += 2) out.tf.opacity.push_back({o[i], o[i + 1]});
-    const auto g = counted(src, format, lines[7], 2, "line 8 (gradient opacity)");
-    const auto c = counted(src, format, lines[8], 4, "line 9 (colour transfer)");
+    const auto g = counted_numbers(src, format, lines[7], 2, "line 8 (gradient opacity)");
+    const auto c = counted_numbers(src, format, lines[8], 4, "line 9 (colour transfer)");
     for (std::size_t i = 0; i < c.size(); i += 4) out.tf.color.push_back({c[i], {c[i + 1], c[i + 2], c[i + 3]}});
     bool constant_one = true;
     for (std::size_t i = 1; i < g.size(); i += 2)

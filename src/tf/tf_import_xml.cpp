@@ -13,31 +13,18 @@ namespace vh::tf_detail {
 
 namespace {
 
-// Slicer's "N v1 v2 ..." lists: N values follow, in groups of `group`.
-std::vector<double> slicer_list(const TfSource& src, const std::string& format, const std::string& text,
-                                std::size_t group, const std::string& what) {
-    auto v = whitespace_numbers(src, format, text, what);
-    if (v.empty()) src.fail(format, what + " is empty");
-    const auto n = static_cast<std::size_t>(v[0]);
-    if (v[0] != static_cast<double>(n) || n + 1 != v.size() || n % group != 0)
-        src.fail(format, what + " must be a count N followed by N values in groups of " + std::to_string(group) +
-                             " (it holds " + std::to_string(v.size() - 1) + " values, count " + std::to_string(v[0]) + ")");
-    v.erase(v.begin());
-    return v;
-}
-
 ImportedTf from_slicer_property(const TfSource& src, const std::string& format, const std::string& scalar_opacity,
                                 const std::string& color_transfer, const std::string& gradient_opacity) {
     ImportedTf out;
-    const auto o = slicer_list(src, format, scalar_opacity, 2, "scalarOpacity");
+    const auto o = counted_numbers(src, format, scalar_opacity, 2, "scalarOpacity");
     for (std::size_t i = 0; i < o.size(); i += 2) out.tf.opacity.push_back({o[i], o[i + 1]});
     if (!color_transfer.empty()) {
-        const auto c = slicer_list(src, format, color_transfer, 4, "colorTransfer");
+        const auto c = counted_numbers(src, format, color_transfer, 4, "colorTransfer");
         for (std::size_t i = 0; i < c.size(); i += 4) out.tf.color.push_back({c[i], {c[i + 1], c[i + 2], c[i + 3]}});
     }
     out.tf.data_space = true;  // Slicer's points are data values
     if (!gradient_opacity.empty()) {
-        const auto g = slicer_list(src, format, gradient_opacity, 2, "gradientOpacity");
+        const auto g = counted_numbers(src, format, gradient_opacity, 2, "gradientOpacity");
         bool constant_one = true;
         for (std::size_t i = 1; i < g.size(); i += 2)
             if (g[i] != 1.0) constant_one = false;
