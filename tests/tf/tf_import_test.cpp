@@ -166,6 +166,8 @@ TEST(TfImport, RefusedFilesGiveClearErrors) {
     expect_refused(put("o.1dt", "1e300 0 0 0 0"), "the first number must be the entry count");
     expect_refused(put("p.vp", "1\n1\n0.1\n0.9\n0.2\n1.2\n -302486 3\n0.2\n1071 0.70\n0"),
                    "line 7 (scalar opacity) must be a count N followed by N values in groups of 2");
+    expect_refused(put("r.xml", "<MRML><VolumeProperty name=\"x\" scalarOpacity=\"-4 0 0\" colorTransfer=\"4 0 1 1 1\"/></MRML>"),
+                   "scalarOpacity must be a count N followed by N values in groups of 2");
     expect_refused(put("q.vp", "1\n1\n0.1\n0.9\n0.2\n10\n1e300 0 0\n2 0 1\n4 0 1 1 1\n"), "line 7 (scalar opacity)");
 }
 
