@@ -19,12 +19,7 @@ namespace {
 
 const std::vector<std::string> kShipped = {"data/neghip.nhdr", "data/headsq_quarter.nhdr", "data/engine_crop.nhdr"};
 
-const Volume& shipped(const std::string& relative) {
-    static std::map<std::string, Volume> cache;
-    auto it = cache.find(relative);
-    if (it == cache.end()) it = cache.emplace(relative, read_volume((test::project_dir() / relative).string())).first;
-    return it->second;
-}
+const Volume& shipped(const std::string& relative) { return test::cached_volume(relative); }
 
 // A TF with transparent, opaque and in-between stretches, so that runs, early termination and the fixed point all act.
 TfTable varied_tf(int entries, int rows = 1, TfRows kind = TfRows::Single) {

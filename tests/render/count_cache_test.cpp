@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-#include "io/volume_reader.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/visibility.hpp"
 #include "support/cl_fixture.hpp"
@@ -14,10 +13,7 @@
 namespace vh {
 namespace {
 
-const Volume& neghip() {
-    static const Volume volume = read_volume((test::project_dir() / "data/neghip.nhdr").string());
-    return volume;
-}
+const Volume& neghip() { return test::cached_volume("data/neghip.nhdr"); }
 
 // Clear below `cut`, a bump above: a different `cut` is a different TF with the same counts.
 TfTable bump_tf(int entries, double cut) {
