@@ -23,10 +23,6 @@
 #ifndef VH_LANES
 #define VH_LANES 8
 #endif
-#ifndef VH_PAIR_ID
-#define VH_PAIR_ID ushort
-#endif
-typedef VH_PAIR_ID pair_id_t;
 
 #include "vh_pair_factors.h"
 
@@ -68,27 +64,8 @@ __kernel void forward_sums(const VhGradientLaunch launch, __global const pair_id
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
     const int ray1 = min(launch.rays, ray0 + VH_RAYS_PER_ITEM);
     if (ray0 >= ray1) return;
-    for (int i = 0; i < launch.bins; ++i) local_sum[i] = 0;
-    const double scale = (double)launch.fixed_scale;
-    const double stop = 0.25 / scale; /* exact: scale is a power of two */
-    ulong opacity = 0;
-    for (int ray = ray0; ray < ray1; ++ray) {
-        const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
-        if (r0 == r1) continue;
-        double t = 1.0;
-        for (ulong r = r0; r < r1; ++r) {
-            const pair_id_t p = runs[r];
-            const double2 f = factor[p];
-            const double v = t * f.y;
-            t = t * f.x;
-            local_sum[pair_bin[p]] += convert_ulong(v * scale + 0.5);
-            if (t < stop) break;
-        }
-        opacity += convert_ulong((1.0 - t) * scale + 0.5);
-    }
-    for (int i = 0; i < launch.bins; ++i)
-        if (local_sum[i]) atom_add(&out_sum[i], local_sum[i]);
-    if (opacity) atom_add(&out_sum[launch.bins], opacity);
+    walk_fixed_point(ray0, ray1, launch.bins, (double)launch.fixed_scale, runs, run_offset, pair_bin, factor, out_sum,
+                     local_sum);
 }
 
 /* dL/dk_c per work-item: out_grad[item * classes + c], with step = pair_tables' (through, visible g, slope, g) and

@@ -26,35 +26,13 @@ __kernel void single_tf_pairs(__global const uint* pair_key, const VhSingleTfLau
     for (int l = 0; l < VH_LANES && p0 + l < launch.pairs; ++l) factor[p0 + l] = f[l];
 }
 
-/* The walk: runs[r] is the pair id of run r, rays ray0 .. ray1-1 per work-item, sums fixed point per run as in
-   population.cl. Once T * scale < 1/4 every later run adds 0 (its v <= T rounds to 0) and the ray's opacity term
-   rounds to scale whatever T becomes, so the ray stops there with the same sums. out_sum: bins, then the
-   opacity sum. */
-__kernel void single_tf_walk(__global const ushort* runs, __global const ulong* run_offset,
+/* The walk (walk_fixed_point): runs[r] is the pair id of run r, VH_RAYS_PER_ITEM rays per work-item. */
+__kernel void single_tf_walk(__global const pair_id_t* runs, __global const ulong* run_offset,
                              __global const ushort* pair_bin, __global const double2* factor,
                              const VhSingleTfLaunch launch, __global ulong* out_sum, __local ulong* local_sum) {
     const int ray0 = get_global_id(0) * VH_RAYS_PER_ITEM;
     const int ray1 = min(launch.rays, ray0 + VH_RAYS_PER_ITEM);
     if (ray0 >= ray1) return;
-    for (int i = 0; i < launch.bins; ++i) local_sum[i] = 0;
-    const double scale = (double)launch.fixed_scale;
-    const double stop = 0.25 / scale; /* exact: scale is a power of two */
-    ulong opacity = 0;
-    for (int ray = ray0; ray < ray1; ++ray) {
-        const ulong r0 = run_offset[ray], r1 = run_offset[ray + 1];
-        if (r0 == r1) continue;
-        double t = 1.0;
-        for (ulong r = r0; r < r1; ++r) {
-            const uint p = runs[r];
-            const double2 f = factor[p];
-            const double v = t * f.y;
-            t = t * f.x;
-            local_sum[pair_bin[p]] += convert_ulong(v * scale + 0.5);
-            if (t < stop) break;
-        }
-        opacity += convert_ulong((1.0 - t) * scale + 0.5);
-    }
-    for (int i = 0; i < launch.bins; ++i)
-        if (local_sum[i]) atom_add(&out_sum[i], local_sum[i]);
-    if (opacity) atom_add(&out_sum[launch.bins], opacity);
+    walk_fixed_point(ray0, ray1, launch.bins, (double)launch.fixed_scale, runs, run_offset, pair_bin, factor, out_sum,
+                     local_sum);
 }
