@@ -28,7 +28,11 @@ if(TARGET _vishist)
     endif()
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
-    set(python_test_preload "LD_PRELOAD=${asan_runtime}")
+    # libstdc++ too: python3 does not link it, and ASan's __cxa_throw interceptor finds the real one only if it is
+    # loaded when the runtime starts (else the first C++ exception aborts with "real___cxa_throw != 0").
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6 OUTPUT_VARIABLE cxx_runtime
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(python_test_preload "LD_PRELOAD=${asan_runtime} ${cxx_runtime}")
   endif()
   add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
