@@ -101,6 +101,13 @@ findings=$(cat <<'FOUND'
   the newer readers (vti, vtk, nifti2, tf_xml, tf_1dt, tf_vp), seeded from tests/data. clang 14 (the fuzz build)
   also refused a lambda capturing a structured binding in `src/tf/tf_export.cpp` (C++20 allows it from clang 16):
   rewritten with plain variables.
+- 2026-12-15, `scripts/fuzz.sh 30` over the 12 targets (about 330 000 executions at load 3-4) found two UBSan
+  reports: a negative count in a .1dt file (-4) and in a .vp line (-302486) was cast to size_t before it was checked
+  (the .mrml reader had the same code). Fixed: one `counted_numbers` (src/tf/tf_import.cpp) compares the count as a
+  double and casts through `checked_integer`; both inputs are in the seed corpus and in
+  `TfImport.RefusedFilesGiveClearErrors`. Read beside it: DICOM per-slice rescaled values are now held as integers
+  only within +-2^53 (the cast was undefined past int64). The table below is the campaign after the fixes, which
+  shared the machine with the sanitizer run at the lowest priority.
 FOUND
 )
 cat > docs/reliability.md <<EOF
@@ -190,13 +197,16 @@ not committed), PoCL's kernel cache warm, the shared machine:
 |---|---|---|
 | before (main at bca6677) | 627 032 064 (612 336 KiB) | **2.92×** |
 | after (device volume over the host bytes) | 417 652 736 (407 864 KiB) | **1.99×** |
+| after (OpenImageIO loaded only for images; the make_ct512.py CT, docs/performance.md "Peak memory") | 310 280 192 (303 008 KiB) | **1.48×** |
 
 The histograms are identical (the JSON files differ only in \`timing_ms\`). What remains beyond the volume is fixed:
 the same command on neghip (287 496 bytes) peaks at 209 348 KiB — PoCL, LLVM and the CLI's libraries — and reading
 ct512 alone (\`read_volume_probe\`) peaks at 220 688 KiB (1.05×). So the part that grows with the volume went from
 two copies (the Volume and PoCL's device copy) to **one**: 612 336 ≈ 209 348 + 2 × 204 800 KiB before,
-407 864 ≈ 209 348 + 204 800 KiB after. The **≤ 1.5× target is missed at this size** (1.99×) because of those fixed
-~204 MB of runtime, not a second copy; the ratio tends to 1× as volumes grow (a 1 GB volume would peak near 1.2×).
+407 864 ≈ 209 348 + 204 800 KiB after. Those fixed ~204 MB were mostly OpenImageIO's
+~260 libraries, loaded at start-up though \`histogram\` draws no image; the executable now loads them only for images,
+which leaves ~98 MB fixed (PoCL and LLVM) and **meets the ≤ 1.5× target (1.48×)** with PoCL's kernel cache warm
+(2.16× on the very first build of a kernel; breakdown in docs/performance.md, "Peak memory of \`histogram\`").
 
 ## Hostile inputs
 
