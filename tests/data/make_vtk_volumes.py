@@ -46,10 +46,14 @@ def write_vti(name, img, mode, zlib):
         w.EncodeAppendedDataOff()  # raw bytes after the underscore
     w.SetCompressorTypeToZLib() if zlib else w.SetCompressorTypeToNone()
     assert w.Write() == 1
-    r = vtk.vtkXMLImageDataReader()
-    r.SetFileName(os.path.join(out, name))
-    r.Update()
-    report(name, r.GetOutput())
+    report_read_back(name, vtk.vtkXMLImageDataReader())
+
+
+def report_read_back(name, reader):
+    """VTK's own report of the file it just wrote, read back with its reader."""
+    reader.SetFileName(os.path.join(out, name))
+    reader.Update()
+    report(name, reader.GetOutput())
 
 
 def write_legacy(name, img, binary):
@@ -58,10 +62,7 @@ def write_legacy(name, img, binary):
     w.SetInputData(img)
     w.SetFileTypeToBinary() if binary else w.SetFileTypeToASCII()
     assert w.Write() == 1
-    r = vtk.vtkStructuredPointsReader()
-    r.SetFileName(os.path.join(out, name))
-    r.Update()
-    report(name, r.GetOutput())
+    report_read_back(name, vtk.vtkStructuredPointsReader())
 
 
 short = image((base - 200).astype(np.int16), vtk.VTK_SHORT, (0.75, 1.25, 2.5))
