@@ -41,6 +41,31 @@ bool better_candidate(const HeuristicCandidate& candidate, const HeuristicCandid
     return gap < best_gap || (gap == best_gap && fitness(candidate.distance) > fitness(best.distance));
 }
 
+std::size_t choose_heuristic_factor(const std::vector<double>& factors, bool fixed_factor, double asked,
+                                    const std::vector<HeuristicCandidate>& scored,
+                                    const std::function<void(const std::vector<double>&)>& evaluate) {
+    evaluate(factors);
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < scored.size(); ++i)
+        if (better_candidate(scored[i], scored[best], asked)) best = i;
+    if (fixed_factor || factors.size() < 2) return best;
+    // Bracket: the neighbour on the other side of the asked increase, if any.
+    const double inc_best = scored[best].increase.value_or(asked);
+    std::size_t other = best;
+    if (inc_best < asked && best + 1 < factors.size()) other = best + 1;
+    if (inc_best > asked && best > 0) other = best - 1;
+    double lo_f = std::min(factors[best], factors[other]), hi_f = std::max(factors[best], factors[other]);
+    for (int step = 0; other != best && step < kHeuristicBisections; ++step) {
+        const double mid = std::sqrt(lo_f * hi_f);
+        evaluate({mid});
+        const HeuristicCandidate& c = scored.back();
+        if (increase_gap(c.increase, asked) < increase_gap(scored[best].increase, asked)) best = scored.size() - 1;
+        if (c.increase.value_or(asked) < asked) lo_f = mid;
+        else hi_f = mid;
+    }
+    return best;
+}
+
 SearchMethod parse_search_method(const std::string& text) {
     if (text == "ga") return SearchMethod::Genetic;
     if (text == "heuristic") return SearchMethod::Heuristic;
@@ -108,48 +133,29 @@ SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
         // 0 whenever one histogram lies under the other bin by bin, as F * M does over M.
         const double asked = out.increase_asked.value_or(1.0);
         const bool more = !(asked < 1.0);
-        auto gap_of = [&](const std::optional<double>& inc) { return increase_gap(inc, asked); };
-        std::vector<double> factors = heuristic_factors(q.heuristic_factor);
-        std::vector<HeuristicResult> candidates;
-        std::vector<TfTable> tables;
-        for (double f : factors) {
-            candidates.push_back(depth_heuristic(q.start, q.interval, f, out.slice_counts, more));
-            tables.push_back(candidates.back().table);
-        }
+        const std::vector<double> factors = heuristic_factors(q.heuristic_factor);
         const std::uint64_t expected = 1 + factors.size() + (q.heuristic_factor ? 0 : kHeuristicBisections);
-        std::vector<ViewHistogram> hs = evaluate_tables(engine, q, tables);
-        if (q.progress) q.progress(1 + hs.size(), expected);
-        auto add_candidate = [&](std::size_t i) {
-            out.heuristic_candidates.push_back({candidates[i].factor, distance(hs[i].visibility, out.goal, q.ga.metric),
-                                                interval_increase(hs[i].visibility, out.start_histogram, q.interval)});
-        };
-        std::size_t best = 0;
-        for (std::size_t i = 0; i < hs.size(); ++i) {
-            add_candidate(i);
-            const auto& c = out.heuristic_candidates[i];
-            const auto& b = out.heuristic_candidates[best];
-            if (better_candidate(c, b, asked)) best = i;
-        }
-        if (!q.heuristic_factor && hs.size() > 1) {
-            // Bracket: the neighbour on the other side of the asked increase, if any.
-            const double inc_best = out.heuristic_candidates[best].increase.value_or(asked);
-            std::size_t other = best;
-            if (inc_best < asked && best + 1 < hs.size()) other = best + 1;
-            if (inc_best > asked && best > 0) other = best - 1;
-            double lo_f = std::min(factors[best], factors[other]), hi_f = std::max(factors[best], factors[other]);
-            for (int step = 0; other != best && step < kHeuristicBisections; ++step) {
-                const double mid = std::sqrt(lo_f * hi_f);
-                candidates.push_back(depth_heuristic(q.start, q.interval, mid, out.slice_counts, more));
-                hs.push_back(engine.compute(candidates.back().table, q.settings, {q.view}).front());
-                if (q.progress) q.progress(1 + hs.size(), expected);
-                const std::size_t i = hs.size() - 1;
-                add_candidate(i);
-                const auto& c = out.heuristic_candidates[i];
-                if (gap_of(c.increase) < gap_of(out.heuristic_candidates[best].increase)) best = i;
-                if (c.increase.value_or(asked) < asked) lo_f = mid;
-                else hi_f = mid;
+        std::vector<HeuristicResult> candidates;
+        std::vector<ViewHistogram> hs;
+        auto evaluate = [&](const std::vector<double>& fs) {
+            std::vector<TfTable> tables;
+            for (double f : fs) {
+                candidates.push_back(depth_heuristic(q.start, q.interval, f, out.slice_counts, more));
+                tables.push_back(candidates.back().table);
             }
-        }
+            // The grid in one batch (split across MPI ranks where there are several); a bisection step on its own.
+            std::vector<ViewHistogram> batch = hs.empty() ? evaluate_tables(engine, q, tables)
+                                                          : engine.compute(tables.front(), q.settings, {q.view});
+            for (ViewHistogram& h : batch) {
+                out.heuristic_candidates.push_back({candidates[hs.size()].factor,
+                                                    distance(h.visibility, out.goal, q.ga.metric),
+                                                    interval_increase(h.visibility, out.start_histogram, q.interval)});
+                hs.push_back(std::move(h));
+            }
+            if (q.progress) q.progress(1 + hs.size(), expected);
+        };
+        const std::size_t best =
+            choose_heuristic_factor(factors, q.heuristic_factor.has_value(), asked, out.heuristic_candidates, evaluate);
         HeuristicResult h = std::move(candidates[best]);
         out.result = h.table;
         out.result_histogram = hs[best].visibility;

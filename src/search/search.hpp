@@ -62,6 +62,14 @@ struct HeuristicCandidate {
 std::vector<double> heuristic_factors(std::optional<double> fixed_factor);
 double increase_gap(const std::optional<double>& increase, double asked);
 bool better_candidate(const HeuristicCandidate& candidate, const HeuristicCandidate& best, double asked);
+// The factor search itself: `evaluate(factors)` evaluates those factors' TFs and appends one candidate each to
+// `scored` (which starts empty). The factors are evaluated in one call and the best kept (better_candidate); then,
+// unless the factor is fixed, the bracket between the best and its neighbour across the asked increase is bisected
+// in log factor kHeuristicBisections times, one factor per call, a bisected one kept when its gap is smaller.
+// Returns the index in `scored` of the chosen candidate.
+std::size_t choose_heuristic_factor(const std::vector<double>& factors, bool fixed_factor, double asked,
+                                    const std::vector<HeuristicCandidate>& scored,
+                                    const std::function<void(const std::vector<double>&)>& evaluate);
 
 struct SearchOutcome {
     TfTable result;

@@ -107,41 +107,21 @@ SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest
         }
         const double asked = out.increase_asked.value_or(1.0);
         const bool more = !(asked < 1.0);
-        auto gap_of = [&](const std::optional<double>& inc) { return increase_gap(inc, asked); };
-        std::vector<double> factors = heuristic_factors(q.heuristic_factor);
+        const std::vector<double> factors = heuristic_factors(q.heuristic_factor);
         const std::uint64_t expected = nv * (1 + factors.size() + (q.heuristic_factor ? 0 : kHeuristicBisections));
         std::vector<HeuristicResult> candidates;
         std::vector<std::vector<double>> hs;
-        auto evaluate_candidate = [&](double f) {
-            candidates.push_back(depth_heuristic(q.start, q.interval, f, out.slice_counts, more));
-            hs.push_back(concatenated(engine.compute(candidates.back().table, q.settings, views)));  // one launch
-            if (q.progress) q.progress(nv * (1 + hs.size()), expected);
-            const std::vector<double>& h = hs.back();
-            out.heuristic_candidates.push_back({f, score(h), multi_view_increase(h, start, nv, q.interval)});
-        };
-        std::size_t best = 0;
-        for (std::size_t i = 0; i < factors.size(); ++i) {
-            evaluate_candidate(factors[i]);
-            const auto& c = out.heuristic_candidates[i];
-            const auto& b = out.heuristic_candidates[best];
-            if (better_candidate(c, b, asked)) best = i;
-        }
-        if (!q.heuristic_factor && factors.size() > 1) {
-            const double inc_best = out.heuristic_candidates[best].increase.value_or(asked);
-            std::size_t other = best;
-            if (inc_best < asked && best + 1 < factors.size()) other = best + 1;
-            if (inc_best > asked && best > 0) other = best - 1;
-            double lo_f = std::min(factors[best], factors[other]), hi_f = std::max(factors[best], factors[other]);
-            for (int step = 0; other != best && step < kHeuristicBisections; ++step) {
-                const double mid = std::sqrt(lo_f * hi_f);
-                evaluate_candidate(mid);
-                const std::size_t i = hs.size() - 1;
-                const auto& c = out.heuristic_candidates[i];
-                if (gap_of(c.increase) < gap_of(out.heuristic_candidates[best].increase)) best = i;
-                if (c.increase.value_or(asked) < asked) lo_f = mid;
-                else hi_f = mid;
+        auto evaluate = [&](const std::vector<double>& fs) {
+            for (double f : fs) {
+                candidates.push_back(depth_heuristic(q.start, q.interval, f, out.slice_counts, more));
+                hs.push_back(concatenated(engine.compute(candidates.back().table, q.settings, views)));  // one launch
+                if (q.progress) q.progress(nv * (1 + hs.size()), expected);
+                const std::vector<double>& h = hs.back();
+                out.heuristic_candidates.push_back({f, score(h), multi_view_increase(h, start, nv, q.interval)});
             }
-        }
+        };
+        const std::size_t best =
+            choose_heuristic_factor(factors, q.heuristic_factor.has_value(), asked, out.heuristic_candidates, evaluate);
         HeuristicResult h = std::move(candidates[best]);
         out.result = h.table;
         result = hs[best];
