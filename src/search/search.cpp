@@ -78,15 +78,19 @@ std::string to_string(SearchMethod method) {
 }
 
 
-SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
-    if (q.views.size() >= 2) return run_search_multi_view(engine, q);
-    const auto t0 = std::chrono::steady_clock::now();
-    const std::uint64_t evaluations0 = engine.evaluations();
+void validate(const SearchRequest& q) {
     validate(q.settings);
     validate(q.interval);
     validate(q.start, "start transfer function");
     if (q.start.rows != 1) throw UsageError("the start TF must be one-dimensional (one row)");
     if (q.method == SearchMethod::Genetic) validate(q.ga, q.start.entries);
+}
+
+SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& q) {
+    if (q.views.size() >= 2) return run_search_multi_view(engine, q);
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t evaluations0 = engine.evaluations();
+    validate(q);
     SearchOutcome out;
     out.start_histogram = engine.compute(q.start, q.settings, {q.view}).front().visibility;
     if (q.goal) {

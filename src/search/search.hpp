@@ -91,6 +91,8 @@ struct SearchOutcome {
     std::vector<double> view_start_distance, view_result_distance;
 };
 
+// Throws UsageError for settings, interval, start TF (one row) or GA options a search cannot use.
+void validate(const SearchRequest& request);
 SearchOutcome run_search(HistogramEngine& engine, const SearchRequest& request);
 // The multi-view search (run_search calls it when request.views has 2 or more views): search_multi_view.cpp.
 SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest& request);

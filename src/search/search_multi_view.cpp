@@ -33,11 +33,7 @@ std::vector<std::vector<double>> split(const std::vector<double>& h, std::size_t
 SearchOutcome run_search_multi_view(HistogramEngine& engine, const SearchRequest& q) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t evaluations0 = engine.evaluations();
-    validate(q.settings);
-    validate(q.interval);
-    validate(q.start, "start transfer function");
-    if (q.start.rows != 1) throw UsageError("the start TF must be one-dimensional (one row)");
-    if (q.method == SearchMethod::Genetic) validate(q.ga, q.start.entries);
+    validate(q);
     const std::vector<View>& views = q.views;
     const std::size_t nv = views.size();
     if (nv == 0) throw UsageError("a multi-view search needs at least one view");
