@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "bench_support.hpp"
 #include "cl/cl_runtime.hpp"
 #include "io/volume_reader.hpp"
 #include "render/histogram_engine.hpp"
@@ -14,27 +15,9 @@
 namespace {
 
 using namespace vh;
-
-ClRuntime& runtime() {
-    static ClRuntime instance;
-    return instance;
-}
-
-const Volume& engine_volume() {
-    static const Volume v = read_volume(std::string(VISHIST_SHARED_DATA) + "/engine/engine.nhdr");
-    return v;
-}
-
-TfTable bench_tf(int entries) {
-    TfTable tf;
-    tf.entries = entries;
-    tf.alpha.resize(entries);
-    for (int i = 0; i < entries; ++i) {
-        const double x = (i + 0.5) / entries;
-        tf.alpha[i] = x < 0.1 ? 0.0 : std::min(1.0, 0.01 + 0.3 * std::exp(-std::pow((x - 0.7) / 0.1, 2)));
-    }
-    return tf;
-}
+using bench::bench_tf;
+using bench::engine_volume;
+using bench::runtime;
 
 // args: scene (0: one oblique view at ray spacing 0.5, ~100 M samples, split into row chunks; 1: 72 views at ray
 // spacing 2, ~6 M samples each, split into chunks of whole views), chunking (0: one launch, 1: the default chunks;

@@ -9,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "bench_support.hpp"
 #include "cl/cl_runtime.hpp"
 #include "io/volume_reader.hpp"
 #include "render/cpu_reference.hpp"
@@ -19,41 +20,9 @@
 namespace {
 
 using namespace vh;
-
-ClRuntime& runtime() {
-    static ClRuntime instance;
-    return instance;
-}
-
-// engine (uint8) as loaded, and the same voxels widened to uint16 (v * 257) for the 16-bit case.
-const Volume& engine_volume(VoxelType type) {
-    static std::map<VoxelType, Volume> cache;
-    auto it = cache.find(type);
-    if (it != cache.end()) return it->second;
-    Volume v = read_volume(std::string(VISHIST_SHARED_DATA) + "/engine/engine.nhdr");
-    if (type == VoxelType::UInt16) {
-        Volume wide = v;
-        wide.type = VoxelType::UInt16;
-        wide.data.resize(v.data.size() * 2);
-        for (std::size_t i = 0; i < v.data.size(); ++i) {
-            const std::uint16_t value = static_cast<std::uint16_t>(std::to_integer<std::uint8_t>(v.data[i]) * 257);
-            std::memcpy(&wide.data[2 * i], &value, 2);
-        }
-        v = std::move(wide);
-    }
-    return cache.emplace(type, std::move(v)).first->second;
-}
-
-TfTable bench_tf(int entries) {
-    TfTable tf;
-    tf.entries = entries;
-    tf.alpha.resize(entries);
-    for (int i = 0; i < entries; ++i) {
-        const double x = (i + 0.5) / entries;
-        tf.alpha[i] = x < 0.1 ? 0.0 : std::min(1.0, 0.01 + 0.3 * std::exp(-std::pow((x - 0.7) / 0.1, 2)));
-    }
-    return tf;
-}
+using bench::bench_tf;
+using bench::engine_volume;
+using bench::runtime;
 
 // args: voxel type (0 uint8, 1 uint16), interpolation (0 trilinear, 1 nearest), view (0 axis, 1 oblique), bins,
 // precision (0 double, 1 float)
