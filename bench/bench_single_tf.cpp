@@ -1,8 +1,10 @@
 // Where the time of one new TF at one view goes (kernels/single_tf.cl), on engine at view (0, 0) with the default
 // settings: the engine call with the launch sequence of now (kept buffers, one wait) and of before
-// (KernelConfig::single_tf_per_call_buffers) interleaved, run_single_tf alone, the walk kernel alone, a one-ray call
-// (the fixed cost of the launches), and the work of the walk (runs visited per TF). Median of several runs after a
-// warm-up; the process's CPU time (all threads) beside the wall time.
+// (KernelConfig::single_tf_per_call_buffers) interleaved, run_single_tf and the walk kernel alone over the ray
+// groups (single_tf_groups, the default layout) and one ray after the other (single_tf_walk, the previous layout)
+// interleaved, a one-ray call (the fixed cost of the launches), and the work of the walk (runs visited per TF, the
+// prefix sharing of the rays' run sequences). Median of several runs after a warm-up; the process's CPU time (all
+// threads) beside the wall time.
 // Usage: bench_single_tf [runs]
 #include <algorithm>
 #include <chrono>
@@ -11,6 +13,7 @@
 #include <ctime>
 #include <random>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "cl/cl_runtime.hpp"
@@ -90,16 +93,23 @@ int main(int argc, char** argv) {
     old_engine.compute_many({tfs[0]}, settings, view);
     const RunCache& cache = engine.run_cache(settings, view);
     const auto compact = compact_run_cache(*engine.device_volume(), cache);
+    const auto per_ray = compact_run_cache(*engine.device_volume(), cache, SingleTfLayout::PerRay);
     std::printf("%s\nengine, view (0, 0), %d bins, %d TF entries: %llu rays, %llu runs, %llu pairs, %d classes\n",
                 runtime.description().c_str(), settings.bins, settings.tf_entries,
                 static_cast<unsigned long long>(cache.info.rays), static_cast<unsigned long long>(cache.info.runs),
                 static_cast<unsigned long long>(compact->pairs), cache.partition.classes);
+    std::printf("ray groups: %llu runs walked (padding %.2f %%), %llu work-items, %.2f MB on the device, built in "
+                "%.0f ms; per-ray layout %.2f MB\n",
+                static_cast<unsigned long long>(compact->walked_runs),
+                100.0 * (static_cast<double>(compact->walked_runs) / static_cast<double>(cache.info.runs) - 1.0),
+                static_cast<unsigned long long>(compact->items), compact->bytes / 1e6, compact->build_ms,
+                per_ray->bytes / 1e6);
 
     // Runs the walk visits per TF (early stop at T * scale < 1/4), from the host: the dependent updates per TF.
     {
-        const auto ids = read_buffer<cl_ushort>(runtime, compact->runs, cache.info.runs, "ids");
+        const auto ids = read_buffer<cl_ushort>(runtime, per_ray->runs, cache.info.runs, "ids");
         const auto offsets = read_buffer<cl_ulong>(runtime, cache.offsets, cache.info.rays + 1, "offsets");
-        const auto keys = read_buffer<cl_uint>(runtime, compact->pair_key, compact->pairs, "keys");
+        const auto keys = read_buffer<cl_uint>(runtime, per_ray->pair_key, per_ray->pairs, "keys");
         double visited = 0;
         const int sample = 10;
         for (int t = 0; t < sample; ++t) {
@@ -122,6 +132,20 @@ int main(int argc, char** argv) {
         std::printf("runs visited per TF (mean of %d TFs): %.0f (%.1f per ray); bytes of runs %.1f MB, offsets %.1f MB\n",
                     sample, visited / sample, visited / sample / cache.info.rays, cache.info.runs * 2 / 1e6,
                     (cache.info.rays + 1) * 8 / 1e6);
+        // Prefix sharing: the distinct prefixes of the rays' run sequences (the nodes of their trie), which a walk
+        // of the trie would visit once each instead of once per ray.
+        std::unordered_map<std::uint64_t, std::uint32_t> child;
+        std::uint32_t nodes = 0;
+        for (std::uint64_t r = 0; r < cache.info.rays; ++r) {
+            std::uint32_t node = 0;
+            for (std::uint64_t i = offsets[r]; i < offsets[r + 1]; ++i) {
+                const auto [it, added] = child.try_emplace(std::uint64_t{node} << 16 | ids[i], nodes + 1);
+                nodes += added;
+                node = it->second;
+            }
+        }
+        std::printf("distinct run-sequence prefixes (trie nodes): %u of %llu runs (%.1f %%)\n", nodes,
+                    static_cast<unsigned long long>(cache.info.runs), 100.0 * nodes / cache.info.runs);
     }
 
     std::size_t next = 1;
@@ -143,31 +167,33 @@ int main(int argc, char** argv) {
     old.print("compute_many, one TF (per-call buffers, waits)");
     std::printf("ratio previous / new (median wall): %.2f, (median cpu): %.2f\n",
                 Stat::median(old.wall) / Stat::median(fresh.wall), Stat::median(old.cpu) / Stat::median(fresh.cpu));
-    measure(runs, [&](int) { run_single_tf(*engine.device_volume(), engine.config(), cache, *compact, tfs[next++ % tfs.size()]); })
-        .print("run_single_tf alone (queued, kept buffers)");
-    measure(runs, [&](int) {
-        run_single_tf(*engine.device_volume(), old_config, cache, *compact, tfs[next++ % tfs.size()]);
-    }).print("run_single_tf alone (per-call buffers, waits)");
-    // The walk kernel alone (launch and wait, the factors of the last TF): its wall and CPU time per TF.
-    {
-        const cl::Program program = runtime.program(
-            "single_tf.cl", population_build_options(volume, settings.interpolation, engine.config()));
-        VhSingleTfLaunch launch{};
-        launch.rays = static_cast<vh_int>(cache.info.rays);
-        launch.bins = settings.bins;
-        launch.pairs = static_cast<vh_int>(compact->pairs);
-        launch.fixed_scale = static_cast<vh_float>(cache.fixed_scale);
-        KernelLaunch walk(runtime, program, "single_tf_walk");
-        walk.args(compact->runs, cache.offsets, compact->pair_bin, compact->factor, launch, compact->sums,
-                  LocalMemory{page_padded(settings.bins * sizeof(cl_ulong))});
-        const LaunchRange range = population_range(engine.config(), cache.info.rays);
-        measure(runs, [&](int) { walk.run(range); }).print("single_tf_walk kernel alone");
+    // The two layouts interleaved: run_single_tf (tables, both kernels, readback) and the walk kernel alone.
+    Stat groups_call, per_ray_call, groups_walk, per_ray_walk;
+    for (int i = -3; i < runs; ++i) {
+        const bool keep = i >= 0;
+        for (int layout = 0; layout < 2; ++layout) {
+            const SingleTfCache& c = layout == 0 ? *compact : *per_ray;
+            double w0 = now_ms(), c0 = cpu_ms();
+            run_single_tf(*engine.device_volume(), engine.config(), cache, c, tfs[next++ % tfs.size()]);
+            if (keep) (layout == 0 ? groups_call : per_ray_call).add(now_ms() - w0, cpu_ms() - c0);
+            w0 = now_ms(), c0 = cpu_ms();
+            run_single_tf_walk_only(*engine.device_volume(), engine.config(), cache, c);
+            if (keep) (layout == 0 ? groups_walk : per_ray_walk).add(now_ms() - w0, cpu_ms() - c0);
+        }
     }
-    // The fixed cost: a call over one ray costs what the tables, launches, waits and readback cost.
+    groups_call.print("run_single_tf, ray groups");
+    per_ray_call.print("run_single_tf, one ray after the other");
+    groups_walk.print("walk kernel alone, ray groups");
+    per_ray_walk.print("walk kernel alone, one ray after other");
+    std::printf("ratio per-ray / groups (median cpu): run_single_tf %.2f, walk alone %.2f\n",
+                Stat::median(per_ray_call.cpu) / Stat::median(groups_call.cpu),
+                Stat::median(per_ray_walk.cpu) / Stat::median(groups_walk.cpu));
+    // The fixed cost: a call over one ray (the per-ray layout walks only the rays asked for) costs what the tables,
+    // launches, waits and readback cost.
     {
         RunCache empty = cache;
         empty.info.rays = 1;
-        measure(runs, [&](int) { run_single_tf(*engine.device_volume(), engine.config(), empty, *compact, tfs[next++ % tfs.size()]); })
+        measure(runs, [&](int) { run_single_tf(*engine.device_volume(), engine.config(), empty, *per_ray, tfs[next++ % tfs.size()]); })
             .print("run_single_tf of one ray (fixed cost)");
     }
     return 0;

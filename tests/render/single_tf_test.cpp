@@ -5,6 +5,7 @@
 
 #include "io/volume_reader.hpp"
 #include "render/histogram_engine.hpp"
+#include "render/single_tf.hpp"
 #include "support/cl_fixture.hpp"
 #include "support/test_support.hpp"
 
@@ -77,6 +78,57 @@ TEST(DatasetsSingleTf, EqualsThePopulationLaunchBitForBit) {
         expect_single_equals_population(volume, settings, {0, 0});
         settings.interpolation = Interpolation::Nearest;
         expect_single_equals_population(volume, settings, {40, -20});
+    }
+}
+
+// The walk over ray groups (single_tf_groups, the default layout) equals the walk one ray after the other
+// (single_tf_walk) bit for bit, sums and opacity, TF after TF on one compacted cache of each layout.
+void expect_groups_equal_per_ray(const Volume& volume, const HistogramSettings& settings, const View& view) {
+    HistogramEngine engine(test::runtime(), volume, default_kernel_config(test::runtime().info().type));
+    const auto tfs = single_tfs(settings.tf_entries, 11);
+    engine.compute_many({tfs[0]}, settings, view);
+    const RunCache& cache = engine.run_cache(settings, view);
+    const auto groups = compact_run_cache(*engine.device_volume(), cache);
+    const auto per_ray = compact_run_cache(*engine.device_volume(), cache, SingleTfLayout::PerRay);
+    ASSERT_TRUE(groups && per_ray);
+    ASSERT_EQ(groups->layout, SingleTfLayout::RayGroups);
+    EXPECT_GE(groups->walked_runs, cache.info.runs);
+    std::uint64_t total = 0;
+    for (std::size_t p = 0; p < tfs.size(); ++p) {
+        const PopulationSums a = run_single_tf(*engine.device_volume(), engine.config(), cache, *groups, tfs[p]);
+        const PopulationSums b = run_single_tf(*engine.device_volume(), engine.config(), cache, *per_ray, tfs[p]);
+        EXPECT_EQ(a.sums, b.sums) << "tf " << p << " view " << view.yaw << "," << view.pitch;
+        EXPECT_EQ(a.opacity, b.opacity) << "tf " << p;
+        for (std::uint64_t v : a.sums) total += v;
+    }
+    EXPECT_GT(total, 0u);  // not a comparison of zeros
+}
+
+TEST(SingleTf, RayGroupsEqualOneRayAfterTheOtherBitForBit) {
+    const Volume volume = read_volume((test::project_dir() / "data/neghip.nhdr").string());
+    for (Interpolation interpolation : {Interpolation::Trilinear, Interpolation::Nearest}) {
+        HistogramSettings settings;
+        settings.interpolation = interpolation;
+        settings.bins = 48;
+        settings.step = 0.7;
+        expect_groups_equal_per_ray(volume, settings, {25, 10});
+        expect_groups_equal_per_ray(volume, settings, {90, 45});
+        settings.bins = 32;
+        settings.step = 2.0;
+        settings.ray_spacing = 0.75;
+        expect_groups_equal_per_ray(volume, settings, {0, 0});
+    }
+}
+
+TEST(DatasetsSingleTf, RayGroupsEqualOneRayAfterTheOtherBitForBit) {
+    VISHIST_REQUIRE_DATASETS();
+    for (const char* name : {"engine/engine.nhdr", "cthead/CThead.nhdr"}) {
+        const Volume volume = read_volume(test::shared_data(name).string());
+        HistogramSettings settings;
+        expect_groups_equal_per_ray(volume, settings, {0, 0});
+        settings.ray_spacing = 2.0;
+        settings.interpolation = Interpolation::Nearest;
+        expect_groups_equal_per_ray(volume, settings, {40, -20});
     }
 }
 
