@@ -110,11 +110,14 @@ int main(int argc, char** argv) {
         const auto ids = read_buffer<cl_ushort>(runtime, per_ray->runs, cache.info.runs, "ids");
         const auto offsets = read_buffer<cl_ulong>(runtime, cache.offsets, cache.info.rays + 1, "offsets");
         const auto keys = read_buffer<cl_uint>(runtime, per_ray->pair_key, per_ray->pairs, "keys");
-        double visited = 0;
+        double visited = 0, walked = 0;
+        const auto grouped = read_buffer<cl_ushort>(runtime, compact->runs, compact->walked_runs, "grouped ids");
+        const auto groups = read_buffer<cl_uint>(runtime, compact->groups,
+                                                 compact->groups.getInfo<CL_MEM_SIZE>() / sizeof(cl_uint), "groups");
         const int sample = 10;
         for (int t = 0; t < sample; ++t) {
             const TfTable& tf = tfs[t];
-            std::vector<double> through(keys.size());
+            std::vector<double> through(keys.size() + 1, 1.0);  // + the groups' no-op pair
             for (std::size_t p = 0; p < keys.size(); ++p) {
                 const double a = tf.alpha[cache.partition.class_entry[keys[p] >> 16]];
                 through[p] = a >= 1.0 ? 0.0 : std::exp((keys[p] & 0xffff) * settings.step * std::log1p(-a));
@@ -128,10 +131,22 @@ int main(int argc, char** argv) {
                     if (tt < stop) break;
                 }
             }
+            // The ray groups: rows of 4 runs until every ray of the group has T < stop (checked every 8 rows, as
+            // single_tf_groups does), padding included.
+            for (std::size_t g = 0; 2 * g + 1 < groups.size() && compact->walked_runs > 1; ++g) {
+                double tg[4] = {1.0, 1.0, 1.0, 1.0};
+                for (cl_uint i = 0; i < groups[2 * g + 1]; ++i) {
+                    walked += 4;
+                    for (int k = 0; k < 4; ++k) tg[k] *= through[grouped[groups[2 * g] + i * 4 + k]];
+                    if ((i & 7) == 7 && std::max({tg[0], tg[1], tg[2], tg[3]}) < stop) break;
+                }
+            }
         }
         std::printf("runs visited per TF (mean of %d TFs): %.0f (%.1f per ray); bytes of runs %.1f MB, offsets %.1f MB\n",
                     sample, visited / sample, visited / sample / cache.info.rays, cache.info.runs * 2 / 1e6,
                     (cache.info.rays + 1) * 8 / 1e6);
+        std::printf("runs walked per TF over the ray groups (4 rays, stop checked every 8 rows, padding included): %.0f\n",
+                    walked / sample);
         // Prefix sharing: the distinct prefixes of the rays' run sequences (the nodes of their trie), which a walk
         // of the trie would visit once each instead of once per ray.
         std::unordered_map<std::uint64_t, std::uint32_t> child;

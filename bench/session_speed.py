@@ -76,6 +76,7 @@ def main():
     results["sweep_72"] = {"first_s": sweep_first, "new_tf_median_s": statistics.median(sweeps),
                            "speedup": sweep_first / statistics.median(sweeps), "full_kernel_s": sweep_full,
                            "speedup_over_full_kernel": sweep_full / statistics.median(sweeps)}
+    results["load_average_1min"] = os.getloadavg()[0]  # the machine may be shared: timings mean little when loaded
     print(json.dumps(results, indent=1))
     if out_json:
         with open(out_json, "w") as f:
