@@ -31,6 +31,9 @@ std::shared_ptr<const SingleTfCache> compact_run_cache(const DeviceVolume& volum
                                                        SingleTfLayout layout) {
     const auto t0 = Clock::now();
     ClRuntime& runtime = volume.runtime();
+    // RayGroups keeps kGroupRays copies of the local sums; a device with less local memory walks ray by ray.
+    const std::uint64_t group_local = std::uint64_t{kGroupRays} * cache.settings.bins * sizeof(cl_ulong);
+    if (layout == SingleTfLayout::RayGroups && group_local > runtime.info().local_memory) layout = SingleTfLayout::PerRay;
     const bool grouped = layout == SingleTfLayout::RayGroups;
     const std::uint64_t max_pairs = grouped ? kMaxPairs - 1 : kMaxPairs;  // RayGroups: one id for the no-op pair
     const std::vector<cl_uint> runs = read_buffer<cl_uint>(runtime, cache.runs, cache.info.runs, "runs");
@@ -54,7 +57,7 @@ std::shared_ptr<const SingleTfCache> compact_run_cache(const DeviceVolume& volum
     std::vector<cl_ushort> bins(keys.size());
     for (std::size_t p = 0; p < keys.size(); ++p)
         bins[p] = static_cast<cl_ushort>(cache.partition.class_bin[keys[p] >> 16]);
-    // The factors: the pairs' are rewritten per TF; RayGroups's padding pair (id `pairs`) is (1, 0) for good.
+    // The factors: the pairs' are rewritten per TF; the RayGroups padding pair (id `pairs`) is (1, 0) for good.
     std::vector<cl_double> factors(2 * (out->pairs + 1), 0.0);
     factors[2 * out->pairs] = 1.0;
     if (grouped) {
