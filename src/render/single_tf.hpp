@@ -40,6 +40,8 @@ struct SingleTfCache {
 
 // Whether `cache` can be compacted: at most 65536 distinct pairs (ids are 16 bits; 65535 for RayGroups, which needs
 // one more id for its padding). Returns nullptr when it cannot (the population path then serves one TF too).
+// RayGroups becomes PerRay where the device's local memory cannot hold the groups' copies of the sums (the returned
+// cache's `layout` says which).
 std::shared_ptr<const SingleTfCache> compact_run_cache(const DeviceVolume& volume, const RunCache& cache,
                                                        SingleTfLayout layout = SingleTfLayout::RayGroups);
 
