@@ -1,6 +1,6 @@
 // The histogram kernels against the independent plain C loop ../shared/peers/cref.c, side by side in one run on the
 // same volume, rays and samples (cref.c's own scene: a 256^3 synthetic volume, 256 x 256 rays of 256 samples, its
-// axis and oblique views, its 256-bin TF). Contenders: cref.c (when the file exists at configure time), visibility.cl,
+// axis and oblique views plus views along +x and +y, its 256-bin TF). Contenders: cref.c (when the file exists at configure time), visibility.cl,
 // visibility_packet.cl with and without hardware gathers, and the sampling-only ceiling. bench/cref_ratios.py runs
 // this with interleaved repetitions and prints the median ratios (docs/performance.md).
 #include <benchmark/benchmark.h>
@@ -101,17 +101,33 @@ std::vector<float> cref_tf() {
 struct CrefView {
     float o[3], du[3], dv[3], d[3];
 };
-CrefView cref_view(bool oblique) {
-    const float yaw = oblique ? 30.f : 0.f, pitch = oblique ? 20.f : 0.f;
-    const float ya = yaw * static_cast<float>(M_PI) / 180, pa = pitch * static_cast<float>(M_PI) / 180;
+// Views: 0 cref.c's axis view (along +z), 1 its oblique view (yaw 30, pitch 20), 2 along +x (yaw 90), 3 along +y
+// (pitch -90). sin and cos are exact at multiples of 90 degrees, so the x and y views are exactly axis-aligned.
+constexpr int kViewCount = 4;
+void sin_cos(int degrees, float& s, float& c) {
+    if (degrees % 90 == 0) {
+        const int quarter = ((degrees / 90) % 4 + 4) % 4;
+        s = quarter == 1 ? 1.f : quarter == 3 ? -1.f : 0.f;
+        c = quarter == 0 ? 1.f : quarter == 2 ? -1.f : 0.f;
+        return;
+    }
+    const float radians = static_cast<float>(degrees) * static_cast<float>(M_PI) / 180;
+    s = std::sin(radians);
+    c = std::cos(radians);
+}
+CrefView cref_view(int view) {
+    const int yaw[kViewCount] = {0, 30, 90, 0}, pitch[kViewCount] = {0, 20, 0, -90};
+    float sy, cy, sp, cp;
+    sin_cos(yaw[view], sy, cy);
+    sin_cos(pitch[view], sp, cp);
     const float b[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
     float r[3][3];
     for (int k = 0; k < 3; k++) {
         const float x = b[k][0], y = b[k][1], z = b[k][2];
-        const float y1 = y * std::cos(pa) - z * std::sin(pa), z1 = y * std::sin(pa) + z * std::cos(pa);
-        r[k][0] = x * std::cos(ya) + z1 * std::sin(ya);
+        const float y1 = y * cp - z * sp, z1 = y * sp + z * cp;
+        r[k][0] = x * cy + z1 * sy;
         r[k][1] = y1;
-        r[k][2] = -x * std::sin(ya) + z1 * std::cos(ya);
+        r[k][2] = -x * sy + z1 * cy;
     }
     CrefView v{};
     const float c = (kEdge - 1) * 0.5f, sc = static_cast<float>(kEdge) / kWidth, h = (kWidth - 1) * 0.5f * sc;
@@ -132,8 +148,8 @@ void split(double value, float& hi, float& lo) {
 
 // The same rays for the kernels: ray (a, b) starts half a step before cref.c's sample 0, so sample k lies at
 // start + (k + 1/2) d = cref.c's sample k.
-VisibilityInputs kernel_inputs(bool wide, bool nearest, bool oblique, const KernelConfig& config) {
-    const CrefView c = cref_view(oblique);
+VisibilityInputs kernel_inputs(bool wide, bool nearest, int view, const KernelConfig& config) {
+    const CrefView c = cref_view(view);
     VisibilityInputs in;
     VhView v{};
     for (int i = 0; i < 3; ++i) {
@@ -184,13 +200,14 @@ KernelConfig variant_config(int variant) {
     return config;
 }
 
-// args: variant, u16, nearest, oblique
+// args: variant, u16, nearest, view (0 axis-z, 1 oblique, 2 axis-x, 3 axis-y)
 void BM_Kernel(benchmark::State& state) {
-    const bool wide = state.range(1), nearest = state.range(2), oblique = state.range(3);
+    const bool wide = state.range(1), nearest = state.range(2);
+    const int view = static_cast<int>(state.range(3));
     const KernelConfig config = variant_config(static_cast<int>(state.range(0)));
     const auto volume = device_cube(wide);
     const Interpolation interpolation = nearest ? Interpolation::Nearest : Interpolation::Trilinear;
-    const VisibilityInputs in = kernel_inputs(wide, nearest, oblique, config);
+    const VisibilityInputs in = kernel_inputs(wide, nearest, view, config);
     VisibilitySums sums = run_visibility_histogram(*volume, config, interpolation, in);  // warm-up: program build
     const double per_run = static_cast<double>(std::accumulate(sums.counts.begin(), sums.counts.end(), std::uint64_t{0}));
     double seconds = 0, samples = 0, cpu = 0;
@@ -206,19 +223,20 @@ void BM_Kernel(benchmark::State& state) {
     state.counters["samples"] = per_run;
 }
 BENCHMARK(BM_Kernel)
-    ->ArgNames({"variant", "u16", "nearest", "oblique"})
-    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}, {0, 1}, {0, 1}})
+    ->ArgNames({"variant", "u16", "nearest", "view"})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5}, {0, 1}, {0, 1}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(0.5);
 
 // The sampling-only kernel of visibility.cl on the same rays (no classification, no histogram): a ceiling.
 void BM_SamplingOnly(benchmark::State& state) {
-    const bool nearest = state.range(0), oblique = state.range(1);
+    const bool nearest = state.range(0);
+    const int view = static_cast<int>(state.range(1));
     const KernelConfig config = variant_config(0);
     const auto volume = device_cube(false);
     const Interpolation interpolation = nearest ? Interpolation::Nearest : Interpolation::Trilinear;
-    const VisibilityInputs in = kernel_inputs(false, nearest, oblique, config);
+    const VisibilityInputs in = kernel_inputs(false, nearest, view, config);
     const VisibilitySums sums = run_visibility_histogram(*volume, config, interpolation, in);
     const double per_run = static_cast<double>(std::accumulate(sums.counts.begin(), sums.counts.end(), std::uint64_t{0}));
     run_sample_only(*volume, config, interpolation, in.views[0], in.launch);
@@ -232,8 +250,8 @@ void BM_SamplingOnly(benchmark::State& state) {
     state.counters["Msamples/cpu_s"] = per_run * static_cast<double>(state.iterations()) / cpu / 1e6;
 }
 BENCHMARK(BM_SamplingOnly)
-    ->ArgNames({"nearest", "oblique"})
-    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"nearest", "view"})
+    ->ArgsProduct({{0, 1}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(0.5);
@@ -242,9 +260,10 @@ BENCHMARK(BM_SamplingOnly)
 // cref.c's own march (OpenMP, all cores) on the same volume, rays and TF; samples per second as it counts them
 // (inside [0, n-1]^3, the kernels count [-1/2, n-1/2]^3: 0.4% more on the oblique view).
 void BM_Cref(benchmark::State& state) {
-    const bool wide = state.range(0), nearest = state.range(1), oblique = state.range(2);
+    const bool wide = state.range(0), nearest = state.range(1);
+    const int view = static_cast<int>(state.range(2));
     const Volume& volume = cube(wide);
-    const CrefView v = cref_view(oblique);
+    const CrefView v = cref_view(view);
     const std::vector<float> tf = cref_tf();
     std::vector<long long> hist(kBins), counts(kBins);
     auto run = [&] {
@@ -268,8 +287,8 @@ void BM_Cref(benchmark::State& state) {
     state.counters["samples"] = samples / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_Cref)
-    ->ArgNames({"u16", "nearest", "oblique"})
-    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
+    ->ArgNames({"u16", "nearest", "view"})
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(0.5);

@@ -12,6 +12,7 @@ import subprocess
 import sys
 import tempfile
 
+VIEWS = ("axis-z", "oblique", "axis-x", "axis-y")  # bench_cref's view argument
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -54,11 +55,11 @@ def report(args, runs):
         name = run["run_name"].split("/min_time")[0].split("/real_time")[0]
         rates.setdefault(name, []).append(run[args.counter])
     medians = {name: statistics.median(values) for name, values in rates.items()}
-    contenders = {"cref": "BM_Cref/u16:{u}/nearest:{n}/oblique:{o}",
-                  "scalar": "BM_Kernel/variant:0/u16:{u}/nearest:{n}/oblique:{o}",
-                  "packet": "BM_Kernel/variant:1/u16:{u}/nearest:{n}/oblique:{o}",
-                  "packet_no_gather": "BM_Kernel/variant:2/u16:{u}/nearest:{n}/oblique:{o}",
-                  "sampling_only": "BM_SamplingOnly/nearest:{n}/oblique:{o}"}
+    contenders = {"cref": "BM_Cref/u16:{u}/nearest:{n}/view:{o}",
+                  "scalar": "BM_Kernel/variant:0/u16:{u}/nearest:{n}/view:{o}",
+                  "packet": "BM_Kernel/variant:1/u16:{u}/nearest:{n}/view:{o}",
+                  "packet_no_gather": "BM_Kernel/variant:2/u16:{u}/nearest:{n}/view:{o}",
+                  "sampling_only": "BM_SamplingOnly/nearest:{n}/view:{o}"}
     rows = []
     print(f"median of {args.repetitions} interleaved repetitions, {args.counter}")
     print("| case | cref.c | visibility.cl | packet | packet, no gathers | sampling-only | packet / cref | "
@@ -66,18 +67,18 @@ def report(args, runs):
     print("|---|---|---|---|---|---|---|---|---|")
     for u in (0, 1):
         for n in (0, 1):
-            for o in (0, 1):
+            for o in (0, 2, 3, 1):
                 got = {k: medians.get(v.format(u=u, n=n, o=o)) for k, v in contenders.items()}
                 if u == 1:
                     got["sampling_only"] = None  # the ceiling is measured on uint8 only
                 if got["scalar"] is None and got["packet"] is None:
                     continue
                 ratio = lambda a, b: (got[a] / got[b]) if got[a] and got[b] else None
-                row = {"u16": u, "nearest": n, "oblique": o, **got, "packet_over_cref": ratio("packet", "cref"),
+                row = {"u16": u, "nearest": n, "view": VIEWS[o], **got, "packet_over_cref": ratio("packet", "cref"),
                        "scalar_over_cref": ratio("scalar", "cref"), "packet_over_scalar": ratio("packet", "scalar")}
                 rows.append(row)
                 fmt = lambda x, d=1: "–" if x is None else f"{x:.{d}f}"
-                case = f"{'u16' if u else 'u8'} {'nearest' if n else 'trilinear'} {'oblique' if o else 'axis'}"
+                case = f"{'u16' if u else 'u8'} {'nearest' if n else 'trilinear'} {VIEWS[o]}"
                 print(f"| {case} | {fmt(got['cref'])} | {fmt(got['scalar'])} | {fmt(got['packet'])} | "
                       f"{fmt(got['packet_no_gather'])} | {fmt(got['sampling_only'])} | "
                       f"{fmt(row['packet_over_cref'], 2)} | {fmt(row['scalar_over_cref'], 2)} | "

@@ -156,6 +156,83 @@ inline uint lane_bits(lane_int mask) {
 #endif
 }
 
+/* The axis a packet runs along (docs/performance.md, "Packets of rays", axis packets): where the rays have no step
+   across one axis and every lane starts at the same coordinate along it, every lane samples the same coordinate along
+   the axis at step k and its position across the axis never changes, so the across-axis cell, weights and index are
+   computed once per packet and only the along-axis part once per step (a scalar for all 16 lanes). */
+#define VH_AXIS_NONE 0
+#define VH_AXIS_X 1
+#define VH_AXIS_Y 2
+#define VH_AXIS_Z 3
+
+/* Voxels per 32-bit word of the x-axis word cache (integer voxels; the float path reads each voxel directly). */
+#define VH_WORD_VOXELS (4 / (int)sizeof(VOXEL_T))
+
+#if !defined(VH_VOXEL_FLOAT)
+/* The voxel `shift` bits up in each lane's 32-bit word, as an int (what voxel_int / voxel_pair give for it). */
+inline lane_int word_voxel_int(lane_int word, int shift) {
+#if defined(VH_VOXEL_UCHAR)
+    return (word >> shift) & 0xff;
+#elif defined(VH_VOXEL_USHORT)
+    return (word >> shift) & 0xffff;
+#else
+    return ((word >> shift) << 16) >> 16;
+#endif
+}
+#endif
+
+/* The x-interpolated value of row r, as sample_field computes it: mad(wx, c1 - c0, c0) of the voxel and its +x one. */
+inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, int count, lane_float wx) {
+    lane_float c0, c1;
+    voxel_pair(volume, r, sx, count, &c0, &c1);
+    return mad(wx, c1 - c0, c0);
+}
+
+/* One step of a lane-packet march after sampling: classification (or the value class), the run of each lane, early
+   termination and compositing, exactly as in visibility.cl's march_ray. Uses the march state of march_packet. */
+#if VH_CLASS_LUT
+#define VH_CLASSIFY_STEP(VALUE_CLASS)                                                                              \
+    const lane_int entry = (VALUE_CLASS) & 0xffff, bin = ((VALUE_CLASS) >> 16) & 0xffff;
+#else
+#define VH_CLASSIFY_STEP(F)                                                                                        \
+    const lane_float rel = (F) - lo;                                                                               \
+    const lane_int entry = classify_lanes(rel, entry_factor, span, entries - 1);                                   \
+    const lane_int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift                                       \
+                                                : classify_lanes(rel, bin_factor, span, bins - 1);
+#endif
+#define VH_COMPOSITE_STEP()                                                                                        \
+    {                                                                                                              \
+        /* A lane whose bin changes closes its run (visibility.cl: flush_run) and starts a new one. */             \
+        const lane_int change = active & (bin != run_bin);                                                         \
+        if (lane_bits(change)) {                                                                                   \
+            const uint flush = lane_bits(change & (run_bin >= 0));                                                 \
+            if (flush) flush_lanes(local_sum, local_count, flush, run_bin, run_sum, run_count, fixed_scale);       \
+            run_bin = select(run_bin, bin, change);                                                                \
+            run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));                                   \
+            run_count = select(run_count, (lane_int)(0), change);                                                  \
+        }                                                                                                          \
+        run_count -= active; /* active is -1 per counting lane */                                                  \
+        lane_int composite = active & live;                                                                        \
+        /* early termination, tested before the sample: the lane stops compositing but goes on counting */         \
+        const lane_int stopping = composite & convert_int16(transmittance < ert);                                  \
+        live &= ~stopping;                                                                                         \
+        terminated |= stopping;                                                                                    \
+        composite &= ~stopping;                                                                                    \
+        if (launch->tf_row_kind == VH_TF_PER_SLICE)                                                                \
+            tf_row_ptr = (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries);             \
+        const lane_int pair = entry << 1;                                                                          \
+        const lane_real alpha = gather_doubles(tf_row_ptr, pair), keep = gather_doubles(tf_row_ptr, pair + 1);     \
+        const long16 composite_wide = convert_long16(composite);                                                   \
+        composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));      \
+        run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                                \
+        transmittance = select(transmittance, transmittance * keep, composite_wide);                               \
+    }
+
+/* The start of step k of the packet's sample loop: the lanes that count it and the sample's ray parameter. */
+#define VH_STEP_BEGIN                                                                                              \
+    const lane_int active = (first <= k) & (k <= last);                                                            \
+    const double kk = (double)k + 0.5;
+
 /* Marches the 16 rays of the packet whose lane 0 is ray (a0, b0) (lane l: a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)
    and adds their runs to the work-item's histogram. */
 inline void march_packet(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
@@ -200,174 +277,273 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     const int tf_row = launch->tf_row_kind == VH_TF_PER_VIEW ? min(v->view_index, launch->tf_rows - 1) : 0;
     __global const double* tf_row_ptr = (__global const double*)(tf + (size_t)tf_row * entries);
     const int count = dims.x * dims.y * dims.z;
-#if !VH_NEAREST
-    const int3 top_cell = max(dims - 2, (int3)(0));
+    /* index strides of the +1 neighbour along x, y, z (0 on a one-voxel axis) */
     const int sx = dims.x > 1 ? 1 : 0, sy = dims.y > 1 ? dims.x : 0, sz = dims.z > 1 ? dims.x * dims.y : 0;
-#endif
 #if VH_PREFETCH
     /* VH_PREFETCH steps of the ray in voxel indices, rounded (only where to prefetch: no value depends on it) */
     const int ahead = (int)rint(VH_PREFETCH * step.x) +
                       dims.x * ((int)rint(VH_PREFETCH * step.y) + dims.y * (int)rint(VH_PREFETCH * step.z));
 #endif
-
-#if VH_NEAREST
-    /* Axis-z packets (as for trilinear below): the lanes' x, y voxel stays fixed along the ray and every lane is in the
-       same z voxel at step k, so the index is the fixed xy part plus the step's slice, and a step that stays in the
-       slice reuses the previous step's value class. Same integer results as the general path. */
-    const bool along_z = step.x == 0.0 && step.y == 0.0 && all(sz0 == (lane_real)(sz0.s0));
-    lane_int cell_xy = (lane_int)(0);
-    if (along_z) {
-        const double kk = (double)k_lo + 0.5;
-        const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y;
-        const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
-        const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
-        cell_xy = ix + dims.x * iy;
-    }
-    const double sz0_uniform = sz0.s0;
-    int slice_iz = INT_MIN;
-#if VH_CLASS_LUT
-    lane_int slice_class = (lane_int)(0);
-#endif
-#endif
-#if !VH_NEAREST
-    /* Axis-z packets (no x or y step, one start z for every lane: a view straight along the z axis): every lane
-       samples the same z at step k and its x, y, the x/y weights and the xy cell stay fixed along the ray. The
-       x-then-y interpolated values of the cell's two z planes are kept, so a step that stays in the cell gathers
-       nothing and a step into the next cell gathers the one new plane (2 gathers instead of 4). Each value comes
-       from the same operations on the same operands as in the general path, so the histograms do not change. */
-    const bool along_z = step.x == 0.0 && step.y == 0.0 && all(sz0 == (lane_real)(sz0.s0));
-    lane_int cell_xy = (lane_int)(0);
-    lane_float wx_z = (lane_float)(0.0f), wy_z = (lane_float)(0.0f);
-    if (along_z) {
-        const double kk = (double)k_lo + 0.5;
-        const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y;
-        const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1));
-        const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y);
-        wx_z = convert_float16(ccx - convert_double16(ix));
-        wy_z = convert_float16(ccy - convert_double16(iy));
-        cell_xy = ix + dims.x * iy;
-    }
-    const double sz0_uniform = sz0.s0;
-    int plane_iz = INT_MIN;
-    lane_float plane0 = (lane_float)(0.0f), plane1 = (lane_float)(0.0f);
-#endif
+    const int axis = step.x == 0.0 && step.y == 0.0 && all(sz0 == (lane_real)(sz0.s0))   ? VH_AXIS_Z
+                     : step.x == 0.0 && step.z == 0.0 && all(sy0 == (lane_real)(sy0.s0)) ? VH_AXIS_Y
+                     : step.y == 0.0 && step.z == 0.0 && all(sx0 == (lane_real)(sx0.s0)) ? VH_AXIS_X
+                                                                                         : VH_AXIS_NONE;
+    /* The lanes' positions at step k_lo: across an axis they are those of every step (a zero step adds kk * 0). */
+    const double kk_lo = (double)k_lo + 0.5;
+    const lane_real cx_lo = sx0 + kk_lo * step.x, cy_lo = sy0 + kk_lo * step.y, cz_lo = sz0 + kk_lo * step.z;
+    /* the start and step along the axis, and the index stride of one voxel along it */
+    const double axis_start = axis == VH_AXIS_X ? sx0.s0 : axis == VH_AXIS_Y ? sy0.s0 : sz0.s0;
+    const double axis_step = axis == VH_AXIS_X ? step.x : axis == VH_AXIS_Y ? step.y : step.z;
+    const int axis_dim = axis == VH_AXIS_X ? dims.x : axis == VH_AXIS_Y ? dims.y : dims.z;
+    const int axis_stride = axis == VH_AXIS_X ? 1 : axis == VH_AXIS_Y ? dims.x : dims.x * dims.y;
 
     lane_real transmittance = (lane_real)(1.0), run_sum = (lane_real)(0.0);
     lane_int run_bin = (lane_int)(-1), run_count = (lane_int)(0);
     lane_int live = (lane_int)(-1), terminated = (lane_int)(0);
-    for (int k = k_lo; k <= k_hi; ++k) {
-        const lane_int active = (first <= k) & (k <= last);
-        const double kk = (double)k + 0.5;
-        const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
+
 #if VH_NEAREST
-        /* nearest_index: c >= -0.5 inside the box, so truncation is floor */
-        lane_int index;
-        bool same_slice = false;
-        if (along_z) {
-            const int iz = clamp((int)fmax(sz0_uniform + kk * step.z + 0.5, 0.0), 0, dims.z - 1);
-            same_slice = iz == slice_iz;
-            slice_iz = iz;
-            index = cell_xy + dims.x * dims.y * iz;
-        } else {
+    /* nearest_index: c >= -0.5 inside the box, so truncation is floor */
+    if (axis != VH_AXIS_NONE) {
+        /* index = the lanes' fixed across-axis part + the step's voxel along the axis; a step that stays in the voxel
+           reuses the previous step's value (class). Same integer results as the general path. */
+        const lane_int ix = clamp(convert_int16(fmax(cx_lo + 0.5, 0.0)), 0, dims.x - 1);
+        const lane_int iy = clamp(convert_int16(fmax(cy_lo + 0.5, 0.0)), 0, dims.y - 1);
+        const lane_int iz = clamp(convert_int16(fmax(cz_lo + 0.5, 0.0)), 0, dims.z - 1);
+        const lane_int cell = (axis == VH_AXIS_X ? (lane_int)(0) : ix) +
+                              dims.x * ((axis == VH_AXIS_Y ? (lane_int)(0) : iy) +
+                                        dims.y * (axis == VH_AXIS_Z ? (lane_int)(0) : iz));
+        int voxel_i = -1;
+#if VH_CLASS_LUT
+        lane_int value_class = (lane_int)(0);
+        /* x axis: the 32-bit word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
+        lane_int word = (lane_int)(0);
+        int word_x = INT_MIN / 2;
+        for (int k = k_lo; k <= k_hi; ++k) {
+            VH_STEP_BEGIN
+            const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            if (i != voxel_i) {
+                voxel_i = i;
+                const lane_int index = cell + axis_stride * i;
+#if VH_PREFETCH
+                if (axis != VH_AXIS_X) prefetch_rows(volume, index + ahead, dims.x, count);
+#endif
+                lane_int voxel;
+                if (axis == VH_AXIS_X && i >= word_x && i < word_x + VH_WORD_VOXELS) {
+                    voxel = word_voxel_int(word, (i - word_x) * (int)(8 * sizeof(VOXEL_T)));
+                } else if (axis == VH_AXIS_X && !lane_bits(index > (lane_int)(count - VH_WORD_VOXELS))) {
+                    word = gather_words(volume, index * (int)sizeof(VOXEL_T));
+                    word_x = i;
+                    voxel = word_voxel_int(word, 0);
+                } else {
+                    voxel = voxel_int(volume, index, count);
+                }
+                value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
+            }
+            VH_CLASSIFY_STEP(value_class)
+            VH_COMPOSITE_STEP()
+        }
+#else
+        lane_float f = (lane_float)(0.0f);
+        for (int k = k_lo; k <= k_hi; ++k) {
+            VH_STEP_BEGIN
+            const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            if (i != voxel_i) {
+                voxel_i = i;
+                const lane_int index = cell + axis_stride * i;
+#if VH_PREFETCH
+                prefetch_rows(volume, index + ahead, dims.x, count);
+#endif
+                lane_float unused;
+                voxel_pair(volume, index, 0, count, &f, &unused);
+            }
+            VH_CLASSIFY_STEP(f)
+            VH_COMPOSITE_STEP()
+        }
+#endif
+    } else {
+        for (int k = k_lo; k <= k_hi; ++k) {
+            VH_STEP_BEGIN
+            const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
             const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
             const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
             const lane_int iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);
-            index = ix + dims.x * (iy + dims.y * iz);
-        }
+            const lane_int index = ix + dims.x * (iy + dims.y * iz);
 #if VH_PREFETCH
-        prefetch_rows(volume, index + ahead, dims.x, count);
+            prefetch_rows(volume, index + ahead, dims.x, count);
 #endif
 #if VH_CLASS_LUT
-        if (!same_slice)
-            slice_class = gather_words(class_lut, (voxel_int(volume, index, count) + VH_LUT_OFFSET) << 2);
-        const lane_int value_class = slice_class;
-        const lane_int entry = value_class & 0xffff, bin = (value_class >> 16) & 0xffff;
+            const lane_int value_class = gather_words(class_lut, (voxel_int(volume, index, count) + VH_LUT_OFFSET) << 2);
+            VH_CLASSIFY_STEP(value_class)
 #else
-        lane_float f, unused;
-        voxel_pair(volume, index, 0, count, &f, &unused);
+            lane_float f, unused;
+            voxel_pair(volume, index, 0, count, &f, &unused);
+            VH_CLASSIFY_STEP(f)
 #endif
-#else
-        lane_float f;
-        if (along_z) {
-            const double cz = sz0_uniform + kk * step.z;
-            const double ccz = clamp(cz, 0.0, (double)(dims.z - 1));
+            VH_COMPOSITE_STEP()
+        }
+    }
+#else /* trilinear: sample_field */
+    const int3 top_cell = max(dims - 2, (int3)(0));
+    /* the lanes' clamped coordinates, cells and weights across the axis (fixed along an axis packet) */
+    const lane_real ccx_lo = clamp(cx_lo, 0.0, (double)(dims.x - 1)), ccy_lo = clamp(cy_lo, 0.0, (double)(dims.y - 1)),
+                    ccz_lo = clamp(cz_lo, 0.0, (double)(dims.z - 1));
+    const lane_int ix_lo = min(convert_int16(ccx_lo), top_cell.x), iy_lo = min(convert_int16(ccy_lo), top_cell.y),
+                   iz_lo = min(convert_int16(ccz_lo), top_cell.z);
+    const lane_float wx_lo = convert_float16(ccx_lo - convert_double16(ix_lo)),
+                     wy_lo = convert_float16(ccy_lo - convert_double16(iy_lo)),
+                     wz_lo = convert_float16(ccz_lo - convert_double16(iz_lo));
+    if (axis == VH_AXIS_Z) {
+        /* The x-then-y interpolated values of the cell's two z planes are kept: a step that stays in the cell
+           gathers nothing, a step into the next cell (either way) gathers the one new plane. */
+        const lane_int cell = ix_lo + dims.x * iy_lo;
+        int plane_iz = -2;
+        lane_float plane0 = (lane_float)(0.0f), plane1 = (lane_float)(0.0f);
+        for (int k = k_lo; k <= k_hi; ++k) {
+            VH_STEP_BEGIN
+            const double ccz = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.z - 1));
             const int iz = min((int)ccz, top_cell.z);
             const float wz = (float)(ccz - (double)iz);
             if (iz != plane_iz) {
-                const lane_int base = cell_xy + dims.x * dims.y * iz;
+                const lane_int base = cell + dims.x * dims.y * iz;
 #if VH_PREFETCH
                 prefetch_rows(volume, base + ahead, sy + sz, count);
 #endif
-                lane_float c000, c100, c010, c110, c001, c101, c011, c111;
-                if (iz == plane_iz + 1 && sz != 0) {
+                if (iz == plane_iz + 1) {
                     plane0 = plane1;
                 } else {
-                    voxel_pair(volume, base, sx, count, &c000, &c100);
-                    voxel_pair(volume, base + sy, sx, count, &c010, &c110);
-                    const lane_float c00 = mad(wx_z, c100 - c000, c000), c10 = mad(wx_z, c110 - c010, c010);
-                    plane0 = mad(wy_z, c10 - c00, c00);
+                    const lane_float c00 = row_lerp(volume, base, sx, count, wx_lo),
+                                     c10 = row_lerp(volume, base + sy, sx, count, wx_lo);
+                    if (iz == plane_iz - 1) plane1 = plane0;
+                    plane0 = mad(wy_lo, c10 - c00, c00);
                 }
-                voxel_pair(volume, base + sz, sx, count, &c001, &c101);
-                voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
-                const lane_float c01 = mad(wx_z, c101 - c001, c001), c11 = mad(wx_z, c111 - c011, c011);
-                plane1 = mad(wy_z, c11 - c01, c01);
+                if (iz != plane_iz - 1) {
+                    const lane_float c01 = row_lerp(volume, base + sz, sx, count, wx_lo),
+                                     c11 = row_lerp(volume, base + sy + sz, sx, count, wx_lo);
+                    plane1 = mad(wy_lo, c11 - c01, c01);
+                }
                 plane_iz = iz;
             }
-            f = mad((lane_float)(wz), plane1 - plane0, plane0);
-        } else {
-        /* sample_field, trilinear */
-        const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
-                        ccz = clamp(cz, 0.0, (double)(dims.z - 1));
-        const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y),
-                       iz = min(convert_int16(ccz), top_cell.z);
-        const lane_float wx = convert_float16(ccx - convert_double16(ix)), wy = convert_float16(ccy - convert_double16(iy)),
-                         wz = convert_float16(ccz - convert_double16(iz));
-        const lane_int base = ix + dims.x * (iy + dims.y * iz);
+            const lane_float f = mad((lane_float)(wz), plane1 - plane0, plane0);
+            VH_CLASSIFY_STEP(f)
+            VH_COMPOSITE_STEP()
+        }
+    } else if (axis == VH_AXIS_Y) {
+        /* The x-interpolated values of the cell's four rows (y0, y1 at z0 and z1) are kept: a step into the next
+           cell along y (either way) moves two of them and gathers the two new rows. */
+        const lane_int cell = ix_lo + dims.x * dims.y * iz_lo;
+        int line_iy = -2;
+        lane_float c00 = (lane_float)(0.0f), c10 = c00, c01 = c00, c11 = c00;
+        for (int k = k_lo; k <= k_hi; ++k) {
+            VH_STEP_BEGIN
+            const double ccy = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.y - 1));
+            const int iy = min((int)ccy, top_cell.y);
+            const float wy = (float)(ccy - (double)iy);
+            if (iy != line_iy) {
+                const lane_int base = cell + dims.x * iy;
 #if VH_PREFETCH
-        prefetch_rows(volume, base + ahead, sy + sz, count);
+                prefetch_rows(volume, base + ahead, sy + sz, count);
 #endif
-        lane_float c000, c100, c010, c110, c001, c101, c011, c111;
-        voxel_pair(volume, base, sx, count, &c000, &c100);
-        voxel_pair(volume, base + sy, sx, count, &c010, &c110);
-        voxel_pair(volume, base + sz, sx, count, &c001, &c101);
-        voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
-        const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
-        const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
-        const lane_float c0 = mad(wy, c10 - c00, c00), c1 = mad(wy, c11 - c01, c01);
-        f = mad(wz, c1 - c0, c0);
+                if (iy == line_iy + 1) {
+                    c00 = c10;
+                    c01 = c11;
+                } else {
+                    if (iy == line_iy - 1) {
+                        c10 = c00;
+                        c11 = c01;
+                    }
+                    c00 = row_lerp(volume, base, sx, count, wx_lo);
+                    c01 = row_lerp(volume, base + sz, sx, count, wx_lo);
+                }
+                if (iy != line_iy - 1) {
+                    c10 = row_lerp(volume, base + sy, sx, count, wx_lo);
+                    c11 = row_lerp(volume, base + sy + sz, sx, count, wx_lo);
+                }
+                line_iy = iy;
+            }
+            const lane_float c0 = mad((lane_float)(wy), c10 - c00, c00), c1 = mad((lane_float)(wy), c11 - c01, c01);
+            const lane_float f = mad(wz_lo, c1 - c0, c0);
+            VH_CLASSIFY_STEP(f)
+            VH_COMPOSITE_STEP()
         }
+    } else if (axis == VH_AXIS_X) {
+        /* The x weight and cell are one scalar per step; integer voxels come from a cache of each row's 32-bit word
+           (voxels word_x .. word_x + VH_WORD_VOXELS - 1: a byte volume gathers once per three cells). */
+        const lane_int cell = dims.x * (iy_lo + dims.y * iz_lo);
+#if !defined(VH_VOXEL_FLOAT)
+        lane_int w00 = (lane_int)(0), w10 = w00, w01 = w00, w11 = w00;
+        int word_x = INT_MIN / 2;
 #endif
-#if !VH_CLASS_LUT
-        const lane_float rel = f - lo;
-        const lane_int entry = classify_lanes(rel, entry_factor, span, entries - 1);
-        const lane_int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift
-                                                    : classify_lanes(rel, bin_factor, span, bins - 1);
+        for (int k = k_lo; k <= k_hi; ++k) {
+            VH_STEP_BEGIN
+            const double ccx = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.x - 1));
+            const int ix = min((int)ccx, top_cell.x);
+            const lane_float wx = (lane_float)((float)(ccx - (double)ix));
+            const lane_int base = cell + ix;
+            lane_float c000, c100, c010, c110, c001, c101, c011, c111;
+#if !defined(VH_VOXEL_FLOAT)
+            if (!(ix >= word_x && ix + sx < word_x + VH_WORD_VOXELS) &&
+                !lane_bits(base + (sy + sz) > (lane_int)(count - VH_WORD_VOXELS))) {
+                const lane_int offset = base * (int)sizeof(VOXEL_T);
+                w00 = gather_words(volume, offset);
+                w10 = gather_words(volume, offset + sy * (int)sizeof(VOXEL_T));
+                w01 = gather_words(volume, offset + sz * (int)sizeof(VOXEL_T));
+                w11 = gather_words(volume, offset + (sy + sz) * (int)sizeof(VOXEL_T));
+                word_x = ix;
+            }
+            if (ix >= word_x && ix + sx < word_x + VH_WORD_VOXELS) {
+                const int bits = (int)(8 * sizeof(VOXEL_T)), s0 = (ix - word_x) * bits, s1 = (ix + sx - word_x) * bits;
+                c000 = convert_float16(word_voxel_int(w00, s0));
+                c100 = convert_float16(word_voxel_int(w00, s1));
+                c010 = convert_float16(word_voxel_int(w10, s0));
+                c110 = convert_float16(word_voxel_int(w10, s1));
+                c001 = convert_float16(word_voxel_int(w01, s0));
+                c101 = convert_float16(word_voxel_int(w01, s1));
+                c011 = convert_float16(word_voxel_int(w11, s0));
+                c111 = convert_float16(word_voxel_int(w11, s1));
+            } else
 #endif
-        /* A lane whose bin changes closes its run (visibility.cl: flush_run) and starts a new one. */
-        const lane_int change = active & (bin != run_bin);
-        if (lane_bits(change)) {
-            const uint flush = lane_bits(change & (run_bin >= 0));
-            if (flush) flush_lanes(local_sum, local_count, flush, run_bin, run_sum, run_count, fixed_scale);
-            run_bin = select(run_bin, bin, change);
-            run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));
-            run_count = select(run_count, (lane_int)(0), change);
+            {
+                voxel_pair(volume, base, sx, count, &c000, &c100);
+                voxel_pair(volume, base + sy, sx, count, &c010, &c110);
+                voxel_pair(volume, base + sz, sx, count, &c001, &c101);
+                voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
+            }
+            const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
+            const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
+            const lane_float c0 = mad(wy_lo, c10 - c00, c00), c1 = mad(wy_lo, c11 - c01, c01);
+            const lane_float f = mad(wz_lo, c1 - c0, c0);
+            VH_CLASSIFY_STEP(f)
+            VH_COMPOSITE_STEP()
         }
-        run_count -= active; /* active is -1 per counting lane */
-        lane_int composite = active & live;
-        /* early termination, tested before the sample: the lane stops compositing but goes on counting */
-        const lane_int stopping = composite & convert_int16(transmittance < ert);
-        live &= ~stopping;
-        terminated |= stopping;
-        composite &= ~stopping;
-        if (launch->tf_row_kind == VH_TF_PER_SLICE)
-            tf_row_ptr = (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries);
-        const lane_int pair = entry << 1;
-        const lane_real alpha = gather_doubles(tf_row_ptr, pair), keep = gather_doubles(tf_row_ptr, pair + 1);
-        const long16 composite_wide = convert_long16(composite);
-        composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));
-        run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);
-        transmittance = select(transmittance, transmittance * keep, composite_wide);
+    } else {
+        for (int k = k_lo; k <= k_hi; ++k) {
+            VH_STEP_BEGIN
+            const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
+            const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
+                            ccz = clamp(cz, 0.0, (double)(dims.z - 1));
+            const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y),
+                           iz = min(convert_int16(ccz), top_cell.z);
+            const lane_float wx = convert_float16(ccx - convert_double16(ix)),
+                             wy = convert_float16(ccy - convert_double16(iy)),
+                             wz = convert_float16(ccz - convert_double16(iz));
+            const lane_int base = ix + dims.x * (iy + dims.y * iz);
+#if VH_PREFETCH
+            prefetch_rows(volume, base + ahead, sy + sz, count);
+#endif
+            lane_float c000, c100, c010, c110, c001, c101, c011, c111;
+            voxel_pair(volume, base, sx, count, &c000, &c100);
+            voxel_pair(volume, base + sy, sx, count, &c010, &c110);
+            voxel_pair(volume, base + sz, sx, count, &c001, &c101);
+            voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
+            const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
+            const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
+            const lane_float c0 = mad(wy, c10 - c00, c00), c1 = mad(wy, c11 - c01, c01);
+            const lane_float f = mad(wz, c1 - c0, c0);
+            VH_CLASSIFY_STEP(f)
+            VH_COMPOSITE_STEP()
+        }
     }
+#endif
     flush_lanes(local_sum, local_count, lane_bits(run_bin >= 0), run_bin, run_sum, run_count, fixed_scale);
     for (int l = 0; l < 16; ++l) {
         const ulong ray_opacity = (ulong)((1.0 - transmittance[l]) * fixed_scale + 0.5);
