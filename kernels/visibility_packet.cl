@@ -129,19 +129,60 @@ inline lane_int classify_lanes(lane_float rel, float factor, float span, int top
 inline void flush_lanes(__local ulong* local_sum, __local uint* local_count, uint lanes, lane_int run_bin,
                         lane_real run_sum, lane_int run_count, double fixed_scale) {
     int bins[16], counts[16];
-    double sums[16];
+    ulong sums[16];
     vstore16(run_bin, 0, bins);
     vstore16(run_count, 0, counts);
-    vstore16(run_sum, 0, sums);
+    vstore16(convert_ulong16(run_sum * fixed_scale + 0.5), 0, sums);
     while (lanes) {
         const int lane = __builtin_ctz(lanes);
         lanes &= lanes - 1;
         const int bin = bins[lane];
-        const ulong fixed = (ulong)(sums[lane] * fixed_scale + 0.5);
-        if (fixed) local_sum[bin] += fixed;
+        local_sum[bin] += sums[lane];
         local_count[bin] += (uint)counts[lane];
     }
 }
+
+/* The run log (AVX-512 only): closed runs are appended to a private log (bin, fixed-point sum, count; the lanes'
+   entries compressed with vpcompress in registers, then plain stores) and added to the work-item's histogram only
+   when the log fills and at the end of the packet. A step then has no loads that wait on the histogram's stores and
+   no data-dependent branch, so the gathers of the next steps overlap it; flushing each step into the histogram (the
+   bit loop, whose exit mispredicts) cost ~3/4 of a nearest step on a noisy volume. The same integer adds in another
+   order, so the histograms do not change. */
+#define VH_RUN_LOG (VH_GATHER && !defined(VH_NO_RUN_LOG))
+#define VH_RUN_LOG_SIZE 256
+#if VH_RUN_LOG
+typedef struct {
+    int bin[VH_RUN_LOG_SIZE + 16];
+    uint count[VH_RUN_LOG_SIZE + 16];
+    ulong sum[VH_RUN_LOG_SIZE + 16];
+    int size;
+} RunLog;
+
+inline void apply_run_log(RunLog* log, __local ulong* local_sum, __local uint* local_count) {
+    for (int i = 0; i < log->size; ++i) {
+        local_sum[log->bin[i]] += log->sum[i];
+        local_count[log->bin[i]] += log->count[i];
+    }
+    log->size = 0;
+}
+
+inline void log_runs(RunLog* log, __local ulong* local_sum, __local uint* local_count, uint lanes, lane_int run_bin,
+                     lane_real run_sum, lane_int run_count, double fixed_scale) {
+    const ulong16 fixed = convert_ulong16(run_sum * fixed_scale + 0.5);
+    const int n = log->size, lo_lanes = popcount(lanes & 0xff);
+    vstore16(__builtin_ia32_compresssi512_mask(run_bin, (lane_int)(0), (ushort)lanes), 0, log->bin + n);
+    vstore16(as_uint16(__builtin_ia32_compresssi512_mask(run_count, (lane_int)(0), (ushort)lanes)), 0, log->count + n);
+    vstore8(as_ulong8(__builtin_ia32_compressdi512_mask(as_long8(fixed.lo), (long8)(0), (uchar)(lanes & 0xff))), 0,
+            log->sum + n);
+    vstore8(as_ulong8(__builtin_ia32_compressdi512_mask(as_long8(fixed.hi), (long8)(0), (uchar)(lanes >> 8))), 0,
+            log->sum + n + lo_lanes);
+    log->size = n + popcount(lanes);
+    if (log->size > VH_RUN_LOG_SIZE) apply_run_log(log, local_sum, local_count);
+}
+#define VH_FLUSH_RUNS(LANES) log_runs(&run_log, local_sum, local_count, LANES, run_bin, run_sum, run_count, fixed_scale)
+#else
+#define VH_FLUSH_RUNS(LANES) flush_lanes(local_sum, local_count, LANES, run_bin, run_sum, run_count, fixed_scale)
+#endif
 
 /* Bit l set where lane l of mask (0 or -1 per lane) is set. */
 inline uint lane_bits(lane_int mask) {
@@ -200,13 +241,42 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
     const lane_int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift                                       \
                                                 : classify_lanes(rel, bin_factor, span, bins - 1);
 #endif
-#define VH_COMPOSITE_STEP()                                                                                        \
-    {                                                                                                              \
+/* Software pipelining: iteration k samples step k and looks up its TF pair (the gathers' chain: voxel, value class,
+   TF pair), then composites step k - 1 from the values held since the iteration before, so the chain of step k
+   overlaps the run flush of step k - 1 (whose branches mispredict) instead of waiting behind it. */
+#define VH_PIPELINE_STATE                                                                                          \
+    lane_int held_bin = (lane_int)(0), next_bin = (lane_int)(0);                                                   \
+    lane_real held_alpha = (lane_real)(0.0), held_keep = (lane_real)(0.0), next_alpha = held_alpha,               \
+              next_keep = held_keep;
+
+/* The start of iteration k of the sample loop (for (k = k_lo; k <= k_hi + 1; ++k)): sampling of step k follows. */
+#define VH_STEP_BEGIN                                                                                              \
+    if (k <= k_hi) {                                                                                               \
+        const double kk = (double)k + 0.5;
+
+/* The end of iteration k: the TF pair of step k's entry (from its TF row), then step k - 1 composited. */
+#define VH_STEP_END                                                                                                \
+        {                                                                                                          \
+            __global const double* row =                                                                           \
+                launch->tf_row_kind == VH_TF_PER_SLICE                                                             \
+                    ? (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries)                \
+                    : tf_row_ptr;                                                                                  \
+            const lane_int pair = entry << 1;                                                                      \
+            next_bin = bin;                                                                                        \
+            next_alpha = gather_doubles(row, pair);                                                                \
+            next_keep = gather_doubles(row, pair + 1);                                                             \
+        }                                                                                                          \
+    }                                                                                                              \
+    if (k > k_lo) {                                                                                                \
+        const int kc = k - 1;                                                                                      \
+        const lane_int active = (first <= kc) & (kc <= last);                                                      \
+        const lane_int bin = held_bin;                                                                             \
+        const lane_real alpha = held_alpha, keep = held_keep;                                                      \
         /* A lane whose bin changes closes its run (visibility.cl: flush_run) and starts a new one. */             \
         const lane_int change = active & (bin != run_bin);                                                         \
         if (lane_bits(change)) {                                                                                   \
             const uint flush = lane_bits(change & (run_bin >= 0));                                                 \
-            if (flush) flush_lanes(local_sum, local_count, flush, run_bin, run_sum, run_count, fixed_scale);       \
+            if (flush) VH_FLUSH_RUNS(flush);       \
             run_bin = select(run_bin, bin, change);                                                                \
             run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));                                   \
             run_count = select(run_count, (lane_int)(0), change);                                                  \
@@ -218,20 +288,14 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
         live &= ~stopping;                                                                                         \
         terminated |= stopping;                                                                                    \
         composite &= ~stopping;                                                                                    \
-        if (launch->tf_row_kind == VH_TF_PER_SLICE)                                                                \
-            tf_row_ptr = (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries);             \
-        const lane_int pair = entry << 1;                                                                          \
-        const lane_real alpha = gather_doubles(tf_row_ptr, pair), keep = gather_doubles(tf_row_ptr, pair + 1);     \
         const long16 composite_wide = convert_long16(composite);                                                   \
         composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));      \
         run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                                \
         transmittance = select(transmittance, transmittance * keep, composite_wide);                               \
-    }
-
-/* The start of step k of the packet's sample loop: the lanes that count it and the sample's ray parameter. */
-#define VH_STEP_BEGIN                                                                                              \
-    const lane_int active = (first <= k) & (k <= last);                                                            \
-    const double kk = (double)k + 0.5;
+    }                                                                                                              \
+    held_bin = next_bin;                                                                                           \
+    held_alpha = next_alpha;                                                                                       \
+    held_keep = next_keep;
 
 /* Marches the 16 rays of the packet whose lane 0 is ray (a0, b0) (lane l: a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)
    and adds their runs to the work-item's histogram. */
@@ -300,6 +364,11 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     lane_real transmittance = (lane_real)(1.0), run_sum = (lane_real)(0.0);
     lane_int run_bin = (lane_int)(-1), run_count = (lane_int)(0);
     lane_int live = (lane_int)(-1), terminated = (lane_int)(0);
+    VH_PIPELINE_STATE
+#if VH_RUN_LOG
+    RunLog run_log;
+    run_log.size = 0;
+#endif
 
 #if VH_NEAREST
     /* nearest_index: c >= -0.5 inside the box, so truncation is floor */
@@ -318,7 +387,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         /* x axis: the 32-bit word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
         lane_int word = (lane_int)(0);
         int word_x = INT_MIN / 2;
-        for (int k = k_lo; k <= k_hi; ++k) {
+        for (int k = k_lo; k <= k_hi + 1; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
             if (i != voxel_i) {
@@ -340,11 +409,11 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
             }
             VH_CLASSIFY_STEP(value_class)
-            VH_COMPOSITE_STEP()
+            VH_STEP_END
         }
 #else
         lane_float f = (lane_float)(0.0f);
-        for (int k = k_lo; k <= k_hi; ++k) {
+        for (int k = k_lo; k <= k_hi + 1; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
             if (i != voxel_i) {
@@ -357,11 +426,11 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 voxel_pair(volume, index, 0, count, &f, &unused);
             }
             VH_CLASSIFY_STEP(f)
-            VH_COMPOSITE_STEP()
+            VH_STEP_END
         }
 #endif
     } else {
-        for (int k = k_lo; k <= k_hi; ++k) {
+        for (int k = k_lo; k <= k_hi + 1; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
             const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
@@ -379,7 +448,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             voxel_pair(volume, index, 0, count, &f, &unused);
             VH_CLASSIFY_STEP(f)
 #endif
-            VH_COMPOSITE_STEP()
+            VH_STEP_END
         }
     }
 #else /* trilinear: sample_field */
@@ -398,7 +467,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int cell = ix_lo + dims.x * iy_lo;
         int plane_iz = -2;
         lane_float plane0 = (lane_float)(0.0f), plane1 = (lane_float)(0.0f);
-        for (int k = k_lo; k <= k_hi; ++k) {
+        for (int k = k_lo; k <= k_hi + 1; ++k) {
             VH_STEP_BEGIN
             const double ccz = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.z - 1));
             const int iz = min((int)ccz, top_cell.z);
@@ -425,7 +494,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             const lane_float f = mad((lane_float)(wz), plane1 - plane0, plane0);
             VH_CLASSIFY_STEP(f)
-            VH_COMPOSITE_STEP()
+            VH_STEP_END
         }
     } else if (axis == VH_AXIS_Y) {
         /* The x-interpolated values of the cell's four rows (y0, y1 at z0 and z1) are kept: a step into the next
@@ -433,7 +502,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int cell = ix_lo + dims.x * dims.y * iz_lo;
         int line_iy = -2;
         lane_float c00 = (lane_float)(0.0f), c10 = c00, c01 = c00, c11 = c00;
-        for (int k = k_lo; k <= k_hi; ++k) {
+        for (int k = k_lo; k <= k_hi + 1; ++k) {
             VH_STEP_BEGIN
             const double ccy = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.y - 1));
             const int iy = min((int)ccy, top_cell.y);
@@ -463,7 +532,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_float c0 = mad((lane_float)(wy), c10 - c00, c00), c1 = mad((lane_float)(wy), c11 - c01, c01);
             const lane_float f = mad(wz_lo, c1 - c0, c0);
             VH_CLASSIFY_STEP(f)
-            VH_COMPOSITE_STEP()
+            VH_STEP_END
         }
     } else if (axis == VH_AXIS_X) {
         /* The x weight and cell are one scalar per step; integer voxels come from a cache of each row's 32-bit word
@@ -473,7 +542,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         lane_int w00 = (lane_int)(0), w10 = w00, w01 = w00, w11 = w00;
         int word_x = INT_MIN / 2;
 #endif
-        for (int k = k_lo; k <= k_hi; ++k) {
+        for (int k = k_lo; k <= k_hi + 1; ++k) {
             VH_STEP_BEGIN
             const double ccx = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.x - 1));
             const int ix = min((int)ccx, top_cell.x);
@@ -513,10 +582,10 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_float c0 = mad(wy_lo, c10 - c00, c00), c1 = mad(wy_lo, c11 - c01, c01);
             const lane_float f = mad(wz_lo, c1 - c0, c0);
             VH_CLASSIFY_STEP(f)
-            VH_COMPOSITE_STEP()
+            VH_STEP_END
         }
     } else {
-        for (int k = k_lo; k <= k_hi; ++k) {
+        for (int k = k_lo; k <= k_hi + 1; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
             const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
@@ -540,11 +609,14 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_float c0 = mad(wy, c10 - c00, c00), c1 = mad(wy, c11 - c01, c01);
             const lane_float f = mad(wz, c1 - c0, c0);
             VH_CLASSIFY_STEP(f)
-            VH_COMPOSITE_STEP()
+            VH_STEP_END
         }
     }
 #endif
-    flush_lanes(local_sum, local_count, lane_bits(run_bin >= 0), run_bin, run_sum, run_count, fixed_scale);
+    VH_FLUSH_RUNS(lane_bits(run_bin >= 0));
+#if VH_RUN_LOG
+    apply_run_log(&run_log, local_sum, local_count);
+#endif
     for (int l = 0; l < 16; ++l) {
         const ulong ray_opacity = (ulong)((1.0 - transmittance[l]) * fixed_scale + 0.5);
         if (ray_opacity) local_extra[VH_EXTRA_OPACITY] += ray_opacity;
