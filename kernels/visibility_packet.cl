@@ -70,6 +70,29 @@ inline lane_real gather_doubles(__global const double* p, lane_int index) {
 #endif
 }
 
+/* p[index] for 16 lanes of doubles in local memory (the fused value table). */
+inline lane_real gather_local_doubles(__local const double* p, lane_int index) {
+#if VH_GATHER
+    const double8 lo = __builtin_ia32_gathersiv8df((double8)(0), p, index.lo, (char)-1, 8);
+    const double8 hi = __builtin_ia32_gathersiv8df((double8)(0), p, index.hi, (char)-1, 8);
+    return (lane_real)(lo, hi);
+#else
+#define VH_DOUBLE_AT(s) p[index.s]
+    return VH_LANES16(lane_real, VH_DOUBLE_AT);
+#undef VH_DOUBLE_AT
+#endif
+}
+
+/* Fused value table (byte voxels with the value table, one TF row per view): the TF pair of every voxel value,
+   fused_tf[2 v] and [2 v + 1] = the pair of v's entry, built in local memory once per work-item. A step then gathers
+   its TF pair by the voxel value, beside the value class, instead of after it (one level less in the chain of
+   dependent gathers). Same doubles, so the histograms do not change. */
+#if VH_CLASS_LUT && defined(VH_VOXEL_UCHAR)
+#define VH_FUSED_TF 1
+#else
+#define VH_FUSED_TF 0
+#endif
+
 /* The voxel at index r and its +x neighbour r + sx (sx is 0 or 1), as floats, exactly as load_voxel converts them.
    Bytes and 16-bit voxels come from one 32-bit word per lane, read inside the volume of `count` voxels. */
 inline void voxel_pair(__global const VOXEL_T* volume, lane_int r, int sx, int count, lane_float* c0, lane_float* c1) {
@@ -261,10 +284,15 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
                 launch->tf_row_kind == VH_TF_PER_SLICE                                                             \
                     ? (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries)                \
                     : tf_row_ptr;                                                                                  \
-            const lane_int pair = entry << 1;                                                                      \
             next_bin = bin;                                                                                        \
-            next_alpha = gather_doubles(row, pair);                                                                \
-            next_keep = gather_doubles(row, pair + 1);                                                             \
+            if (VH_FUSED_TF && fused_tf) {                                                                         \
+                next_alpha = gather_local_doubles(fused_tf, fused_pair);                                           \
+                next_keep = gather_local_doubles(fused_tf, fused_pair + 1);                                        \
+            } else {                                                                                               \
+                const lane_int pair = entry << 1;                                                                  \
+                next_alpha = gather_doubles(row, pair);                                                            \
+                next_keep = gather_doubles(row, pair + 1);                                                         \
+            }                                                                                                      \
         }                                                                                                          \
     }                                                                                                              \
     if (k > k_lo) {                                                                                                \
@@ -301,7 +329,8 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
    and adds their runs to the work-item's histogram. */
 inline void march_packet(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
                          __global const VhView* v, const VhLaunch* launch, int a0, int b0, __local ulong* local_sum,
-                         __local uint* local_count, __local ulong* local_extra, double fixed_scale) {
+                         __local uint* local_count, __local ulong* local_extra, __local const double* fused_tf,
+                         double fixed_scale) {
     const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
     const real3 upper = convert_real3(dims) - (real)0.5;
     const real3 step = view_vector(v->step, v->step_lo);
@@ -365,6 +394,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     lane_int run_bin = (lane_int)(-1), run_count = (lane_int)(0);
     lane_int live = (lane_int)(-1), terminated = (lane_int)(0);
     VH_PIPELINE_STATE
+#if !VH_FUSED_TF
+    const lane_int fused_pair = (lane_int)(0);
+#endif
 #if VH_RUN_LOG
     RunLog run_log;
     run_log.size = 0;
@@ -383,7 +415,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                                         dims.y * (axis == VH_AXIS_Z ? (lane_int)(0) : iz));
         int voxel_i = -1;
 #if VH_CLASS_LUT
-        lane_int value_class = (lane_int)(0);
+        lane_int value_class = (lane_int)(0), fused_pair = (lane_int)(0);
         /* x axis: the 32-bit word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
         lane_int word = (lane_int)(0);
         int word_x = INT_MIN / 2;
@@ -407,6 +439,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                     voxel = voxel_int(volume, index, count);
                 }
                 value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
+                fused_pair = voxel << 1;
             }
             VH_CLASSIFY_STEP(value_class)
             VH_STEP_END
@@ -441,7 +474,8 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             prefetch_rows(volume, index + ahead, dims.x, count);
 #endif
 #if VH_CLASS_LUT
-            const lane_int value_class = gather_words(class_lut, (voxel_int(volume, index, count) + VH_LUT_OFFSET) << 2);
+            const lane_int voxel = voxel_int(volume, index, count), fused_pair = voxel << 1;
+            const lane_int value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
             VH_CLASSIFY_STEP(value_class)
 #else
             lane_float f, unused;
@@ -643,12 +677,28 @@ __kernel void visibility_histogram_packet(__global const VOXEL_T* volume, __glob
     for (int i = 0; i < VH_EXTRA_COUNT; ++i) local_extra[i] = 0;
     const double fixed_scale = (double)launch.fixed_scale;
     __global const VhView* v = &views[view];
+#if VH_FUSED_TF
+    __local double fused_store[2 * 256];
+    __local const double* fused_tf = 0;
+    if (launch.tf_row_kind != VH_TF_PER_SLICE) {
+        const int row = launch.tf_row_kind == VH_TF_PER_VIEW ? min(v->view_index, launch.tf_rows - 1) : 0;
+        __global const double* pairs = (__global const double*)(tf + (size_t)row * launch.entries);
+        for (int value = 0; value < 256; ++value) {
+            const int entry = class_lut[value].x;
+            fused_store[2 * value] = pairs[2 * entry];
+            fused_store[2 * value + 1] = pairs[2 * entry + 1];
+        }
+        fused_tf = fused_store;
+    }
+#else
+    __local const double* fused_tf = 0;
+#endif
     const int a_tile = (int)get_global_id(0) * VH_TILE_W, b_tile = (int)get_global_id(1) * VH_TILE_H;
     for (int pb = 0; pb < VH_TILE_H; pb += VH_PACKET_H)
         for (int pa = 0; pa < VH_TILE_W; pa += VH_PACKET_W)
             if (a_tile + pa < launch.width && b_tile + pb < launch.height)
                 march_packet(volume, tf, class_lut, v, &launch, a_tile + pa, b_tile + pb, local_sum, local_count,
-                             local_extra, fixed_scale);
+                             local_extra, fused_tf, fixed_scale);
     __global ulong* view_sum = out_sum + (size_t)view * bins;
     __global ulong* view_count = out_count + (size_t)view * bins;
     for (int i = 0; i < bins; ++i) {
