@@ -267,6 +267,15 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
 /* Software pipelining: iteration k samples step k and looks up its TF pair (the gathers' chain: voxel, value class,
    TF pair), then composites step k - 1 from the values held since the iteration before, so the chain of step k
    overlaps the run flush of step k - 1 (whose branches mispredict) instead of waiting behind it. */
+#ifndef VH_PIPELINE
+#define VH_PIPELINE 1 /* 0: composite each step right after its lookups */
+#endif
+#define VH_HOLD_IF(C)                                                                                              \
+    if (C) {                                                                                                       \
+        held_bin = next_bin;                                                                                       \
+        held_alpha = next_alpha;                                                                                   \
+        held_keep = next_keep;                                                                                     \
+    }
 #define VH_PIPELINE_STATE                                                                                          \
     lane_int held_bin = (lane_int)(0), next_bin = (lane_int)(0);                                                   \
     lane_real held_alpha = (lane_real)(0.0), held_keep = (lane_real)(0.0), next_alpha = held_alpha,               \
@@ -295,8 +304,9 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
             }                                                                                                      \
         }                                                                                                          \
     }                                                                                                              \
-    if (k > k_lo) {                                                                                                \
-        const int kc = k - 1;                                                                                      \
+    VH_HOLD_IF(!VH_PIPELINE)                                                                                       \
+    if (k - VH_PIPELINE >= k_lo && k - VH_PIPELINE <= k_hi) {                                                      \
+        const int kc = k - VH_PIPELINE;                                                                            \
         const lane_int active = (first <= kc) & (kc <= last);                                                      \
         const lane_int bin = held_bin;                                                                             \
         const lane_real alpha = held_alpha, keep = held_keep;                                                      \
@@ -321,9 +331,7 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
         run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                                \
         transmittance = select(transmittance, transmittance * keep, composite_wide);                               \
     }                                                                                                              \
-    held_bin = next_bin;                                                                                           \
-    held_alpha = next_alpha;                                                                                       \
-    held_keep = next_keep;
+    VH_HOLD_IF(VH_PIPELINE)
 
 /* Marches the 16 rays of the packet whose lane 0 is ray (a0, b0) (lane l: a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)
    and adds their runs to the work-item's histogram. */
@@ -419,7 +427,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         /* x axis: the 32-bit word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
         lane_int word = (lane_int)(0);
         int word_x = INT_MIN / 2;
-        for (int k = k_lo; k <= k_hi + 1; ++k) {
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
             if (i != voxel_i) {
@@ -446,7 +454,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         }
 #else
         lane_float f = (lane_float)(0.0f);
-        for (int k = k_lo; k <= k_hi + 1; ++k) {
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
             if (i != voxel_i) {
@@ -463,7 +471,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         }
 #endif
     } else {
-        for (int k = k_lo; k <= k_hi + 1; ++k) {
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
             const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
@@ -501,7 +509,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int cell = ix_lo + dims.x * iy_lo;
         int plane_iz = -2;
         lane_float plane0 = (lane_float)(0.0f), plane1 = (lane_float)(0.0f);
-        for (int k = k_lo; k <= k_hi + 1; ++k) {
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const double ccz = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.z - 1));
             const int iz = min((int)ccz, top_cell.z);
@@ -536,7 +544,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int cell = ix_lo + dims.x * dims.y * iz_lo;
         int line_iy = -2;
         lane_float c00 = (lane_float)(0.0f), c10 = c00, c01 = c00, c11 = c00;
-        for (int k = k_lo; k <= k_hi + 1; ++k) {
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const double ccy = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.y - 1));
             const int iy = min((int)ccy, top_cell.y);
@@ -576,7 +584,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         lane_int w00 = (lane_int)(0), w10 = w00, w01 = w00, w11 = w00;
         int word_x = INT_MIN / 2;
 #endif
-        for (int k = k_lo; k <= k_hi + 1; ++k) {
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const double ccx = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.x - 1));
             const int ix = min((int)ccx, top_cell.x);
@@ -619,7 +627,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             VH_STEP_END
         }
     } else {
-        for (int k = k_lo; k <= k_hi + 1; ++k) {
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
             const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
