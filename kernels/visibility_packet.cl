@@ -229,18 +229,37 @@ inline uint lane_bits(lane_int mask) {
 #define VH_AXIS_Y 2
 #define VH_AXIS_Z 3
 
-/* Voxels per 32-bit word of the x-axis word cache (integer voxels; the float path reads each voxel directly). */
-#define VH_WORD_VOXELS (4 / (int)sizeof(VOXEL_T))
+/* The x-axis word cache: each lane keeps the word of its voxel row that starts at voxel word_x (64-bit words from
+   qword gathers where the compiler targets AVX-512, else 32-bit words), so a byte volume gathers once per seven
+   cells (three with 32-bit words) and a 16-bit one once per three (one). Integer voxels only. */
+#if VH_GATHER
+typedef ulong16 lane_word;
+#define VH_WORD_BYTES 8
+inline lane_word gather_row_words(__global const void* base, lane_int offsets) {
+    const long8 lo = __builtin_ia32_gathersiv8di((long8)(0), base, offsets.lo, (uchar)0xff, 1);
+    const long8 hi = __builtin_ia32_gathersiv8di((long8)(0), base, offsets.hi, (uchar)0xff, 1);
+    return as_ulong16((long16)(lo, hi));
+}
+#else
+typedef uint16 lane_word;
+#define VH_WORD_BYTES 4
+inline lane_word gather_row_words(__global const void* base, lane_int offsets) {
+    return as_uint16(gather_words(base, offsets));
+}
+#endif
+#define VH_WORD_VOXELS (VH_WORD_BYTES / (int)sizeof(VOXEL_T))
 
 #if !defined(VH_VOXEL_FLOAT)
-/* The voxel `shift` bits up in each lane's 32-bit word, as an int (what voxel_int / voxel_pair give for it). */
-inline lane_int word_voxel_int(lane_int word, int shift) {
+/* The voxel `shift` bits up in each lane's word, as an int (what voxel_int / voxel_pair give for it). */
+inline lane_int word_voxel_int(lane_word word, int shift) {
 #if defined(VH_VOXEL_UCHAR)
-    return (word >> shift) & 0xff;
+    return convert_int16((word >> shift) & (lane_word)(0xff));
 #elif defined(VH_VOXEL_USHORT)
-    return (word >> shift) & 0xffff;
+    return convert_int16((word >> shift) & (lane_word)(0xffff));
+#elif VH_WORD_BYTES == 8
+    return convert_int16(as_long16(word << (48 - shift)) >> 48);
 #else
-    return ((word >> shift) << 16) >> 16;
+    return as_int16(word << (16 - shift)) >> 16;
 #endif
 }
 #endif
@@ -424,8 +443,8 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         int voxel_i = -1;
 #if VH_CLASS_LUT
         lane_int value_class = (lane_int)(0), fused_pair = (lane_int)(0);
-        /* x axis: the 32-bit word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
-        lane_int word = (lane_int)(0);
+        /* x axis: the word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
+        lane_word word = (lane_word)(0);
         int word_x = INT_MIN / 2;
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
@@ -440,7 +459,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 if (axis == VH_AXIS_X && i >= word_x && i < word_x + VH_WORD_VOXELS) {
                     voxel = word_voxel_int(word, (i - word_x) * (int)(8 * sizeof(VOXEL_T)));
                 } else if (axis == VH_AXIS_X && !lane_bits(index > (lane_int)(count - VH_WORD_VOXELS))) {
-                    word = gather_words(volume, index * (int)sizeof(VOXEL_T));
+                    word = gather_row_words(volume, index * (int)sizeof(VOXEL_T));
                     word_x = i;
                     voxel = word_voxel_int(word, 0);
                 } else {
@@ -577,11 +596,11 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             VH_STEP_END
         }
     } else if (axis == VH_AXIS_X) {
-        /* The x weight and cell are one scalar per step; integer voxels come from a cache of each row's 32-bit word
-           (voxels word_x .. word_x + VH_WORD_VOXELS - 1: a byte volume gathers once per three cells). */
+        /* The x weight and cell are one scalar per step; integer voxels come from a cache of each row's word
+           (voxels word_x .. word_x + VH_WORD_VOXELS - 1, see lane_word). */
         const lane_int cell = dims.x * (iy_lo + dims.y * iz_lo);
 #if !defined(VH_VOXEL_FLOAT)
-        lane_int w00 = (lane_int)(0), w10 = w00, w01 = w00, w11 = w00;
+        lane_word w00 = (lane_word)(0), w10 = w00, w01 = w00, w11 = w00;
         int word_x = INT_MIN / 2;
 #endif
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
@@ -595,10 +614,10 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             if (!(ix >= word_x && ix + sx < word_x + VH_WORD_VOXELS) &&
                 !lane_bits(base + (sy + sz) > (lane_int)(count - VH_WORD_VOXELS))) {
                 const lane_int offset = base * (int)sizeof(VOXEL_T);
-                w00 = gather_words(volume, offset);
-                w10 = gather_words(volume, offset + sy * (int)sizeof(VOXEL_T));
-                w01 = gather_words(volume, offset + sz * (int)sizeof(VOXEL_T));
-                w11 = gather_words(volume, offset + (sy + sz) * (int)sizeof(VOXEL_T));
+                w00 = gather_row_words(volume, offset);
+                w10 = gather_row_words(volume, offset + sy * (int)sizeof(VOXEL_T));
+                w01 = gather_row_words(volume, offset + sz * (int)sizeof(VOXEL_T));
+                w11 = gather_row_words(volume, offset + (sy + sz) * (int)sizeof(VOXEL_T));
                 word_x = ix;
             }
             if (ix >= word_x && ix + sx < word_x + VH_WORD_VOXELS) {
