@@ -171,7 +171,11 @@ inline void flush_lanes(__local ulong* local_sum, __local uint* local_count, uin
    no data-dependent branch, so the gathers of the next steps overlap it; flushing each step into the histogram (the
    bit loop, whose exit mispredicts) cost ~3/4 of a nearest step on a noisy volume. The same integer adds in another
    order, so the histograms do not change. */
-#define VH_RUN_LOG (VH_GATHER && !defined(VH_NO_RUN_LOG))
+#if VH_GATHER && !defined(VH_NO_RUN_LOG)
+#define VH_RUN_LOG 1
+#else
+#define VH_RUN_LOG 0
+#endif
 #define VH_RUN_LOG_SIZE 256
 #if VH_RUN_LOG
 typedef struct {
