@@ -2,7 +2,10 @@
    of 16 parallel rays in lockstep in 16-lane vector types, so the per-sample arithmetic uses the SIMD width that
    PoCL leaves idle in visibility.cl. Every lane does the arithmetic of visibility.cl's march_ray operation by
    operation (double positions, float trilinear, double classification, double accumulation), so the histograms are
-   bitwise equal to that kernel's (tests/render/visibility_packet_test.cpp). Double accumulation only. */
+   bitwise equal to that kernel's (tests/render/visibility_packet_test.cpp, visibility_packet_axis_test.cpp). Double
+   accumulation only. What keeps a step cheap, each bitwise neutral: axis packets (views along x, y or z compute the
+   across-axis part once), software pipelining of the gathers, the run log (closed runs stored, added to the histogram
+   in batches) and, for byte voxels, the fused value table. */
 #include "vh_types.h"
 
 #include "vh_rays.h"
@@ -186,9 +189,11 @@ typedef struct {
 } RunLog;
 
 inline void apply_run_log(RunLog* log, __local ulong* local_sum, __local uint* local_count) {
-    for (int i = 0; i < log->size; ++i) {
-        local_sum[log->bin[i]] += log->sum[i];
-        local_count[log->bin[i]] += log->count[i];
+    const int size = log->size;
+    for (int i = 0; i < size; ++i) {
+        const int bin = log->bin[i];
+        local_sum[bin] += log->sum[i];
+        local_count[bin] += log->count[i];
     }
     log->size = 0;
 }
