@@ -280,8 +280,8 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
     return mad(wx, c1 - c0, c0);
 }
 
-/* One step of a lane-packet march after sampling: classification (or the value class), the run of each lane, early
-   termination and compositing, exactly as in visibility.cl's march_ray. Uses the march state of march_packet. */
+/* The entry and bin of a step's sample (from its value class, or by visibility.cl's classification); the run, early
+   termination and compositing follow in VH_STEP_END, exactly as in visibility.cl's march_ray. */
 #if VH_CLASS_LUT
 #define VH_CLASSIFY_STEP(VALUE_CLASS)                                                                              \
     const lane_int entry = (VALUE_CLASS) & 0xffff, bin = ((VALUE_CLASS) >> 16) & 0xffff;
@@ -294,7 +294,7 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
 #endif
 /* Software pipelining: iteration k samples step k and looks up its TF pair (the gathers' chain: voxel, value class,
    TF pair), then composites step k - 1 from the values held since the iteration before, so the chain of step k
-   overlaps the run flush of step k - 1 (whose branches mispredict) instead of waiting behind it. */
+   overlaps the compositing and run bookkeeping of step k - 1 instead of waiting behind it. */
 #ifndef VH_PIPELINE
 #define VH_PIPELINE 1 /* 0: composite each step right after its lookups */
 #endif
