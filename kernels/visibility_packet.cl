@@ -2,7 +2,10 @@
    of 16 parallel rays in lockstep in 16-lane vector types, so the per-sample arithmetic uses the SIMD width that
    PoCL leaves idle in visibility.cl. Every lane does the arithmetic of visibility.cl's march_ray operation by
    operation (double positions, float trilinear, double classification, double accumulation), so the histograms are
-   bitwise equal to that kernel's (tests/render/visibility_packet_test.cpp). Double accumulation only. */
+   bitwise equal to that kernel's (tests/render/visibility_packet_test.cpp, visibility_packet_axis_test.cpp). Double
+   accumulation only. What keeps a step cheap, each bitwise neutral: axis packets (views along x, y or z compute the
+   across-axis part once), software pipelining of the gathers, the run log (closed runs stored, added to the histogram
+   in batches) and, for byte voxels, the fused value table. */
 #include "vh_types.h"
 
 #include "vh_rays.h"
@@ -70,6 +73,29 @@ inline lane_real gather_doubles(__global const double* p, lane_int index) {
 #endif
 }
 
+/* p[index] for 16 lanes of doubles in local memory (the fused value table). */
+inline lane_real gather_local_doubles(__local const double* p, lane_int index) {
+#if VH_GATHER
+    const double8 lo = __builtin_ia32_gathersiv8df((double8)(0), p, index.lo, (char)-1, 8);
+    const double8 hi = __builtin_ia32_gathersiv8df((double8)(0), p, index.hi, (char)-1, 8);
+    return (lane_real)(lo, hi);
+#else
+#define VH_DOUBLE_AT(s) p[index.s]
+    return VH_LANES16(lane_real, VH_DOUBLE_AT);
+#undef VH_DOUBLE_AT
+#endif
+}
+
+/* Fused value table (byte voxels with the value table, one TF row per view): the TF pair of every voxel value,
+   fused_tf[2 v] and [2 v + 1] = the pair of v's entry, built in local memory once per work-item. A step then gathers
+   its TF pair by the voxel value, beside the value class, instead of after it (one level less in the chain of
+   dependent gathers). Same doubles, so the histograms do not change. */
+#if VH_CLASS_LUT && defined(VH_VOXEL_UCHAR)
+#define VH_FUSED_TF 1
+#else
+#define VH_FUSED_TF 0
+#endif
+
 /* The voxel at index r and its +x neighbour r + sx (sx is 0 or 1), as floats, exactly as load_voxel converts them.
    Bytes and 16-bit voxels come from one 32-bit word per lane, read inside the volume of `count` voxels. */
 inline void voxel_pair(__global const VOXEL_T* volume, lane_int r, int sx, int count, lane_float* c0, lane_float* c1) {
@@ -129,19 +155,66 @@ inline lane_int classify_lanes(lane_float rel, float factor, float span, int top
 inline void flush_lanes(__local ulong* local_sum, __local uint* local_count, uint lanes, lane_int run_bin,
                         lane_real run_sum, lane_int run_count, double fixed_scale) {
     int bins[16], counts[16];
-    double sums[16];
+    ulong sums[16];
     vstore16(run_bin, 0, bins);
     vstore16(run_count, 0, counts);
-    vstore16(run_sum, 0, sums);
+    vstore16(convert_ulong16(run_sum * fixed_scale + 0.5), 0, sums);
     while (lanes) {
         const int lane = __builtin_ctz(lanes);
         lanes &= lanes - 1;
         const int bin = bins[lane];
-        const ulong fixed = (ulong)(sums[lane] * fixed_scale + 0.5);
-        if (fixed) local_sum[bin] += fixed;
+        local_sum[bin] += sums[lane];
         local_count[bin] += (uint)counts[lane];
     }
 }
+
+/* The run log (AVX-512 only): closed runs are appended to a private log (bin, fixed-point sum, count; the lanes'
+   entries compressed with vpcompress in registers, then plain stores) and added to the work-item's histogram only
+   when the log fills and at the end of the packet. A step then has no loads that wait on the histogram's stores and
+   no data-dependent branch, so the gathers of the next steps overlap it; flushing each step into the histogram (the
+   bit loop, whose exit mispredicts) cost ~3/4 of a nearest step on a noisy volume. The same integer adds in another
+   order, so the histograms do not change. */
+#if VH_GATHER && !defined(VH_NO_RUN_LOG)
+#define VH_RUN_LOG 1
+#else
+#define VH_RUN_LOG 0
+#endif
+#define VH_RUN_LOG_SIZE 256
+#if VH_RUN_LOG
+typedef struct {
+    int bin[VH_RUN_LOG_SIZE + 16];
+    uint count[VH_RUN_LOG_SIZE + 16];
+    ulong sum[VH_RUN_LOG_SIZE + 16];
+    int size;
+} RunLog;
+
+inline void apply_run_log(RunLog* log, __local ulong* local_sum, __local uint* local_count) {
+    const int size = log->size;
+    for (int i = 0; i < size; ++i) {
+        const int bin = log->bin[i];
+        local_sum[bin] += log->sum[i];
+        local_count[bin] += log->count[i];
+    }
+    log->size = 0;
+}
+
+inline void log_runs(RunLog* log, __local ulong* local_sum, __local uint* local_count, uint lanes, lane_int run_bin,
+                     lane_real run_sum, lane_int run_count, double fixed_scale) {
+    const ulong16 fixed = convert_ulong16(run_sum * fixed_scale + 0.5);
+    const int n = log->size, lo_lanes = popcount(lanes & 0xff);
+    vstore16(__builtin_ia32_compresssi512_mask(run_bin, (lane_int)(0), (ushort)lanes), 0, log->bin + n);
+    vstore16(as_uint16(__builtin_ia32_compresssi512_mask(run_count, (lane_int)(0), (ushort)lanes)), 0, log->count + n);
+    vstore8(as_ulong8(__builtin_ia32_compressdi512_mask(as_long8(fixed.lo), (long8)(0), (uchar)(lanes & 0xff))), 0,
+            log->sum + n);
+    vstore8(as_ulong8(__builtin_ia32_compressdi512_mask(as_long8(fixed.hi), (long8)(0), (uchar)(lanes >> 8))), 0,
+            log->sum + n + lo_lanes);
+    log->size = n + popcount(lanes);
+    if (log->size > VH_RUN_LOG_SIZE) apply_run_log(log, local_sum, local_count);
+}
+#define VH_FLUSH_RUNS(LANES) log_runs(&run_log, local_sum, local_count, LANES, run_bin, run_sum, run_count, fixed_scale)
+#else
+#define VH_FLUSH_RUNS(LANES) flush_lanes(local_sum, local_count, LANES, run_bin, run_sum, run_count, fixed_scale)
+#endif
 
 /* Bit l set where lane l of mask (0 or -1 per lane) is set. */
 inline uint lane_bits(lane_int mask) {
@@ -156,11 +229,144 @@ inline uint lane_bits(lane_int mask) {
 #endif
 }
 
+/* The axis a packet runs along (docs/performance.md, "Packets of rays", axis packets): where the rays have no step
+   across one axis and every lane starts at the same coordinate along it, every lane samples the same coordinate along
+   the axis at step k and its position across the axis never changes, so the across-axis cell, weights and index are
+   computed once per packet and only the along-axis part once per step (a scalar for all 16 lanes). */
+#define VH_AXIS_NONE 0
+#define VH_AXIS_X 1
+#define VH_AXIS_Y 2
+#define VH_AXIS_Z 3
+
+/* The x-axis word cache: each lane keeps the word of its voxel row that starts at voxel word_x (64-bit words from
+   qword gathers where the compiler targets AVX-512, else 32-bit words), so a byte volume gathers once per seven
+   cells (three with 32-bit words) and a 16-bit one once per three (one). Integer voxels only. */
+#if VH_GATHER
+typedef ulong16 lane_word;
+#define VH_WORD_BYTES 8
+inline lane_word gather_row_words(__global const void* base, lane_int offsets) {
+    const long8 lo = __builtin_ia32_gathersiv8di((long8)(0), base, offsets.lo, (uchar)0xff, 1);
+    const long8 hi = __builtin_ia32_gathersiv8di((long8)(0), base, offsets.hi, (uchar)0xff, 1);
+    return as_ulong16((long16)(lo, hi));
+}
+#else
+typedef uint16 lane_word;
+#define VH_WORD_BYTES 4
+inline lane_word gather_row_words(__global const void* base, lane_int offsets) {
+    return as_uint16(gather_words(base, offsets));
+}
+#endif
+#define VH_WORD_VOXELS (VH_WORD_BYTES / (int)sizeof(VOXEL_T))
+
+#if !defined(VH_VOXEL_FLOAT)
+/* The voxel `shift` bits up in each lane's word, as an int (what voxel_int / voxel_pair give for it). */
+inline lane_int word_voxel_int(lane_word word, int shift) {
+#if defined(VH_VOXEL_UCHAR)
+    return convert_int16((word >> shift) & (lane_word)(0xff));
+#elif defined(VH_VOXEL_USHORT)
+    return convert_int16((word >> shift) & (lane_word)(0xffff));
+#elif VH_WORD_BYTES == 8
+    return convert_int16(as_long16(word << (48 - shift)) >> 48);
+#else
+    return as_int16(word << (16 - shift)) >> 16;
+#endif
+}
+#endif
+
+/* The x-interpolated value of row r, as sample_field computes it: mad(wx, c1 - c0, c0) of the voxel and its +x one. */
+inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, int count, lane_float wx) {
+    lane_float c0, c1;
+    voxel_pair(volume, r, sx, count, &c0, &c1);
+    return mad(wx, c1 - c0, c0);
+}
+
+/* The entry and bin of a step's sample (from its value class, or by visibility.cl's classification); the run, early
+   termination and compositing follow in VH_STEP_END, exactly as in visibility.cl's march_ray. */
+#if VH_CLASS_LUT
+#define VH_CLASSIFY_STEP(VALUE_CLASS)                                                                              \
+    const lane_int entry = (VALUE_CLASS) & 0xffff, bin = ((VALUE_CLASS) >> 16) & 0xffff;
+#else
+#define VH_CLASSIFY_STEP(F)                                                                                        \
+    const lane_float rel = (F) - lo;                                                                               \
+    const lane_int entry = classify_lanes(rel, entry_factor, span, entries - 1);                                   \
+    const lane_int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift                                       \
+                                                : classify_lanes(rel, bin_factor, span, bins - 1);
+#endif
+/* Software pipelining: iteration k samples step k and looks up its TF pair (the gathers' chain: voxel, value class,
+   TF pair), then composites step k - 1 from the values held since the iteration before, so the chain of step k
+   overlaps the compositing and run bookkeeping of step k - 1 instead of waiting behind it. */
+#ifndef VH_PIPELINE
+#define VH_PIPELINE 1 /* 0: composite each step right after its lookups */
+#endif
+#define VH_HOLD_IF(C)                                                                                              \
+    if (C) {                                                                                                       \
+        held_bin = next_bin;                                                                                       \
+        held_alpha = next_alpha;                                                                                   \
+        held_keep = next_keep;                                                                                     \
+    }
+#define VH_PIPELINE_STATE                                                                                          \
+    lane_int held_bin = (lane_int)(0), next_bin = (lane_int)(0);                                                   \
+    lane_real held_alpha = (lane_real)(0.0), held_keep = (lane_real)(0.0), next_alpha = held_alpha,               \
+              next_keep = held_keep;
+
+/* The start of iteration k of the sample loop (for (k = k_lo; k <= k_hi + 1; ++k)): sampling of step k follows. */
+#define VH_STEP_BEGIN                                                                                              \
+    if (k <= k_hi) {                                                                                               \
+        const double kk = (double)k + 0.5;
+
+/* The end of iteration k: the TF pair of step k's entry (from its TF row), then step k - 1 composited. */
+#define VH_STEP_END                                                                                                \
+        {                                                                                                          \
+            __global const double* row =                                                                           \
+                launch->tf_row_kind == VH_TF_PER_SLICE                                                             \
+                    ? (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries)                \
+                    : tf_row_ptr;                                                                                  \
+            next_bin = bin;                                                                                        \
+            if (VH_FUSED_TF && fused_tf) {                                                                         \
+                next_alpha = gather_local_doubles(fused_tf, fused_pair);                                           \
+                next_keep = gather_local_doubles(fused_tf, fused_pair + 1);                                        \
+            } else {                                                                                               \
+                const lane_int pair = entry << 1;                                                                  \
+                next_alpha = gather_doubles(row, pair);                                                            \
+                next_keep = gather_doubles(row, pair + 1);                                                         \
+            }                                                                                                      \
+        }                                                                                                          \
+    }                                                                                                              \
+    VH_HOLD_IF(!VH_PIPELINE)                                                                                       \
+    if (k - VH_PIPELINE >= k_lo && k - VH_PIPELINE <= k_hi) {                                                      \
+        const int kc = k - VH_PIPELINE;                                                                            \
+        const lane_int active = (first <= kc) & (kc <= last);                                                      \
+        const lane_int bin = held_bin;                                                                             \
+        const lane_real alpha = held_alpha, keep = held_keep;                                                      \
+        /* A lane whose bin changes closes its run (visibility.cl: flush_run) and starts a new one. */             \
+        const lane_int change = active & (bin != run_bin);                                                         \
+        if (lane_bits(change)) {                                                                                   \
+            const uint flush = lane_bits(change & (run_bin >= 0));                                                 \
+            if (flush) VH_FLUSH_RUNS(flush);       \
+            run_bin = select(run_bin, bin, change);                                                                \
+            run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));                                   \
+            run_count = select(run_count, (lane_int)(0), change);                                                  \
+        }                                                                                                          \
+        run_count -= active; /* active is -1 per counting lane */                                                  \
+        lane_int composite = active & live;                                                                        \
+        /* early termination, tested before the sample: the lane stops compositing but goes on counting */         \
+        const lane_int stopping = composite & convert_int16(transmittance < ert);                                  \
+        live &= ~stopping;                                                                                         \
+        terminated |= stopping;                                                                                    \
+        composite &= ~stopping;                                                                                    \
+        const long16 composite_wide = convert_long16(composite);                                                   \
+        composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));      \
+        run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                                \
+        transmittance = select(transmittance, transmittance * keep, composite_wide);                               \
+    }                                                                                                              \
+    VH_HOLD_IF(VH_PIPELINE)
+
 /* Marches the 16 rays of the packet whose lane 0 is ray (a0, b0) (lane l: a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)
    and adds their runs to the work-item's histogram. */
 inline void march_packet(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
                          __global const VhView* v, const VhLaunch* launch, int a0, int b0, __local ulong* local_sum,
-                         __local uint* local_count, __local ulong* local_extra, double fixed_scale) {
+                         __local uint* local_count, __local ulong* local_extra, __local const double* fused_tf,
+                         double fixed_scale) {
     const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
     const real3 upper = convert_real3(dims) - (real)0.5;
     const real3 step = view_vector(v->step, v->step_lo);
@@ -200,175 +406,287 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     const int tf_row = launch->tf_row_kind == VH_TF_PER_VIEW ? min(v->view_index, launch->tf_rows - 1) : 0;
     __global const double* tf_row_ptr = (__global const double*)(tf + (size_t)tf_row * entries);
     const int count = dims.x * dims.y * dims.z;
-#if !VH_NEAREST
-    const int3 top_cell = max(dims - 2, (int3)(0));
+    /* index strides of the +1 neighbour along x, y, z (0 on a one-voxel axis) */
     const int sx = dims.x > 1 ? 1 : 0, sy = dims.y > 1 ? dims.x : 0, sz = dims.z > 1 ? dims.x * dims.y : 0;
-#endif
 #if VH_PREFETCH
     /* VH_PREFETCH steps of the ray in voxel indices, rounded (only where to prefetch: no value depends on it) */
     const int ahead = (int)rint(VH_PREFETCH * step.x) +
                       dims.x * ((int)rint(VH_PREFETCH * step.y) + dims.y * (int)rint(VH_PREFETCH * step.z));
 #endif
-
-#if VH_NEAREST
-    /* Axis-z packets (as for trilinear below): the lanes' x, y voxel stays fixed along the ray and every lane is in the
-       same z voxel at step k, so the index is the fixed xy part plus the step's slice, and a step that stays in the
-       slice reuses the previous step's value class. Same integer results as the general path. */
-    const bool along_z = step.x == 0.0 && step.y == 0.0 && all(sz0 == (lane_real)(sz0.s0));
-    lane_int cell_xy = (lane_int)(0);
-    if (along_z) {
-        const double kk = (double)k_lo + 0.5;
-        const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y;
-        const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
-        const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
-        cell_xy = ix + dims.x * iy;
-    }
-    const double sz0_uniform = sz0.s0;
-    int slice_iz = INT_MIN;
-#if VH_CLASS_LUT
-    lane_int slice_class = (lane_int)(0);
-#endif
-#endif
-#if !VH_NEAREST
-    /* Axis-z packets (no x or y step, one start z for every lane: a view straight along the z axis): every lane
-       samples the same z at step k and its x, y, the x/y weights and the xy cell stay fixed along the ray. The
-       x-then-y interpolated values of the cell's two z planes are kept, so a step that stays in the cell gathers
-       nothing and a step into the next cell gathers the one new plane (2 gathers instead of 4). Each value comes
-       from the same operations on the same operands as in the general path, so the histograms do not change. */
-    const bool along_z = step.x == 0.0 && step.y == 0.0 && all(sz0 == (lane_real)(sz0.s0));
-    lane_int cell_xy = (lane_int)(0);
-    lane_float wx_z = (lane_float)(0.0f), wy_z = (lane_float)(0.0f);
-    if (along_z) {
-        const double kk = (double)k_lo + 0.5;
-        const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y;
-        const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1));
-        const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y);
-        wx_z = convert_float16(ccx - convert_double16(ix));
-        wy_z = convert_float16(ccy - convert_double16(iy));
-        cell_xy = ix + dims.x * iy;
-    }
-    const double sz0_uniform = sz0.s0;
-    int plane_iz = INT_MIN;
-    lane_float plane0 = (lane_float)(0.0f), plane1 = (lane_float)(0.0f);
-#endif
+    const int axis = step.x == 0.0 && step.y == 0.0 && all(sz0 == (lane_real)(sz0.s0))   ? VH_AXIS_Z
+                     : step.x == 0.0 && step.z == 0.0 && all(sy0 == (lane_real)(sy0.s0)) ? VH_AXIS_Y
+                     : step.y == 0.0 && step.z == 0.0 && all(sx0 == (lane_real)(sx0.s0)) ? VH_AXIS_X
+                                                                                         : VH_AXIS_NONE;
+    /* The lanes' positions at step k_lo: across an axis they are those of every step (a zero step adds kk * 0). */
+    const double kk_lo = (double)k_lo + 0.5;
+    const lane_real cx_lo = sx0 + kk_lo * step.x, cy_lo = sy0 + kk_lo * step.y, cz_lo = sz0 + kk_lo * step.z;
+    /* the start and step along the axis, and the index stride of one voxel along it */
+    const double axis_start = axis == VH_AXIS_X ? sx0.s0 : axis == VH_AXIS_Y ? sy0.s0 : sz0.s0;
+    const double axis_step = axis == VH_AXIS_X ? step.x : axis == VH_AXIS_Y ? step.y : step.z;
+    const int axis_dim = axis == VH_AXIS_X ? dims.x : axis == VH_AXIS_Y ? dims.y : dims.z;
+    const int axis_stride = axis == VH_AXIS_X ? 1 : axis == VH_AXIS_Y ? dims.x : dims.x * dims.y;
 
     lane_real transmittance = (lane_real)(1.0), run_sum = (lane_real)(0.0);
     lane_int run_bin = (lane_int)(-1), run_count = (lane_int)(0);
     lane_int live = (lane_int)(-1), terminated = (lane_int)(0);
-    for (int k = k_lo; k <= k_hi; ++k) {
-        const lane_int active = (first <= k) & (k <= last);
-        const double kk = (double)k + 0.5;
-        const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
+    VH_PIPELINE_STATE
+#if !VH_FUSED_TF
+    const lane_int fused_pair = (lane_int)(0);
+#endif
+#if VH_RUN_LOG
+    RunLog run_log;
+    run_log.size = 0;
+#endif
+
 #if VH_NEAREST
-        /* nearest_index: c >= -0.5 inside the box, so truncation is floor */
-        lane_int index;
-        bool same_slice = false;
-        if (along_z) {
-            const int iz = clamp((int)fmax(sz0_uniform + kk * step.z + 0.5, 0.0), 0, dims.z - 1);
-            same_slice = iz == slice_iz;
-            slice_iz = iz;
-            index = cell_xy + dims.x * dims.y * iz;
-        } else {
+    /* nearest_index: c >= -0.5 inside the box, so truncation is floor */
+    if (axis != VH_AXIS_NONE) {
+        /* index = the lanes' fixed across-axis part + the step's voxel along the axis; a step that stays in the voxel
+           reuses the previous step's value (class). Same integer results as the general path. */
+        const lane_int ix = clamp(convert_int16(fmax(cx_lo + 0.5, 0.0)), 0, dims.x - 1);
+        const lane_int iy = clamp(convert_int16(fmax(cy_lo + 0.5, 0.0)), 0, dims.y - 1);
+        const lane_int iz = clamp(convert_int16(fmax(cz_lo + 0.5, 0.0)), 0, dims.z - 1);
+        const lane_int cell = (axis == VH_AXIS_X ? (lane_int)(0) : ix) +
+                              dims.x * ((axis == VH_AXIS_Y ? (lane_int)(0) : iy) +
+                                        dims.y * (axis == VH_AXIS_Z ? (lane_int)(0) : iz));
+        int voxel_i = -1;
+#if VH_CLASS_LUT
+        lane_int value_class = (lane_int)(0), fused_pair = (lane_int)(0);
+        /* x axis: the word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
+        lane_word word = (lane_word)(0);
+        int word_x = INT_MIN / 2;
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            if (i != voxel_i) {
+                voxel_i = i;
+                const lane_int index = cell + axis_stride * i;
+#if VH_PREFETCH
+                if (axis != VH_AXIS_X) prefetch_rows(volume, index + ahead, dims.x, count);
+#endif
+                lane_int voxel;
+                if (axis == VH_AXIS_X && i >= word_x && i < word_x + VH_WORD_VOXELS) {
+                    voxel = word_voxel_int(word, (i - word_x) * (int)(8 * sizeof(VOXEL_T)));
+                } else if (axis == VH_AXIS_X && !lane_bits(index > (lane_int)(count - VH_WORD_VOXELS))) {
+                    word = gather_row_words(volume, index * (int)sizeof(VOXEL_T));
+                    word_x = i;
+                    voxel = word_voxel_int(word, 0);
+                } else {
+                    voxel = voxel_int(volume, index, count);
+                }
+                value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
+                fused_pair = voxel << 1;
+            }
+            VH_CLASSIFY_STEP(value_class)
+            VH_STEP_END
+        }
+#else
+        lane_float f = (lane_float)(0.0f);
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            if (i != voxel_i) {
+                voxel_i = i;
+                const lane_int index = cell + axis_stride * i;
+#if VH_PREFETCH
+                prefetch_rows(volume, index + ahead, dims.x, count);
+#endif
+                lane_float unused;
+                voxel_pair(volume, index, 0, count, &f, &unused);
+            }
+            VH_CLASSIFY_STEP(f)
+            VH_STEP_END
+        }
+#endif
+    } else {
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
             const lane_int ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);
             const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
             const lane_int iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);
-            index = ix + dims.x * (iy + dims.y * iz);
-        }
+            const lane_int index = ix + dims.x * (iy + dims.y * iz);
 #if VH_PREFETCH
-        prefetch_rows(volume, index + ahead, dims.x, count);
+            prefetch_rows(volume, index + ahead, dims.x, count);
 #endif
 #if VH_CLASS_LUT
-        if (!same_slice)
-            slice_class = gather_words(class_lut, (voxel_int(volume, index, count) + VH_LUT_OFFSET) << 2);
-        const lane_int value_class = slice_class;
-        const lane_int entry = value_class & 0xffff, bin = (value_class >> 16) & 0xffff;
+            const lane_int voxel = voxel_int(volume, index, count), fused_pair = voxel << 1;
+            const lane_int value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
+            VH_CLASSIFY_STEP(value_class)
 #else
-        lane_float f, unused;
-        voxel_pair(volume, index, 0, count, &f, &unused);
+            lane_float f, unused;
+            voxel_pair(volume, index, 0, count, &f, &unused);
+            VH_CLASSIFY_STEP(f)
 #endif
-#else
-        lane_float f;
-        if (along_z) {
-            const double cz = sz0_uniform + kk * step.z;
-            const double ccz = clamp(cz, 0.0, (double)(dims.z - 1));
+            VH_STEP_END
+        }
+    }
+#else /* trilinear: sample_field */
+    const int3 top_cell = max(dims - 2, (int3)(0));
+    /* the lanes' clamped coordinates, cells and weights across the axis (fixed along an axis packet) */
+    const lane_real ccx_lo = clamp(cx_lo, 0.0, (double)(dims.x - 1)), ccy_lo = clamp(cy_lo, 0.0, (double)(dims.y - 1)),
+                    ccz_lo = clamp(cz_lo, 0.0, (double)(dims.z - 1));
+    const lane_int ix_lo = min(convert_int16(ccx_lo), top_cell.x), iy_lo = min(convert_int16(ccy_lo), top_cell.y),
+                   iz_lo = min(convert_int16(ccz_lo), top_cell.z);
+    const lane_float wx_lo = convert_float16(ccx_lo - convert_double16(ix_lo)),
+                     wy_lo = convert_float16(ccy_lo - convert_double16(iy_lo)),
+                     wz_lo = convert_float16(ccz_lo - convert_double16(iz_lo));
+    if (axis == VH_AXIS_Z) {
+        /* The x-then-y interpolated values of the cell's two z planes are kept: a step that stays in the cell
+           gathers nothing, a step into the next cell (either way) gathers the one new plane. */
+        const lane_int cell = ix_lo + dims.x * iy_lo;
+        int plane_iz = -2;
+        lane_float plane0 = (lane_float)(0.0f), plane1 = (lane_float)(0.0f);
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const double ccz = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.z - 1));
             const int iz = min((int)ccz, top_cell.z);
             const float wz = (float)(ccz - (double)iz);
             if (iz != plane_iz) {
-                const lane_int base = cell_xy + dims.x * dims.y * iz;
+                const lane_int base = cell + dims.x * dims.y * iz;
 #if VH_PREFETCH
                 prefetch_rows(volume, base + ahead, sy + sz, count);
 #endif
-                lane_float c000, c100, c010, c110, c001, c101, c011, c111;
-                if (iz == plane_iz + 1 && sz != 0) {
+                if (iz == plane_iz + 1) {
                     plane0 = plane1;
                 } else {
-                    voxel_pair(volume, base, sx, count, &c000, &c100);
-                    voxel_pair(volume, base + sy, sx, count, &c010, &c110);
-                    const lane_float c00 = mad(wx_z, c100 - c000, c000), c10 = mad(wx_z, c110 - c010, c010);
-                    plane0 = mad(wy_z, c10 - c00, c00);
+                    const lane_float c00 = row_lerp(volume, base, sx, count, wx_lo),
+                                     c10 = row_lerp(volume, base + sy, sx, count, wx_lo);
+                    if (iz == plane_iz - 1) plane1 = plane0;
+                    plane0 = mad(wy_lo, c10 - c00, c00);
                 }
-                voxel_pair(volume, base + sz, sx, count, &c001, &c101);
-                voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
-                const lane_float c01 = mad(wx_z, c101 - c001, c001), c11 = mad(wx_z, c111 - c011, c011);
-                plane1 = mad(wy_z, c11 - c01, c01);
+                if (iz != plane_iz - 1) {
+                    const lane_float c01 = row_lerp(volume, base + sz, sx, count, wx_lo),
+                                     c11 = row_lerp(volume, base + sy + sz, sx, count, wx_lo);
+                    plane1 = mad(wy_lo, c11 - c01, c01);
+                }
                 plane_iz = iz;
             }
-            f = mad((lane_float)(wz), plane1 - plane0, plane0);
-        } else {
-        /* sample_field, trilinear */
-        const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
-                        ccz = clamp(cz, 0.0, (double)(dims.z - 1));
-        const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y),
-                       iz = min(convert_int16(ccz), top_cell.z);
-        const lane_float wx = convert_float16(ccx - convert_double16(ix)), wy = convert_float16(ccy - convert_double16(iy)),
-                         wz = convert_float16(ccz - convert_double16(iz));
-        const lane_int base = ix + dims.x * (iy + dims.y * iz);
+            const lane_float f = mad((lane_float)(wz), plane1 - plane0, plane0);
+            VH_CLASSIFY_STEP(f)
+            VH_STEP_END
+        }
+    } else if (axis == VH_AXIS_Y) {
+        /* The x-interpolated values of the cell's four rows (y0, y1 at z0 and z1) are kept: a step into the next
+           cell along y (either way) moves two of them and gathers the two new rows. */
+        const lane_int cell = ix_lo + dims.x * dims.y * iz_lo;
+        int line_iy = -2;
+        lane_float c00 = (lane_float)(0.0f), c10 = c00, c01 = c00, c11 = c00;
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const double ccy = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.y - 1));
+            const int iy = min((int)ccy, top_cell.y);
+            const float wy = (float)(ccy - (double)iy);
+            if (iy != line_iy) {
+                const lane_int base = cell + dims.x * iy;
 #if VH_PREFETCH
-        prefetch_rows(volume, base + ahead, sy + sz, count);
+                prefetch_rows(volume, base + ahead, sy + sz, count);
 #endif
-        lane_float c000, c100, c010, c110, c001, c101, c011, c111;
-        voxel_pair(volume, base, sx, count, &c000, &c100);
-        voxel_pair(volume, base + sy, sx, count, &c010, &c110);
-        voxel_pair(volume, base + sz, sx, count, &c001, &c101);
-        voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
-        const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
-        const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
-        const lane_float c0 = mad(wy, c10 - c00, c00), c1 = mad(wy, c11 - c01, c01);
-        f = mad(wz, c1 - c0, c0);
+                if (iy == line_iy + 1) {
+                    c00 = c10;
+                    c01 = c11;
+                } else {
+                    if (iy == line_iy - 1) {
+                        c10 = c00;
+                        c11 = c01;
+                    }
+                    c00 = row_lerp(volume, base, sx, count, wx_lo);
+                    c01 = row_lerp(volume, base + sz, sx, count, wx_lo);
+                }
+                if (iy != line_iy - 1) {
+                    c10 = row_lerp(volume, base + sy, sx, count, wx_lo);
+                    c11 = row_lerp(volume, base + sy + sz, sx, count, wx_lo);
+                }
+                line_iy = iy;
+            }
+            const lane_float c0 = mad((lane_float)(wy), c10 - c00, c00), c1 = mad((lane_float)(wy), c11 - c01, c01);
+            const lane_float f = mad(wz_lo, c1 - c0, c0);
+            VH_CLASSIFY_STEP(f)
+            VH_STEP_END
         }
+    } else if (axis == VH_AXIS_X) {
+        /* The x weight and cell are one scalar per step; integer voxels come from a cache of each row's word
+           (voxels word_x .. word_x + VH_WORD_VOXELS - 1, see lane_word). */
+        const lane_int cell = dims.x * (iy_lo + dims.y * iz_lo);
+#if !defined(VH_VOXEL_FLOAT)
+        lane_word w00 = (lane_word)(0), w10 = w00, w01 = w00, w11 = w00;
+        int word_x = INT_MIN / 2;
 #endif
-#if !VH_CLASS_LUT
-        const lane_float rel = f - lo;
-        const lane_int entry = classify_lanes(rel, entry_factor, span, entries - 1);
-        const lane_int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift
-                                                    : classify_lanes(rel, bin_factor, span, bins - 1);
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const double ccx = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.x - 1));
+            const int ix = min((int)ccx, top_cell.x);
+            const lane_float wx = (lane_float)((float)(ccx - (double)ix));
+            const lane_int base = cell + ix;
+            lane_float c000, c100, c010, c110, c001, c101, c011, c111;
+#if !defined(VH_VOXEL_FLOAT)
+            if (!(ix >= word_x && ix + sx < word_x + VH_WORD_VOXELS) &&
+                !lane_bits(base + (sy + sz) > (lane_int)(count - VH_WORD_VOXELS))) {
+                const lane_int offset = base * (int)sizeof(VOXEL_T);
+                w00 = gather_row_words(volume, offset);
+                w10 = gather_row_words(volume, offset + sy * (int)sizeof(VOXEL_T));
+                w01 = gather_row_words(volume, offset + sz * (int)sizeof(VOXEL_T));
+                w11 = gather_row_words(volume, offset + (sy + sz) * (int)sizeof(VOXEL_T));
+                word_x = ix;
+            }
+            if (ix >= word_x && ix + sx < word_x + VH_WORD_VOXELS) {
+                const int bits = (int)(8 * sizeof(VOXEL_T)), s0 = (ix - word_x) * bits, s1 = (ix + sx - word_x) * bits;
+                c000 = convert_float16(word_voxel_int(w00, s0));
+                c100 = convert_float16(word_voxel_int(w00, s1));
+                c010 = convert_float16(word_voxel_int(w10, s0));
+                c110 = convert_float16(word_voxel_int(w10, s1));
+                c001 = convert_float16(word_voxel_int(w01, s0));
+                c101 = convert_float16(word_voxel_int(w01, s1));
+                c011 = convert_float16(word_voxel_int(w11, s0));
+                c111 = convert_float16(word_voxel_int(w11, s1));
+            } else
 #endif
-        /* A lane whose bin changes closes its run (visibility.cl: flush_run) and starts a new one. */
-        const lane_int change = active & (bin != run_bin);
-        if (lane_bits(change)) {
-            const uint flush = lane_bits(change & (run_bin >= 0));
-            if (flush) flush_lanes(local_sum, local_count, flush, run_bin, run_sum, run_count, fixed_scale);
-            run_bin = select(run_bin, bin, change);
-            run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));
-            run_count = select(run_count, (lane_int)(0), change);
+            {
+                voxel_pair(volume, base, sx, count, &c000, &c100);
+                voxel_pair(volume, base + sy, sx, count, &c010, &c110);
+                voxel_pair(volume, base + sz, sx, count, &c001, &c101);
+                voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
+            }
+            const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
+            const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
+            const lane_float c0 = mad(wy_lo, c10 - c00, c00), c1 = mad(wy_lo, c11 - c01, c01);
+            const lane_float f = mad(wz_lo, c1 - c0, c0);
+            VH_CLASSIFY_STEP(f)
+            VH_STEP_END
         }
-        run_count -= active; /* active is -1 per counting lane */
-        lane_int composite = active & live;
-        /* early termination, tested before the sample: the lane stops compositing but goes on counting */
-        const lane_int stopping = composite & convert_int16(transmittance < ert);
-        live &= ~stopping;
-        terminated |= stopping;
-        composite &= ~stopping;
-        if (launch->tf_row_kind == VH_TF_PER_SLICE)
-            tf_row_ptr = (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries);
-        const lane_int pair = entry << 1;
-        const lane_real alpha = gather_doubles(tf_row_ptr, pair), keep = gather_doubles(tf_row_ptr, pair + 1);
-        const long16 composite_wide = convert_long16(composite);
-        composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));
-        run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);
-        transmittance = select(transmittance, transmittance * keep, composite_wide);
+    } else {
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
+            const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
+                            ccz = clamp(cz, 0.0, (double)(dims.z - 1));
+            const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y),
+                           iz = min(convert_int16(ccz), top_cell.z);
+            const lane_float wx = convert_float16(ccx - convert_double16(ix)),
+                             wy = convert_float16(ccy - convert_double16(iy)),
+                             wz = convert_float16(ccz - convert_double16(iz));
+            const lane_int base = ix + dims.x * (iy + dims.y * iz);
+#if VH_PREFETCH
+            prefetch_rows(volume, base + ahead, sy + sz, count);
+#endif
+            lane_float c000, c100, c010, c110, c001, c101, c011, c111;
+            voxel_pair(volume, base, sx, count, &c000, &c100);
+            voxel_pair(volume, base + sy, sx, count, &c010, &c110);
+            voxel_pair(volume, base + sz, sx, count, &c001, &c101);
+            voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
+            const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
+            const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
+            const lane_float c0 = mad(wy, c10 - c00, c00), c1 = mad(wy, c11 - c01, c01);
+            const lane_float f = mad(wz, c1 - c0, c0);
+            VH_CLASSIFY_STEP(f)
+            VH_STEP_END
+        }
     }
-    flush_lanes(local_sum, local_count, lane_bits(run_bin >= 0), run_bin, run_sum, run_count, fixed_scale);
+#endif
+    VH_FLUSH_RUNS(lane_bits(run_bin >= 0));
+#if VH_RUN_LOG
+    apply_run_log(&run_log, local_sum, local_count);
+#endif
     for (int l = 0; l < 16; ++l) {
         const ulong ray_opacity = (ulong)((1.0 - transmittance[l]) * fixed_scale + 0.5);
         if (ray_opacity) local_extra[VH_EXTRA_OPACITY] += ray_opacity;
@@ -395,12 +713,28 @@ __kernel void visibility_histogram_packet(__global const VOXEL_T* volume, __glob
     for (int i = 0; i < VH_EXTRA_COUNT; ++i) local_extra[i] = 0;
     const double fixed_scale = (double)launch.fixed_scale;
     __global const VhView* v = &views[view];
+#if VH_FUSED_TF
+    __local double fused_store[2 * 256];
+    __local const double* fused_tf = 0;
+    if (launch.tf_row_kind != VH_TF_PER_SLICE) {
+        const int row = launch.tf_row_kind == VH_TF_PER_VIEW ? min(v->view_index, launch.tf_rows - 1) : 0;
+        __global const double* pairs = (__global const double*)(tf + (size_t)row * launch.entries);
+        for (int value = 0; value < 256; ++value) {
+            const int entry = class_lut[value].x;
+            fused_store[2 * value] = pairs[2 * entry];
+            fused_store[2 * value + 1] = pairs[2 * entry + 1];
+        }
+        fused_tf = fused_store;
+    }
+#else
+    __local const double* fused_tf = 0;
+#endif
     const int a_tile = (int)get_global_id(0) * VH_TILE_W, b_tile = (int)get_global_id(1) * VH_TILE_H;
     for (int pb = 0; pb < VH_TILE_H; pb += VH_PACKET_H)
         for (int pa = 0; pa < VH_TILE_W; pa += VH_PACKET_W)
             if (a_tile + pa < launch.width && b_tile + pb < launch.height)
                 march_packet(volume, tf, class_lut, v, &launch, a_tile + pa, b_tile + pb, local_sum, local_count,
-                             local_extra, fixed_scale);
+                             local_extra, fused_tf, fixed_scale);
     __global ulong* view_sum = out_sum + (size_t)view * bins;
     __global ulong* view_count = out_count + (size_t)view * bins;
     for (int i = 0; i < bins; ++i) {
