@@ -68,13 +68,15 @@ double median(std::vector<double> v) {
 }
 
 // The contenders of BM_AdaptiveVsFull, on engines sharing one device volume.
-enum Contender { kScalarFull, kPacketFull, kAdaptive, kCached, kContenders };
-const char* const kContenderNames[kContenders] = {"scalar_full", "packet_full", "adaptive", "cached"};
+enum Contender { kScalarFull, kPacketFull, kAdaptive, kCached, kPacketSums, kContenders };
+const char* const kContenderNames[kContenders] = {"scalar_full", "packet_full", "adaptive", "cached", "packet_sums"};
 
-// args: dataset index, interpolation (0 trilinear, 1 nearest), views (1 or 72). Each iteration: one compute by each
-// contender, the order rotating per round: visibility.cl's full march (the full march when issue 11 was filed),
-// visibility_packet.cl's full march (the CPU default), the adaptive march counting (a first TF), and the adaptive
-// march with the counts of an earlier TF cached (a second TF: sums only, clear bricks skipped).
+// args: dataset index, interpolation (0 trilinear, 1 nearest), views (1 or 72), axis (0: the oblique view (37, 23),
+// 1: the axis view (0, 0), along z). Each iteration: one compute by each contender, the order rotating per round:
+// visibility.cl's full march (the full march when issue 11 was filed), visibility_packet.cl's full march (the CPU
+// default), the adaptive march counting (a first TF), visibility.cl's sums-only march with the counts of an earlier
+// TF cached (a second TF: clear bricks skipped), and visibility_packet_sums.cl's sums-only march with the counts
+// cached (the CPU default for a second TF).
 void BM_AdaptiveVsFull(benchmark::State& state) {
     const std::vector<Dataset> all = datasets();
     if (state.range(0) >= static_cast<long>(all.size())) {
@@ -86,6 +88,7 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     HistogramSettings settings;
     settings.interpolation = state.range(1) ? Interpolation::Nearest : Interpolation::Trilinear;
     const std::vector<View> views = state.range(2) > 1 ? view_sweep(static_cast<int>(state.range(2)), 20.0)
+                                    : state.range(3)   ? std::vector<View>{{0, 0}}
                                                        : std::vector<View>{{37, 23}};
     const auto device = upload_volume(runtime(), volume);
     KernelConfig base = default_kernel_config(runtime().info().type);
@@ -94,7 +97,10 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     configs[kScalarFull].packet_kernel = false;
     configs[kAdaptive].adaptive_march = true;
     configs[kCached].count_cache = true;
+    configs[kCached].packet_kernel = false;       // visibility.cl's sums-only march
     configs[kCached].sums_only_min_clear = 0.0;  // the sums-only march whatever the share of clear bricks
+    configs[kPacketSums].count_cache = true;
+    configs[kPacketSums].sums_only_min_clear = 0.0;
     std::vector<std::unique_ptr<HistogramEngine>> engines;
     for (const KernelConfig& c : configs) engines.push_back(std::make_unique<HistogramEngine>(device, c));
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
@@ -103,14 +109,16 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     TfTable first_tf = tf;
     for (double& a : first_tf.alpha) a *= 0.5;
     engines[kCached]->compute(first_tf, settings, views);
+    engines[kPacketSums]->compute(first_tf, settings, views);
     std::vector<std::vector<ViewHistogram>> results;
     for (auto& e : engines) results.push_back(e->compute(tf, settings, views));
-    bool equal = engines[kCached]->last_timing().counts_cached;
+    bool equal = engines[kCached]->last_timing().counts_cached && engines[kPacketSums]->last_timing().counts_cached;
     for (int c = 1; c < kContenders; ++c)
         for (std::size_t v = 0; v < views.size(); ++v)
             equal = equal && results[c][v].visibility_sum == results[0][v].visibility_sum &&
                     results[c][v].count == results[0][v].count &&
-                    results[c][v].ray_opacity_sum == results[0][v].ray_opacity_sum;
+                    results[c][v].ray_opacity_sum == results[0][v].ray_opacity_sum &&
+                    results[c][v].terminated_rays == results[0][v].terminated_rays;
     std::vector<std::vector<double>> ms(kContenders);
     int round = 0;
     for (auto _ : state) {
@@ -127,22 +135,27 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     state.counters["adaptive/packet"] = median(ms[kPacketFull]) / median(ms[kAdaptive]);
     state.counters["cached/scalar"] = median(ms[kScalarFull]) / median(ms[kCached]);
     state.counters["cached/packet"] = median(ms[kPacketFull]) / median(ms[kCached]);
+    state.counters["psums/scalar"] = median(ms[kScalarFull]) / median(ms[kPacketSums]);
+    state.counters["psums/packet"] = median(ms[kPacketFull]) / median(ms[kPacketSums]);
+    state.counters["psums/cached"] = median(ms[kCached]) / median(ms[kPacketSums]);
     const EngineTiming& t = engines[kAdaptive]->last_timing();
     const EngineTiming& tc = engines[kCached]->last_timing();
     const double samples = static_cast<double>(t.samples);
     state.counters["sampled_%"] = 100.0 * static_cast<double>(t.samples_sampled) / samples;
     state.counters["composited_%"] = 100.0 * static_cast<double>(t.samples_composited) / samples;
     state.counters["cached_sampled_%"] = 100.0 * static_cast<double>(tc.samples_sampled) / samples;
+    state.counters["psums_sampled_%"] =
+        100.0 * static_cast<double>(engines[kPacketSums]->last_timing().samples_sampled) / samples;
     state.counters["Msamples"] = samples / 1e6;
     state.counters["clear_bricks_%"] = 100.0 * tc.clear_brick_share;
     state.counters["grid_ms"] = grid_ms;
     state.counters["bitwise_equal"] = equal ? 1 : 0;
-    state.SetLabel(d.name + (settings.interpolation == Interpolation::Nearest ? " nearest" : " trilinear") + " " +
-                   runtime().info().name);
+    state.SetLabel(d.name + (settings.interpolation == Interpolation::Nearest ? " nearest" : " trilinear") +
+                   (state.range(3) ? " axis" : " oblique") + " " + runtime().info().name);
 }
 BENCHMARK(BM_AdaptiveVsFull)
-    ->ArgNames({"dataset", "nearest", "views"})
-    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1}})
+    ->ArgNames({"dataset", "nearest", "views", "axis"})
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}, {1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(5);

@@ -9,6 +9,7 @@
 #include "cl/kernel_launch.hpp"
 #include "render/sample_rule.hpp"
 #include "render/visibility_packet.hpp"
+#include "render/visibility_packet_sums.hpp"
 #include "vh_brick_codes.h"
 
 namespace vh {
@@ -70,14 +71,20 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     KernelConfig march_config = config;
     march_config.adaptive_march = adaptive;
     const bool packet = uses_packet_kernel(volume.volume(), march_config);
+    // With the counts cached, the packet sums-only march (kernels/visibility_packet_sums.cl) where the counting
+    // march is the packet kernel; the class codes still come from visibility.cl's brick_class_codes.
+    const bool packet_sums = in.sums_only && uses_packet_sums_kernel(volume.volume(), config);
     const cl::Program program =
         packet ? visibility_packet_program(volume, config, interpolation)
                : runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, march_config) +
-                                                      (in.sums_only ? " -DVH_SUMS_ONLY=1" : ""));
+                                                      (in.sums_only && !packet_sums ? " -DVH_SUMS_ONLY=1" : ""));
     const auto t_kernel = Clock::now();
     const cl::Buffer codes = adaptive ? brick_class_codes(runtime, program, *grid, class_buffer, in)
                                       : input_buffer(runtime, nullptr, 0, "brick class codes");
-    KernelLaunch kernel(runtime, program, packet ? "visibility_histogram_packet" : "visibility_histogram");
+    KernelLaunch kernel(runtime, packet_sums ? visibility_packet_sums_program(volume, config, interpolation) : program,
+                        packet        ? "visibility_histogram_packet"
+                        : packet_sums ? "visibility_histogram_packet_sums"
+                                      : "visibility_histogram");
     const LocalMemory local_sums{page_padded(bins * sizeof(cl_ulong))}, local_counts{page_padded(bins * sizeof(cl_uint))},
         local_extras{page_padded(VH_EXTRA_COUNT * sizeof(cl_ulong))};
     if (packet)  // the packet kernel marches every sample: no brick grid
@@ -94,8 +101,9 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     std::uint64_t done_rays = 0;
     if (progress) progress->advance(0, total_rays);
     for (const LaunchChunk& chunk :
-         launch_chunks(config, width, height, in.launch.samples, views, visibility_row_granule(config, packet))) {
-        kernel.run(visibility_chunk_range(config, width, height, chunk, packet));
+         launch_chunks(config, width, height, in.launch.samples, views,
+                       visibility_row_granule(config, packet || packet_sums))) {
+        kernel.run(visibility_chunk_range(config, width, height, chunk, packet || packet_sums));
         ++out.launches;
         done_rays += static_cast<std::uint64_t>(chunk.rows) * static_cast<std::uint64_t>(width) * chunk.views;
         if (progress) progress->advance(done_rays, total_rays);

@@ -10,6 +10,7 @@
 
 #include "io/volume_reader.hpp"
 #include "render/histogram_engine.hpp"
+#include "render/visibility_packet_sums.hpp"
 #include "render/view_geometry.hpp"
 #include "support/cl_fixture.hpp"
 #include "support/test_support.hpp"
@@ -105,6 +106,13 @@ double expect_adaptive_equals_full(const Volume& volume, double ray_spacing, con
         // `adaptive` keeps the counts of its first TF: the later TFs (same views and settings) run the sums-only march.
         HistogramEngine adaptive(test::runtime(), volume, config), full(test::runtime(), volume, full_config);
         HistogramEngine uncached(adaptive.device_volume(), uncached_config);
+        // `packet`: the CPU default (full march, packet kernel) with the count cache: its later TFs run
+        // visibility_packet_sums.cl where the accumulation is double (visibility.cl's sums-only march otherwise).
+        KernelConfig packet_config = full_config;
+        packet_config.count_cache = true;
+        HistogramEngine packet(adaptive.device_volume(), packet_config);
+        EXPECT_EQ(uses_packet_sums_kernel(volume, packet.config()),
+                  c.double_accumulation && default_kernel_config(test::runtime().info().type).packet_kernel);
         bool first_tf = true;
         HistogramSettings settings;
         settings.ray_spacing = ray_spacing;
@@ -114,8 +122,11 @@ double expect_adaptive_equals_full(const Volume& volume, double ray_spacing, con
         for (const auto& [name, tf] : tfs) {
             const auto a = adaptive.compute(tf, settings, views);
             EXPECT_EQ(adaptive.last_timing().counts_cached, !first_tf) << describe(c, name);
+            const auto p = packet.compute(tf, settings, views);
+            EXPECT_EQ(packet.last_timing().counts_cached, !first_tf) << describe(c, name);
             first_tf = false;
             const auto f = full.compute(tf, settings, views);
+            expect_equal(p, f, volume.path + " " + describe(c, name) + " (packet, counts cached after the first TF)");
             expect_equal(a, f, volume.path + " " + describe(c, name) + " (counts cached after the first TF)");
             EXPECT_EQ(full.last_timing().samples_sampled, full.last_timing().samples);
             expect_equal(uncached.compute(tf, settings, views), f, volume.path + " " + describe(c, name) + " counting");
@@ -147,23 +158,27 @@ TEST_P(AdaptiveMarch, WithEarlyTerminationEqualsTheFullMarchAndStaysWithinTheBou
     HistogramSettings settings;
     settings.ray_spacing = 4.0;
     const TfTable tf = air_clear_tf(256, 0.25, 6.0);
-    KernelConfig config = default_kernel_config(test::runtime().info().type);
-    config.adaptive_march = true;
-    config.sums_only_min_clear = 0.0;
-    HistogramEngine engine(test::runtime(), volume, config);
-    const auto exact = engine.compute(tf, settings, kViews);
-    for (double ert : {1e-3, 0.05, 0.3}) {
-        settings.ert = ert;
-        const auto cut = engine.compute(tf, settings, kViews);
-        for (std::size_t v = 0; v < kViews.size(); ++v) {
-            EXPECT_EQ(cut[v].count, exact[v].count);
-            double dropped = 0.0;
-            for (std::size_t b = 0; b < exact[v].visibility_sum.size(); ++b) {
-                EXPECT_LE(cut[v].visibility_sum[b], exact[v].visibility_sum[b] + 1e-9);
-                dropped += exact[v].visibility_sum[b] - cut[v].visibility_sum[b];
+    for (bool adaptive : {true, false}) {  // visibility.cl's sums-only march, then visibility_packet_sums.cl's
+        KernelConfig config = default_kernel_config(test::runtime().info().type);
+        config.adaptive_march = adaptive;
+        config.sums_only_min_clear = 0.0;
+        HistogramEngine engine(test::runtime(), volume, config);
+        settings.ert = 0.0;
+        const auto exact = engine.compute(tf, settings, kViews);
+        for (double ert : {1e-3, 0.05, 0.3}) {
+            settings.ert = ert;
+            const auto cut = engine.compute(tf, settings, kViews);
+            for (std::size_t v = 0; v < kViews.size(); ++v) {
+                EXPECT_EQ(cut[v].count, exact[v].count);
+                double dropped = 0.0;
+                for (std::size_t b = 0; b < exact[v].visibility_sum.size(); ++b) {
+                    EXPECT_LE(cut[v].visibility_sum[b], exact[v].visibility_sum[b] + 1e-9);
+                    dropped += exact[v].visibility_sum[b] - cut[v].visibility_sum[b];
+                }
+                EXPECT_GE(dropped, -1e-9);
+                EXPECT_LE(dropped, cut[v].ert_bound + 1e-9) << "ert " << ert << " view " << v;
             }
-            EXPECT_GE(dropped, -1e-9);
-            EXPECT_LE(dropped, cut[v].ert_bound + 1e-9) << "ert " << ert << " view " << v;
+            EXPECT_TRUE(engine.last_timing().counts_cached);
         }
     }
 }

@@ -3,10 +3,12 @@
 // bin count or interpolation does not reuse them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "render/histogram_engine.hpp"
 #include "render/visibility.hpp"
+#include "render/visibility_packet_sums.hpp"
 #include "support/cl_fixture.hpp"
 #include "support/test_support.hpp"
 
@@ -136,6 +138,56 @@ TEST(CountCache, BelowTheClearShareTheCountingMarchRunsAgain) {
     EXPECT_TRUE(engine.last_timing().counts_cached);
     EXPECT_GT(engine.last_timing().clear_brick_share, 0.05);
     EXPECT_EQ(clear_air.front().count, first.front().count);
+}
+
+TEST(CountCache, ThePacketSumsMarchEqualsTheFullMarchForEveryPacketShapeAndView) {
+    // visibility_packet_sums.cl (a later TF on the CPU layout) in 16 x 1, 8 x 2, 4 x 4 and 2 x 8 packets and tiles
+    // of one and several packets: bitwise the full march's sums, ray opacity and terminated rays on oblique views,
+    // views along each axis (the axis-z plane caches), straight down and up, trilinear and nearest, ERT 0 and 0.05;
+    // it samples fewer than all samples.
+    KernelConfig base = default_kernel_config(test::runtime().info().type);
+    base.group_width = base.group_height = 1;  // the CPU layout the packet kernels need
+    base.packet_kernel = true;
+    base.sums_only_min_clear = 0.0;
+    KernelConfig full_config = base;
+    full_config.count_cache = false;
+    full_config.packet_kernel = false;  // visibility.cl's full march: the reference
+    const Volume& volume = test::cached_volume("data/headsq_quarter.nhdr");
+    HistogramEngine full(test::runtime(), volume, full_config);
+    const std::vector<View> views = {{37, 23}, {0, 0}, {90, 0}, {0, 90}, {0, -90}, {200, -40}};
+    struct Shape {
+        int width, tile_width, tile_height;
+    };
+    for (const Shape shape : {Shape{16, 16, 1}, Shape{8, 8, 2}, Shape{4, 8, 8}, Shape{2, 4, 16}}) {
+        KernelConfig config = base;
+        config.packet_width = shape.width;
+        config.packet_tile_width = shape.tile_width;
+        config.packet_tile_height = shape.tile_height;
+        HistogramEngine engine(full.device_volume(), config);
+        ASSERT_TRUE(uses_packet_sums_kernel(volume, engine.config()));
+        for (Interpolation interpolation : {Interpolation::Trilinear, Interpolation::Nearest}) {
+            HistogramSettings settings;
+            settings.ray_spacing = 1.5;
+            settings.interpolation = interpolation;
+            const std::string what = std::to_string(shape.width) + "-wide packets, tile " +
+                                     std::to_string(shape.tile_width) + "x" + std::to_string(shape.tile_height) +
+                                     " " + to_string(interpolation);
+            engine.compute(bump_tf(settings.tf_entries, 0.1), settings, views);  // counts
+            for (double ert : {0.0, 0.05}) {
+                settings.ert = ert;
+                for (double cut : {0.25, 0.45}) {
+                    TfTable tf = bump_tf(settings.tf_entries, cut);
+                    if (cut > 0.3)
+                        for (double& a : tf.alpha) a = std::min(1.0, 8 * a);  // opaque: most rays stop at T = 0
+                    const auto a = engine.compute(tf, settings, views);
+                    EXPECT_TRUE(engine.last_timing().counts_cached) << what;
+                    EXPECT_LT(engine.last_timing().samples_sampled, engine.last_timing().samples) << what;
+                    expect_same(a, full.compute(tf, settings, views),
+                                what + " ert " + std::to_string(ert) + " cut " + std::to_string(cut));
+                }
+            }
+        }
+    }
 }
 
 TEST(CountCache, HoldsAtMostItsCapacityDroppingTheOldest) {
