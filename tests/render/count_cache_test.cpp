@@ -177,8 +177,11 @@ TEST(CountCache, ThePacketSumsMarchEqualsTheFullMarchForEveryPacketShapeAndView)
                 settings.ert = ert;
                 for (double cut : {0.25, 0.45}) {
                     TfTable tf = bump_tf(settings.tf_entries, cut);
-                    if (cut > 0.3)
-                        for (double& a : tf.alpha) a = std::min(1.0, 8 * a);  // opaque: most rays stop at T = 0
+                    for (int i = 0; i < tf.entries; ++i) {
+                        if (cut > 0.3) tf.alpha[i] = std::min(1.0, 8 * tf.alpha[i]);  // opaque: rays stop at T = 0
+                        else if (i >= tf.entries / 2) tf.alpha[i] = 0.0;  // a band: clear above it too, so runs
+                                                                          // with a sum end in clear bricks
+                    }
                     const auto a = engine.compute(tf, settings, views);
                     EXPECT_TRUE(engine.last_timing().counts_cached) << what;
                     EXPECT_LT(engine.last_timing().samples_sampled, engine.last_timing().samples) << what;
@@ -188,6 +191,38 @@ TEST(CountCache, ThePacketSumsMarchEqualsTheFullMarchForEveryPacketShapeAndView)
             }
         }
     }
+}
+
+TEST(CountCache, ARunWithASumEndsWhereAClearBrickOfAnotherBinBegins) {
+    // Two slabs meeting at a brick face (x = 24): 200 below, 100 above, a TF clear at 100 only. Along x the last
+    // sample before the face interpolates 150 (opacity > 0) and the brick after it is clear and of one other bin:
+    // the sums-only marches must end that run there without a sample (scalar and packet), as the full march does.
+    Volume volume = test::constant_volume({48, 16, 16}, 100);
+    volume.path = "<two slabs>";
+    for (std::int64_t i = 0; i < volume.voxel_count(); ++i)
+        if (i % 48 < 24) volume.data.data()[i] = std::byte{200};
+    TfTable tf = bump_tf(256, 0.3);
+    for (double& a : tf.alpha) a = a > 0 ? 0.01 : 0.0;
+    const std::vector<View> views = {{90, 0}, {-90, 0}, {80, 7}};
+    KernelConfig config = default_kernel_config(test::runtime().info().type);
+    config.sums_only_min_clear = 0.0;
+    KernelConfig full_config = config, scalar_config = config;
+    full_config.count_cache = false;
+    scalar_config.packet_kernel = false;
+    HistogramEngine full(test::runtime(), volume, full_config);
+    HistogramEngine packet(full.device_volume(), config), scalar(full.device_volume(), scalar_config);
+    HistogramSettings settings;
+    settings.ray_spacing = 1.0;
+    const auto reference = full.compute(tf, settings, views);
+    for (HistogramEngine* engine : {&packet, &scalar}) {
+        engine->compute(bump_tf(256, 0.1), settings, views);  // the counts
+        expect_same(engine->compute(tf, settings, views), reference,
+                    engine == &packet ? "packet sums" : "scalar sums");
+        EXPECT_TRUE(engine->last_timing().counts_cached);
+        EXPECT_GT(engine->last_timing().clear_brick_share, 0.4);
+    }
+    EXPECT_TRUE(uses_packet_sums_kernel(volume, packet.config()) || !packet.config().packet_kernel);
+    EXPECT_GT(reference.front().visibility_sum.back(), 0.0);  // the 200 slab is seen
 }
 
 TEST(CountCache, HoldsAtMostItsCapacityDroppingTheOldest) {
