@@ -147,6 +147,10 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     state.counters["psums_sampled_%"] =
         100.0 * static_cast<double>(engines[kPacketSums]->last_timing().samples_sampled) / samples;
     state.counters["Msamples"] = samples / 1e6;
+    // The march kernels' own time (EngineTiming::kernel_ms of the last compute; the rest is the end-to-end overhead:
+    // uploads, class codes, the clear share).
+    state.counters["packet_full_kernel_ms"] = engines[kPacketFull]->last_timing().kernel_ms;
+    state.counters["psums_kernel_ms"] = engines[kPacketSums]->last_timing().kernel_ms;
     state.counters["clear_bricks_%"] = 100.0 * tc.clear_brick_share;
     state.counters["grid_ms"] = grid_ms;
     state.counters["bitwise_equal"] = equal ? 1 : 0;

@@ -29,6 +29,10 @@
 #define VH_BRICK 8 /* cells per brick edge of the brick grid (kernels/brick_grid.cl) */
 #endif
 
+#ifndef VH_SUMS_HOPS
+#define VH_SUMS_HOPS 4 /* bricks a lane looks ahead through clear bricks when no lane needs a sample */
+#endif
+
 #include "vh_packet_lanes.h"
 
 /* Bricks per axis (render/brick_grid.hpp, brick_counts). */
@@ -37,23 +41,31 @@ inline int3 brick_counts(int3 dims) { return (max(dims - 1, (int3)(1)) + VH_BRIC
 /* Brick of each lane's sample position c along one axis: clamp(floor(c / VH_BRICK), 0, nb - 1), as visibility.cl's
    axis_brick (so a sample is in the brick the DDA of the adaptive march puts it in). */
 inline lane_int lane_brick(lane_real c, int nb) {
-    return convert_int16(clamp(floor(c * (1.0 / VH_BRICK)), 0.0, (double)(nb - 1)));
+    /* clamped to [0, nb - 1] first, where truncation is floor: the same integer for every c */
+    return convert_int16(clamp(c * (1.0 / VH_BRICK), 0.0, (double)(nb - 1)));
 }
 
-/* Per lane, a step no later than the first sample index beyond k whose position along one axis (o + (k + 0.5) * st)
-   lies outside brick j of that axis (INT_MAX: never, for the end bricks, which reach the box faces, or st == 0).
-   An estimate one step early: the caller re-reads the brick of the sample it lands on, so early is only slower. */
-inline lane_int brick_exit(lane_real o, double st, lane_int j, int nb) {
-    const double never = (double)INT_MAX;
+/* Per lane, the first sample index whose position along one axis (o + (k + 0.5) * st, as the march computes it) lies
+   beyond brick j of that axis in the ray's direction (INT_MAX: never, for the end bricks, which reach the box faces,
+   or st == 0), or a step earlier where a position lies within 1e-6 of the brick face (the march's own arithmetic
+   decides there: the caller re-reads the brick of the sample it lands on, so early is only slower). The estimate
+   (truncated, from 1 / st) is that index or the one before, and one position test tells which. j may lie beyond
+   the grid (a cube of bricks): never, as for the end bricks. */
+inline lane_int brick_exit(lane_real o, double st, double inverse_st, lane_int j, int nb) {
+    const double slack = 1e-6;
     if (st > 0.0) {
-        const lane_real boundary = convert_double16((j + 1) * VH_BRICK);
-        const lane_real first_beyond = ceil((boundary - o) / st - 0.5) - 1.0;
-        return select((lane_int)(INT_MAX), convert_int16(clamp(first_beyond, -1.0, never)), j < nb - 1);
+        const lane_real face = convert_double16((j + 1) * VH_BRICK);
+        const lane_real estimate = clamp((face - o) * inverse_st - 0.5, 0.0, (double)INT_MAX / 2);
+        lane_int k = convert_int16(estimate);
+        k -= convert_int16(o + (convert_double16(k) + 0.5) * st < face - slack); /* -1 per true lane: k + 1 */
+        return select((lane_int)(INT_MAX), k, j < nb - 1);
     }
     if (st < 0.0) {
-        const lane_real boundary = convert_double16(j * VH_BRICK);
-        const lane_real first_beyond = floor((boundary - o) / st - 0.5);
-        return select((lane_int)(INT_MAX), convert_int16(clamp(first_beyond, -1.0, never)), j > 0);
+        const lane_real face = convert_double16(j * VH_BRICK);
+        const lane_real estimate = clamp((face - o) * inverse_st - 0.5, 0.0, (double)INT_MAX / 2);
+        lane_int k = convert_int16(estimate);
+        k -= convert_int16(o + (convert_double16(k) + 0.5) * st >= face + slack);
+        return select((lane_int)(INT_MAX), k, j > 0);
     }
     return (lane_int)(INT_MAX);
 }
@@ -93,7 +105,7 @@ inline void flush_sums(__local ulong* local_sum, uint lanes, lane_int run_bin, l
 inline void march_packet_sums(__global const VOXEL_T* volume, __global const real2* tf,
                               __global const ushort2* class_lut, __global const VhView* v, const VhLaunch* launch,
                               int a0, int b0, __local ulong* local_sum, __local ulong* local_extra, double fixed_scale,
-                              __global const int* brick_codes) {
+                              __global const int* brick_codes, __global const int* clear_reach) {
     const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
     const real3 upper = convert_real3(dims) - (real)0.5;
     const real3 step = view_vector(v->step, v->step_lo);
@@ -128,7 +140,9 @@ inline void march_packet_sums(__global const VOXEL_T* volume, __global const rea
     __global const double* tf_row_ptr = (__global const double*)(tf + (size_t)tf_row * entries);
     const int count = dims.x * dims.y * dims.z;
     const int3 nb = brick_counts(dims);
+    const real3 inverse_step = (real)1 / step; /* only for estimates (brick_exit) */
     __global const int* codes = brick_codes + (size_t)tf_row * ((size_t)nb.x * nb.y * nb.z); /* per-slice: union */
+    __global const int* reach_of = clear_reach + (size_t)tf_row * ((size_t)nb.x * nb.y * nb.z);
 #if !VH_NEAREST
     const int3 top_cell = max(dims - 2, (int3)(0));
     const int sx = dims.x > 1 ? 1 : 0, sy = dims.y > 1 ? dims.x : 0, sz = dims.z > 1 ? dims.x * dims.y : 0;
@@ -183,7 +197,8 @@ inline void march_packet_sums(__global const VOXEL_T* volume, __global const rea
         const double kk = (double)k + 0.5;
         const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
         const lane_int jx = lane_brick(cx, nb.x), jy = lane_brick(cy, nb.y), jz = lane_brick(cz, nb.z);
-        const lane_int code = gather_words(codes, (jx + nb.x * (jy + nb.y * jz)) << 2);
+        const lane_int brick_index = jx + nb.x * (jy + nb.y * jz);
+        const lane_int code = gather_words(codes, brick_index << 2);
         const lane_int clear = (code & VH_BRICK_CLEAR) != 0, one_bin = (code & VH_BRICK_BIN_MASK) - 1;
         /* Lanes in a clear brick: a run without a sum is dropped; a run of another bin than the brick's one bin ends. */
         const lane_int open_in_clear = going & clear & (run_bin >= 0);
@@ -192,11 +207,36 @@ inline void march_packet_sums(__global const VOXEL_T* volume, __global const rea
         run_bin = select(run_bin, (lane_int)(-1), ends | (open_in_clear & convert_int16(run_sum == 0.0)));
         const lane_int need = going & (~clear | ((run_bin >= 0) & (one_bin < 0)));
         if (!lane_bits(need)) {
-            /* Every live lane is in a clear brick whose samples tell it nothing: on to the first step where one of
-               them may leave its brick, or a lane starts. */
-            const lane_int leave = min(min(brick_exit(sx0, step.x, jx, nb.x), brick_exit(sy0, step.y, jy, nb.y)),
-                                      brick_exit(sz0, step.z, jz, nb.z));
-            const lane_int next = select(select((lane_int)(INT_MAX), first, live & (first > k)), leave, going);
+            /* Every live lane is in a clear brick whose samples tell it nothing. A lane with no run may go on while
+               it stays inside the cube of clear bricks around its brick (clear_reach: every brick closer than r in
+               the max norm is clear), a lane with a run to the end of its brick; from there it looks ahead again
+               (up to VH_SUMS_HOPS times) while the brick it reaches lets it go on the same way. The packet goes on to
+               the first step a lane reaches, or where a lane starts. Each reach is no later than the first sample
+               outside the bricks it has checked, so no brick is passed unseen. */
+            lane_int hx = jx, hy = jy, hz = jz, hop_index = brick_index;
+            lane_int reach = (lane_int)(INT_MAX);
+            lane_int onward = going;
+            for (int hop = 0; hop < VH_SUMS_HOPS; ++hop) {
+                const lane_int r =
+                    select((lane_int)(1), max(gather_words(reach_of, hop_index << 2), (lane_int)(1)), run_bin < 0) - 1;
+                const lane_int beyond =
+                    min(min(brick_exit(sx0, step.x, inverse_step.x, step.x > 0.0 ? hx + r : hx - r, nb.x),
+                            brick_exit(sy0, step.y, inverse_step.y, step.y > 0.0 ? hy + r : hy - r, nb.y)),
+                        brick_exit(sz0, step.z, inverse_step.z, step.z > 0.0 ? hz + r : hz - r, nb.z));
+                reach = select(reach, hop == 0 ? beyond : max(beyond, reach), onward);
+                onward &= reach <= last;
+                if (hop + 1 == VH_SUMS_HOPS || !lane_bits(onward)) break;
+                const lane_real kr = convert_double16(select(last, reach, onward)) + 0.5;
+                hx = lane_brick(sx0 + kr * step.x, nb.x);
+                hy = lane_brick(sy0 + kr * step.y, nb.y);
+                hz = lane_brick(sz0 + kr * step.z, nb.z);
+                hop_index = hx + nb.x * (hy + nb.y * hz);
+                const lane_int hop_code = gather_words(codes, hop_index << 2);
+                const lane_int hop_bin = (hop_code & VH_BRICK_BIN_MASK) - 1;
+                onward &= ((hop_code & VH_BRICK_CLEAR) != 0) & ((run_bin < 0) | (hop_bin == run_bin));
+                if (!lane_bits(onward)) break;
+            }
+            const lane_int next = select(select((lane_int)(INT_MAX), first, live & (first > k)), reach, going);
             k = max(k + 1, min(lanes_min(next), k_hi + 1));
             continue;
         }
@@ -326,13 +366,15 @@ inline void march_packet_sums(__global const VOXEL_T* volume, __global const rea
 
 /* Global size (W', H', V) in work-items of one item per group, each marching a VH_TILE_W x VH_TILE_H tile of rays in
    packets of VH_PACKET_W x VH_PACKET_H. Arguments as visibility.cl's visibility_histogram (brick_codes: per TF row,
-   one union row for per-slice tables, a class code per brick); out_count and local_count are not touched (the
-   caller has the counts). out_sum: V x bins; out_extra: V x VH_EXTRA_COUNT. */
+   one union row for per-slice tables, a class code per brick), and clear_reach of brick_clear_reach beside the
+   codes; out_count and local_count are not touched (the caller has the counts). out_sum: V x bins; out_extra:
+   V x VH_EXTRA_COUNT. */
 __kernel void visibility_histogram_packet_sums(__global const VOXEL_T* volume, __global const real2* tf,
                                                __global const ushort2* class_lut, __global const VhView* views,
                                                const VhLaunch launch, __global ulong* out_sum,
                                                __global ulong* out_count, __global ulong* out_extra,
-                                               __global const int* brick_codes, __local ulong* local_sum,
+                                               __global const int* brick_codes, __global const int* clear_reach,
+                                               __local ulong* local_sum,
                                                __local uint* local_count, __local ulong* local_extra) {
     const int view = get_global_id(2);
     const int bins = launch.bins;
@@ -345,10 +387,38 @@ __kernel void visibility_histogram_packet_sums(__global const VOXEL_T* volume, _
         for (int pa = 0; pa < VH_TILE_W; pa += VH_PACKET_W)
             if (a_tile + pa < launch.width && b_tile + pb < launch.height)
                 march_packet_sums(volume, tf, class_lut, v, &launch, a_tile + pa, b_tile + pb, local_sum, local_extra,
-                                  fixed_scale, brick_codes);
+                                  fixed_scale, brick_codes, clear_reach);
     __global ulong* view_sum = out_sum + (size_t)view * bins;
     for (int i = 0; i < bins; ++i)
         if (local_sum[i]) atom_add(&view_sum[i], local_sum[i]);
     for (int i = 0; i < VH_EXTRA_COUNT; ++i)
         if (local_extra[i]) atom_add(&out_extra[(size_t)view * VH_EXTRA_COUNT + i], local_extra[i]);
+}
+
+/* One pass of the max-norm distance, in bricks, from every brick to the nearest brick that is not clear, capped at
+   VH_REACH_CAP (a separable transform: along x from the class codes, then along y and z from the previous pass).
+   Global size: bricks x TF rows. A brick that is not clear has 0; every brick closer than r to one of reach r is
+   clear, so a ray may go on until it leaves that cube of bricks (march_packet_sums). */
+#ifndef VH_REACH_CAP
+#define VH_REACH_CAP 16
+#endif
+__kernel void brick_clear_reach(__global const int* from, const int axis, const int nbx, const int nby,
+                                const int nbz, const int brick_total, __global int* to) {
+    const int i = get_global_id(0), row = get_global_id(1);
+    if (i >= brick_total) return;
+    __global const int* in = from + (size_t)row * brick_total;
+    const int3 nb = (int3)(nbx, nby, nbz);
+    const int3 at = (int3)(i % nbx, (i / nbx) % nby, i / (nbx * nby));
+    const int n = axis == 0 ? nb.x : axis == 1 ? nb.y : nb.z, here = axis == 0 ? at.x : axis == 1 ? at.y : at.z;
+    const int stride = axis == 0 ? 1 : axis == 1 ? nb.x : nb.x * nb.y;
+    int best = VH_REACH_CAP;
+    for (int d = -VH_REACH_CAP + 1; d < VH_REACH_CAP; ++d) {
+        const int c = here + d;
+        if (c < 0 || c >= n) continue;
+        const int v = in[i + d * stride];
+        /* the first pass reads class codes: distance 0 at a brick that is not clear */
+        const int g = axis == 0 ? ((v & VH_BRICK_CLEAR) ? VH_REACH_CAP : 0) : v;
+        best = min(best, max(d < 0 ? -d : d, g));
+    }
+    to[(size_t)row * brick_total + i] = best;
 }

@@ -81,7 +81,13 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     const auto t_kernel = Clock::now();
     const cl::Buffer codes = adaptive ? brick_class_codes(runtime, program, *grid, class_buffer, in)
                                       : input_buffer(runtime, nullptr, 0, "brick class codes");
-    KernelLaunch kernel(runtime, packet_sums ? visibility_packet_sums_program(volume, config, interpolation) : program,
+    const cl::Program sums_program = packet_sums ? visibility_packet_sums_program(volume, config, interpolation) : program;
+    // Held here: a kernel argument does not keep its buffer alive.
+    const cl::Buffer reach = packet_sums ? brick_clear_reach(runtime, sums_program, codes, *grid,
+                                                             in.alpha_prefix.size() /
+                                                                 static_cast<std::size_t>(in.launch.entries + 1))
+                                         : cl::Buffer();
+    KernelLaunch kernel(runtime, sums_program,
                         packet        ? "visibility_histogram_packet"
                         : packet_sums ? "visibility_histogram_packet_sums"
                                       : "visibility_histogram");
@@ -90,6 +96,9 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     if (packet)  // the packet kernel marches every sample: no brick grid
         kernel.args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras, local_sums,
                     local_counts, local_extras);
+    else if (packet_sums)  // beside the codes, how far rays may skip through clear bricks
+        kernel.args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras, codes, reach,
+                    local_sums, local_counts, local_extras);
     else
         kernel.args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras, codes,
                     local_sums, local_counts, local_extras);

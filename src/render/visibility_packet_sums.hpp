@@ -4,6 +4,7 @@
 #pragma once
 #include "cl/kernel_config.hpp"
 #include "core/histogram_types.hpp"
+#include "render/brick_grid.hpp"
 #include "render/device_volume.hpp"
 
 namespace vh {
@@ -16,5 +17,11 @@ bool uses_packet_sums_kernel(const Volume& volume, const KernelConfig& config);
 // configuration's packet shape is not a whole number of 16-lane packets.
 cl::Program visibility_packet_sums_program(const DeviceVolume& volume, const KernelConfig& config,
                                            Interpolation interpolation);
+
+// Per TF row, the max-norm distance in bricks from each brick to the nearest brick that is not clear (capped; kernel
+// brick_clear_reach of visibility_packet_sums.cl, three separable passes over the class codes `codes` of `rows`
+// rows): how far a ray with no run may skip through clear bricks.
+cl::Buffer brick_clear_reach(ClRuntime& runtime, const cl::Program& program, const cl::Buffer& codes,
+                             const BrickGrid& grid, std::size_t rows);
 
 }  // namespace vh
