@@ -98,8 +98,9 @@ inline void flush_sums(__local ulong* local_sum, uint lanes, lane_int run_bin, l
      when the lane's run has a sum and the brick may hold another bin: there the sample says where the run ends;
      a clear brick of one bin ends (flushes) a run of another bin without a sample; a run whose sum is 0 is dropped
      (it adds nothing wherever it ends);
-   - after T == 0, or T < ert (terminated when a sample follows, as the full march's test before the next sample), no
-     sample changes the sums: the lane's run is flushed and the lane stops;
+   - after T == 0, or T < ert (terminated when a sample follows, as the full march's test before the next sample), or
+     with ert = 0 once T is too small to change a bit of the sums or the ray opacity (below), no sample changes the
+     sums: the lane's run is flushed and the lane stops;
    - a step where no lane needs a sample is not sampled, and the packet jumps to the first step where a lane may
      leave its clear brick or starts. */
 inline void march_packet_sums(__global const VOXEL_T* volume, __global const real2* tf,
@@ -341,10 +342,17 @@ inline void march_packet_sums(__global const VOXEL_T* volume, __global const rea
         composited += popcount(lane_bits(need & convert_int16((alpha > 0.0) & (transmittance > 0.0))));
         run_sum = select(run_sum, run_sum + transmittance * alpha, need_wide);
         transmittance = select(transmittance, transmittance * keep, need_wide);
-        /* T == 0 or T < ert: nothing after changes the sums; terminated when a sample follows (the full march's test
-           before it). */
+        /* T < ert: nothing after changes the sums; terminated when a sample follows (the full march's test before
+           it). With ert = 0, T small enough changes nothing either: every later visibility is at most T, so while
+           T < run_sum * 2^-54 (below half an ulp of the run's sum) the open run's sum stays bit for bit what it is;
+           a later run sums to at most T, and T * fixed_scale < 1/4 rounds it to 0 fixed point; and with
+           T < 2^-54, 1 - T is 1.0 as 1 - (any later T) is (the ray opacity). T == 0 is one such case. */
         const lane_int below = convert_int16(transmittance < ert);
-        const lane_int stop = need & (below | convert_int16(transmittance == 0.0));
+        const lane_int negligible =
+            ert > 0.0 ? (lane_int)(0)
+                      : convert_int16((transmittance < 0x1.0p-54) & (transmittance * fixed_scale < 0.25) &
+                                      ((run_sum == 0.0) | (transmittance < run_sum * 0x1.0p-54)));
+        const lane_int stop = need & (below | negligible | convert_int16(transmittance == 0.0));
         if (lane_bits(stop)) {
             terminated |= stop & below & (k < last);
             live &= ~stop;
