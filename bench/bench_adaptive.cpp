@@ -68,8 +68,9 @@ double median(std::vector<double> v) {
 }
 
 // The contenders of BM_AdaptiveVsFull, on engines sharing one device volume.
-enum Contender { kScalarFull, kPacketFull, kAdaptive, kCached, kPacketSums, kContenders };
-const char* const kContenderNames[kContenders] = {"scalar_full", "packet_full", "adaptive", "cached", "packet_sums"};
+enum Contender { kScalarFull, kPacketFull, kAdaptive, kCached, kPacketSums, kPacketSums4, kContenders };
+const char* const kContenderNames[kContenders] = {"scalar_full", "packet_full", "adaptive",
+                                                  "cached",      "packet_sums", "packet_sums_brick4"};
 
 // args: dataset index, interpolation (0 trilinear, 1 nearest), views (1 or 72), axis (0: the oblique view (37, 23),
 // 1: the axis view (0, 0), along z). Each iteration: one compute by each contender, the order rotating per round:
@@ -101,6 +102,8 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     configs[kCached].sums_only_min_clear = 0.0;  // the sums-only march whatever the share of clear bricks
     configs[kPacketSums].count_cache = true;
     configs[kPacketSums].sums_only_min_clear = 0.0;
+    configs[kPacketSums4] = configs[kPacketSums];
+    configs[kPacketSums4].brick_size = 4;  // the same march over 4^3 bricks
     std::vector<std::unique_ptr<HistogramEngine>> engines;
     for (const KernelConfig& c : configs) engines.push_back(std::make_unique<HistogramEngine>(device, c));
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
@@ -110,9 +113,11 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     for (double& a : first_tf.alpha) a *= 0.5;
     engines[kCached]->compute(first_tf, settings, views);
     engines[kPacketSums]->compute(first_tf, settings, views);
+    engines[kPacketSums4]->compute(first_tf, settings, views);
     std::vector<std::vector<ViewHistogram>> results;
     for (auto& e : engines) results.push_back(e->compute(tf, settings, views));
-    bool equal = engines[kCached]->last_timing().counts_cached && engines[kPacketSums]->last_timing().counts_cached;
+    bool equal = engines[kCached]->last_timing().counts_cached && engines[kPacketSums]->last_timing().counts_cached &&
+                 engines[kPacketSums4]->last_timing().counts_cached;
     for (int c = 1; c < kContenders; ++c)
         for (std::size_t v = 0; v < views.size(); ++v)
             equal = equal && results[c][v].visibility_sum == results[0][v].visibility_sum &&
@@ -138,6 +143,8 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     state.counters["psums/scalar"] = median(ms[kScalarFull]) / median(ms[kPacketSums]);
     state.counters["psums/packet"] = median(ms[kPacketFull]) / median(ms[kPacketSums]);
     state.counters["psums/cached"] = median(ms[kCached]) / median(ms[kPacketSums]);
+    state.counters["psums4/packet"] = median(ms[kPacketFull]) / median(ms[kPacketSums4]);
+    state.counters["psums4/scalar"] = median(ms[kScalarFull]) / median(ms[kPacketSums4]);
     const EngineTiming& t = engines[kAdaptive]->last_timing();
     const EngineTiming& tc = engines[kCached]->last_timing();
     const double samples = static_cast<double>(t.samples);
@@ -208,6 +215,103 @@ BENCHMARK(BM_SweepCountCache)
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1);
+
+// The rule of HistogramEngine::compute (KernelConfig::sums_only_min_clear): with the counts cached, the packet
+// sums-only march against the packet full march as the share of clear bricks falls (the TF clear below `air`
+// x 4 / 8 ... of the dataset's air level), one oblique view, interleaved rounds, medians.
+void BM_SumsOnlyRule(benchmark::State& state) {
+    const std::vector<Dataset> all = datasets();
+    if (state.range(0) >= static_cast<long>(all.size())) {
+        state.SkipWithError("dataset not available (set VISHIST_CT512)");
+        return;
+    }
+    const Dataset& d = all[state.range(0)];
+    HistogramSettings settings;
+    settings.interpolation = state.range(2) ? Interpolation::Nearest : Interpolation::Trilinear;
+    const std::vector<View> views = {{37, 23}};
+    const auto device = upload_volume(runtime(), volume_of(d));
+    KernelConfig full = default_kernel_config(runtime().info().type), sums = full;
+    full.count_cache = false;
+    sums.sums_only_min_clear = 0.0;
+    HistogramEngine f(device, full), s(device, sums);
+    const TfTable tf = ct_tf(settings.tf_entries, d.air_below * static_cast<double>(state.range(1)) / 8.0);
+    s.compute(tf, settings, views);  // the counts
+    const auto reference = f.compute(tf, settings, views), cached = s.compute(tf, settings, views);
+    const bool equal = s.last_timing().counts_cached &&
+                       cached.front().visibility_sum == reference.front().visibility_sum &&
+                       cached.front().ray_opacity_sum == reference.front().ray_opacity_sum;
+    std::vector<double> tf_ms, ts_ms;
+    for (auto _ : state) {
+        for (HistogramEngine* e : {&f, &s}) {
+            const auto t0 = Clock::now();
+            benchmark::DoNotOptimize(e->compute(tf, settings, views));
+            (e == &f ? tf_ms : ts_ms).push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        }
+    }
+    state.counters["clear_bricks_%"] = 100.0 * s.last_timing().clear_brick_share;
+    state.counters["psums/packet"] = median(tf_ms) / median(ts_ms);
+    state.counters["packet_full_ms"] = median(tf_ms);
+    state.counters["packet_sums_ms"] = median(ts_ms);
+    state.counters["bitwise_equal"] = equal ? 1 : 0;
+    state.SetLabel(d.name + (settings.interpolation == Interpolation::Nearest ? " nearest" : " trilinear"));
+}
+BENCHMARK(BM_SumsOnlyRule)
+    ->ArgNames({"dataset", "air_eighths", "nearest"})
+    ->ArgsProduct({{0, 1, 2}, {0, 2, 4, 6, 8}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(5);
+
+// Packet shape of the packet sums-only march (counts cached): 16 x 1, 8 x 2, 4 x 4 and 2 x 8 lanes, 8 x 8 tiles
+// (16 x 4 for 16 x 1), one oblique view, interleaved rounds, medians; the ratio to the CPU default (4 x 4).
+void BM_PacketSumsShape(benchmark::State& state) {
+    const std::vector<Dataset> all = datasets();
+    if (state.range(0) >= static_cast<long>(all.size())) {
+        state.SkipWithError("dataset not available (set VISHIST_CT512)");
+        return;
+    }
+    const Dataset& d = all[state.range(0)];
+    HistogramSettings settings;
+    settings.interpolation = state.range(1) ? Interpolation::Nearest : Interpolation::Trilinear;
+    const std::vector<View> views = {{37, 23}};
+    const auto device = upload_volume(runtime(), volume_of(d));
+    const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
+    std::vector<std::unique_ptr<HistogramEngine>> engines;
+    const int widths[] = {16, 8, 4, 2};
+    for (int w : widths) {
+        KernelConfig c = default_kernel_config(runtime().info().type);
+        c.sums_only_min_clear = 0.0;
+        c.packet_width = w;
+        c.packet_tile_width = w == 16 ? 16 : 8;
+        c.packet_tile_height = w == 16 ? 4 : 8;
+        engines.push_back(std::make_unique<HistogramEngine>(device, c));
+        engines.back()->compute(tf, settings, views);  // the counts
+        engines.back()->compute(tf, settings, views);  // the sums-only program
+    }
+    std::vector<std::vector<double>> ms(engines.size());
+    int round = 0;
+    for (auto _ : state) {
+        for (std::size_t i = 0; i < engines.size(); ++i) {
+            const std::size_t e = (i + round) % engines.size();
+            const auto t0 = Clock::now();
+            benchmark::DoNotOptimize(engines[e]->compute(tf, settings, views));
+            ms[e].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+        }
+        ++round;
+    }
+    for (std::size_t i = 0; i < engines.size(); ++i) {
+        const std::string shape = std::to_string(widths[i]) + "x" + std::to_string(16 / widths[i]);
+        state.counters[shape + "_ms"] = median(ms[i]);
+        state.counters[shape + "_vs_4x4"] = median(ms[2]) / median(ms[i]);
+    }
+    state.SetLabel(d.name + (settings.interpolation == Interpolation::Nearest ? " nearest" : " trilinear"));
+}
+BENCHMARK(BM_PacketSumsShape)
+    ->ArgNames({"dataset", "nearest"})
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(5);
 
 // Brick size: the adaptive march with 4^3, 8^3 and 16^3 bricks against the full march, one view, interleaved.
 void BM_BrickSize(benchmark::State& state) {
