@@ -204,9 +204,10 @@ KernelConfig default_kernel_config(const std::string& device_type) {
         config.packet_kernel = true;
         config.packet_width = 4;
         config.packet_tile_width = config.packet_tile_height = 8;
-        // The sums-only march (visibility.cl, one ray per work-item) against the packet kernel's full march:
-        // 1.38-1.42x on ct512 (90 % of the bricks clear), 0.52-0.88x at 64-80 % (docs/performance.md).
-        config.sums_only_min_clear = 0.85;
+        // The packet sums-only march (visibility_packet_sums.cl) against the packet kernel's full march, one view
+        // (bench_adaptive BM_SumsOnlyRule): 1.15-1.16x at 43 % of the bricks clear, 1.2-3.3x at 55-90 %, 0.64-0.91x
+        // at 0 % (docs/performance.md, "Adaptive marching").
+        config.sums_only_min_clear = 0.4;
     }
     return config;
 }
