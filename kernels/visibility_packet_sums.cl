@@ -99,8 +99,8 @@ inline void flush_sums(__local ulong* local_sum, uint lanes, lane_int run_bin, l
      a clear brick of one bin ends (flushes) a run of another bin without a sample; a run whose sum is 0 is dropped
      (it adds nothing wherever it ends);
    - after T == 0, or T < ert (terminated when a sample follows, as the full march's test before the next sample), or
-     with ert = 0 once T is too small to change a bit of the sums or the ray opacity (below), no sample changes the
-     sums: the lane's run is flushed and the lane stops;
+     with ert = 0 once T is too small to change a bit of the fixed-point sums or the ray opacity (below), no sample
+     changes the histogram: the lane's run is flushed and the lane stops;
    - a step where no lane needs a sample is not sampled, and the packet jumps to the first step where a lane may
      leave its clear brick or starts. */
 inline void march_packet_sums(__global const VOXEL_T* volume, __global const real2* tf,
@@ -343,15 +343,25 @@ inline void march_packet_sums(__global const VOXEL_T* volume, __global const rea
         run_sum = select(run_sum, run_sum + transmittance * alpha, need_wide);
         transmittance = select(transmittance, transmittance * keep, need_wide);
         /* T < ert: nothing after changes the sums; terminated when a sample follows (the full march's test before
-           it). With ert = 0, T small enough changes nothing either: every later visibility is at most T, so while
-           T < run_sum * 2^-54 (below half an ulp of the run's sum) the open run's sum stays bit for bit what it is;
-           a later run sums to at most T, and T * fixed_scale < 1/4 rounds it to 0 fixed point; and with
-           T < 2^-54, 1 - T is 1.0 as 1 - (any later T) is (the ray opacity). T == 0 is one such case. */
+           it). With ert = 0, a T small enough changes no bit either. The visibilities still to come on the ray add
+           up to at most T (T' * a = T' - T' (1 - a) telescopes, the table's a and 1 - a agreeing to an ulp: within
+           2^-32 for rays of up to 2^19 samples), and every fixed-point rounding, fixed(x) = (ulong)(x *
+           fixed_scale + 0.5), is monotone in x. So:
+           - a later run sums to at most T (1 + 2^-20) (relative roundings of its additions): fixed 0 once
+             T * fixed_scale < 1/4;
+           - the open run ends between its sum s and s + 5 T (an addition s + x rounds to s while x < half an ulp of s,
+             and to at most s + 3 x otherwise): if fixed gives one value at both ends, it gives it at the end;
+           - the ray opacity: with T * fixed_scale < 1/4, (1 - T') * fixed_scale + 0.5 lies in (fixed_scale,
+             fixed_scale + 1) for every T' <= T, so fixed(1 - T') is fixed_scale whatever T' the ray ends with.
+           T == 0 is one such case. */
         const lane_int below = convert_int16(transmittance < ert);
-        const lane_int negligible =
-            ert > 0.0 ? (lane_int)(0)
-                      : convert_int16((transmittance < 0x1.0p-54) & (transmittance * fixed_scale < 0.25) &
-                                      ((run_sum == 0.0) | (transmittance < run_sum * 0x1.0p-54)));
+        lane_int negligible = (lane_int)(0);
+        if (ert <= 0.0) {
+            const lane_real run_end = run_sum + 5.0 * transmittance;
+            negligible = convert_int16(transmittance * fixed_scale < 0.25) &
+                         convert_int16(convert_ulong16(run_sum * fixed_scale + 0.5) ==
+                                       convert_ulong16(run_end * fixed_scale + 0.5));
+        }
         const lane_int stop = need & (below | negligible | convert_int16(transmittance == 0.0));
         if (lane_bits(stop)) {
             terminated |= stop & below & (k < last);

@@ -225,6 +225,43 @@ TEST(CountCache, ARunWithASumEndsWhereAClearBrickOfAnotherBinBegins) {
     EXPECT_GT(reference.front().visibility_sum.back(), 0.0);  // the 200 slab is seen
 }
 
+TEST(CountCache, ARayStopsWhereTCanNoLongerChangeABitOfTheHistogram) {
+    // Seeded values 180..187 (bin 22 of 32, opacity 0.1) in the first 20 slices, then 96..103 (bin 12, opacities
+    // 0.2-0.4; one corner voxel of 0 and one of 255 set the range): along z a ray's last run starts behind the
+    // first slab, so its sum has any fixed-point fraction, and it is long, T falling by 0.6-0.8 a step. The packet
+    // sums-only march stops a ray once the rest of it (at most T) can change neither that run's fixed-point sum
+    // nor the ray opacity; where the rest would still move the run across a rounding step it must go on. Bitwise
+    // the full march, with fewer samples read.
+    Volume volume = test::constant_volume({24, 24, 200}, 100);
+    std::uint32_t seed = 12345;
+    for (std::int64_t i = 0; i < volume.voxel_count(); ++i) {
+        seed = seed * 1664525u + 1013904223u;
+        const bool front = i < 20 * 24 * 24;
+        volume.data.data()[i] = std::byte{static_cast<unsigned char>((front ? 180 : 96) + (seed >> 29))};
+    }
+    volume.data.data()[0] = std::byte{0};
+    volume.data.data()[volume.voxel_count() - 1] = std::byte{255};
+    TfTable tf;
+    tf.entries = 256;
+    tf.alpha.assign(256, 0.0);
+    for (int v = 96; v < 104; ++v) tf.alpha[v] = 0.2 + 0.025 * (v - 96);
+    for (int v = 180; v < 188; ++v) tf.alpha[v] = 0.1;
+    KernelConfig config = default_kernel_config(test::runtime().info().type);
+    config.sums_only_min_clear = 0.0;  // no brick is clear
+    KernelConfig full_config = config;
+    full_config.count_cache = false;
+    HistogramEngine full(test::runtime(), volume, full_config), packet(full.device_volume(), config);
+    ASSERT_TRUE(uses_packet_sums_kernel(volume, packet.config()));
+    HistogramSettings settings;
+    settings.ray_spacing = 0.5;
+    const std::vector<View> views = {{0, 0}, {0, 180}, {3, 4}};
+    packet.compute(tf, settings, views);  // the counts
+    const auto sums_only = packet.compute(tf, settings, views);
+    EXPECT_TRUE(packet.last_timing().counts_cached);
+    EXPECT_LT(packet.last_timing().samples_sampled, packet.last_timing().samples * 3 / 4);  // measured 64 %
+    expect_same(sums_only, full.compute(tf, settings, views), "one run per ray");
+}
+
 TEST(CountCache, HoldsAtMostItsCapacityDroppingTheOldest) {
     CountCache cache;
     VisibilityInputs in;
