@@ -247,6 +247,8 @@ TEST(CountCache, ARayStopsWhereTCanNoLongerChangeABitOfTheHistogram) {
     for (int v = 96; v < 104; ++v) tf.alpha[v] = 0.2 + 0.025 * (v - 96);
     for (int v = 180; v < 188; ++v) tf.alpha[v] = 0.1;
     KernelConfig config = default_kernel_config(test::runtime().info().type);
+    config.group_width = config.group_height = 1;  // the CPU layout the packet kernels need
+    config.packet_kernel = true;
     config.sums_only_min_clear = 0.0;  // no brick is clear
     KernelConfig full_config = config;
     full_config.count_cache = false;
