@@ -1,5 +1,7 @@
-// The adaptive march (brick grid) and the count cache against the full march (visibility.cl's and the packet
-// kernel's), side by side in one run: per dataset, interleaved rounds of one histogram each way (end to end: compute() including its uploads), medians, the speedup and the samples skipped
+// The adaptive march (brick grid) and the count cache (the sums-only marches of visibility.cl and
+// visibility_packet_sums.cl) against the full march (visibility.cl's and the packet kernel's), side by side in one
+// run: per dataset, interleaved rounds of one histogram each way (end to end: compute() including its uploads),
+// medians, the speedup and the samples skipped; the sums-only rule, the packet shape and the 72-view sweep
 // (docs/performance.md, "Adaptive marching"). CT volumes with a bone/soft-tissue TF whose air is transparent; the
 // 512 x 512 x 400 CT of scripts/make_ct512.py is read from $VISHIST_CT512 (an .nhdr) when set.
 #include <benchmark/benchmark.h>
