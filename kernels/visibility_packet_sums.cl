@@ -120,7 +120,8 @@ inline void march_packet_sums(__global const VOXEL_T* volume, __global const rea
         start_y[l] = start.y;
         start_z[l] = start.z;
         int first = 0, last = -1;
-        if (!(a < launch->width && b < launch->height && clip_ray(start, step, upper, launch->samples, &first, &last))) {
+        const bool on_grid = a < launch->width && b < launch->height;
+        if (!(on_grid && clip_ray(start, step, upper, launch->samples, &first, &last))) {
             first = INT_MAX;
             last = -1;
         }
@@ -201,7 +202,7 @@ inline void march_packet_sums(__global const VOXEL_T* volume, __global const rea
         const lane_int brick_index = jx + nb.x * (jy + nb.y * jz);
         const lane_int code = gather_words(codes, brick_index << 2);
         const lane_int clear = (code & VH_BRICK_CLEAR) != 0, one_bin = (code & VH_BRICK_BIN_MASK) - 1;
-        /* Lanes in a clear brick: a run without a sum is dropped; a run of another bin than the brick's one bin ends. */
+        /* Lanes in a clear brick: a run without a sum is dropped; a run of another bin than the brick's bin ends. */
         const lane_int open_in_clear = going & clear & (run_bin >= 0);
         const lane_int ends = open_in_clear & (one_bin >= 0) & (one_bin != run_bin) & convert_int16(run_sum != 0.0);
         if (lane_bits(ends)) flush_sums(local_sum, lane_bits(ends), run_bin, run_sum, fixed_scale);

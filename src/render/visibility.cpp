@@ -81,13 +81,14 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     const auto t_kernel = Clock::now();
     const cl::Buffer codes = adaptive ? brick_class_codes(runtime, program, *grid, class_buffer, in)
                                       : input_buffer(runtime, nullptr, 0, "brick class codes");
-    const cl::Program sums_program = packet_sums ? visibility_packet_sums_program(volume, config, interpolation) : program;
+    const cl::Program march_program =
+        packet_sums ? visibility_packet_sums_program(volume, config, interpolation) : program;
     // Held here: a kernel argument does not keep its buffer alive.
-    const cl::Buffer reach = packet_sums ? brick_clear_reach(runtime, sums_program, codes, *grid,
+    const cl::Buffer reach = packet_sums ? brick_clear_reach(runtime, march_program, codes, *grid,
                                                              in.alpha_prefix.size() /
                                                                  static_cast<std::size_t>(in.launch.entries + 1))
                                          : cl::Buffer();
-    KernelLaunch kernel(runtime, sums_program,
+    KernelLaunch kernel(runtime, march_program,
                         packet        ? "visibility_histogram_packet"
                         : packet_sums ? "visibility_histogram_packet_sums"
                                       : "visibility_histogram");

@@ -26,7 +26,8 @@ cl::Buffer brick_clear_reach(ClRuntime& runtime, const cl::Program& program, con
                              const BrickGrid& grid, std::size_t rows) {
     const std::uint64_t bricks = grid.brick_total();
     const std::size_t bytes = bricks * rows * sizeof(cl_int);
-    cl::Buffer ping = output_buffer(runtime, bytes, "brick clear reach"), pong = output_buffer(runtime, bytes, "brick clear reach");
+    cl::Buffer ping = output_buffer(runtime, bytes, "brick clear reach");
+    cl::Buffer pong = output_buffer(runtime, bytes, "brick clear reach");
     LaunchRange range;
     range.dimensions = 2;
     constexpr std::size_t group = 64;  // bricks per work-group (the kernel skips the padding)
