@@ -1,6 +1,6 @@
-/* 16-lane helpers of the packet kernels (gathers, voxel pairs, classification, lane masks) for
-   visibility_packet_sums.cl; the same functions, operation by operation, as kernels/visibility_packet.cl's own copies,
-   so a value computed here is bitwise the one computed there. Needs VOXEL_T, VH_VOXEL_* and vh_types.h. */
+/* 16-lane helpers of the packet kernels visibility_packet.cl and visibility_packet_sums.cl (gathers, voxel pairs,
+   classification, lane masks): one copy, so the two kernels compute a value bitwise alike. Needs VOXEL_T,
+   VH_VOXEL_* and vh_types.h. */
 #ifndef VH_PACKET_LANES_H
 #define VH_PACKET_LANES_H
 
@@ -42,6 +42,19 @@ inline lane_int gather_words(__global const void* base, lane_int offsets) {
 
 /* p[index] for 16 lanes of doubles. */
 inline lane_real gather_doubles(__global const double* p, lane_int index) {
+#if VH_GATHER
+    const double8 lo = __builtin_ia32_gathersiv8df((double8)(0), p, index.lo, (char)-1, 8);
+    const double8 hi = __builtin_ia32_gathersiv8df((double8)(0), p, index.hi, (char)-1, 8);
+    return (lane_real)(lo, hi);
+#else
+#define VH_DOUBLE_AT(s) p[index.s]
+    return VH_LANES16(lane_real, VH_DOUBLE_AT);
+#undef VH_DOUBLE_AT
+#endif
+}
+
+/* p[index] for 16 lanes of doubles in local memory (the fused value table). */
+inline lane_real gather_local_doubles(__local const double* p, lane_int index) {
 #if VH_GATHER
     const double8 lo = __builtin_ia32_gathersiv8df((double8)(0), p, index.lo, (char)-1, 8);
     const double8 hi = __builtin_ia32_gathersiv8df((double8)(0), p, index.hi, (char)-1, 8);

@@ -24,67 +24,8 @@
 #define VH_PACKET_W 16 /* lanes of a packet along a; VH_PACKET_W * VH_PACKET_H == 16 */
 #endif
 #define VH_PACKET_H (16 / VH_PACKET_W)
-/* Hardware gathers (AVX-512) where the compiler targets them; element-wise loads elsewhere (same values). */
-#if defined(__AVX512F__) && defined(__AVX512DQ__) && !defined(VH_NO_GATHER)
-#define VH_GATHER 1
-#else
-#define VH_GATHER 0
-#endif
 
-/* Software prefetch of the voxels VH_PREFETCH steps ahead (0: none). The gathers' hardware prefetch does not follow a
-   ray, and along an axis view every step enters a new slice (docs/performance.md, "Packets of rays"). Prefetches
-   change no value. */
-#ifndef VH_PREFETCH
-#define VH_PREFETCH 8
-#endif
-
-typedef double16 lane_real;
-typedef float16 lane_float;
-typedef int16 lane_int;
-
-/* The 16 lanes of `expr(s)` for each component selector s, as one vector of type T. */
-#define VH_LANES16(T, E)                                                                                           \
-    (T)(E(s0), E(s1), E(s2), E(s3), E(s4), E(s5), E(s6), E(s7), E(s8), E(s9), E(sA), E(sB), E(sC), E(sD), E(sE), \
-        E(sF))
-
-/* 32-bit words at byte offsets `offsets` from `base` (every offset readable). */
-inline lane_int gather_words(__global const void* base, lane_int offsets) {
-#if VH_GATHER
-    return __builtin_ia32_gathersiv16si((lane_int)(0), base, offsets, (short)-1, 1);
-#else
-    __global const uchar* bytes = (__global const uchar*)base;
-#define VH_WORD(s) (int)vload4(0, bytes + offsets.s).s0 | ((int)vload4(0, bytes + offsets.s).s1 << 8) | \
-                       ((int)vload4(0, bytes + offsets.s).s2 << 16) | ((int)vload4(0, bytes + offsets.s).s3 << 24)
-    return VH_LANES16(lane_int, VH_WORD);
-#undef VH_WORD
-#endif
-}
-
-/* p[index] for 16 lanes of doubles. */
-inline lane_real gather_doubles(__global const double* p, lane_int index) {
-#if VH_GATHER
-    const double8 lo = __builtin_ia32_gathersiv8df((double8)(0), p, index.lo, (char)-1, 8);
-    const double8 hi = __builtin_ia32_gathersiv8df((double8)(0), p, index.hi, (char)-1, 8);
-    return (lane_real)(lo, hi);
-#else
-#define VH_DOUBLE_AT(s) p[index.s]
-    return VH_LANES16(lane_real, VH_DOUBLE_AT);
-#undef VH_DOUBLE_AT
-#endif
-}
-
-/* p[index] for 16 lanes of doubles in local memory (the fused value table). */
-inline lane_real gather_local_doubles(__local const double* p, lane_int index) {
-#if VH_GATHER
-    const double8 lo = __builtin_ia32_gathersiv8df((double8)(0), p, index.lo, (char)-1, 8);
-    const double8 hi = __builtin_ia32_gathersiv8df((double8)(0), p, index.hi, (char)-1, 8);
-    return (lane_real)(lo, hi);
-#else
-#define VH_DOUBLE_AT(s) p[index.s]
-    return VH_LANES16(lane_real, VH_DOUBLE_AT);
-#undef VH_DOUBLE_AT
-#endif
-}
+#include "vh_packet_lanes.h"
 
 /* Fused value table (byte voxels with the value table, one TF row per view): the TF pair of every voxel value,
    fused_tf[2 v] and [2 v + 1] = the pair of v's entry, built in local memory once per work-item. A step then gathers
@@ -95,60 +36,6 @@ inline lane_real gather_local_doubles(__local const double* p, lane_int index) {
 #else
 #define VH_FUSED_TF 0
 #endif
-
-/* The voxel at index r and its +x neighbour r + sx (sx is 0 or 1), as floats, exactly as load_voxel converts them.
-   Bytes and 16-bit voxels come from one 32-bit word per lane, read inside the volume of `count` voxels. */
-inline void voxel_pair(__global const VOXEL_T* volume, lane_int r, int sx, int count, lane_float* c0, lane_float* c1) {
-#if defined(VH_VOXEL_FLOAT)
-    *c0 = as_float16(gather_words(volume, r << 2));
-    *c1 = sx ? as_float16(gather_words(volume, (r + sx) << 2)) : *c0;
-#else
-    const lane_int at = min(r, (lane_int)(count - (int)(4 / sizeof(VOXEL_T))));
-    const lane_int word = gather_words(volume, at * (int)sizeof(VOXEL_T));
-    const lane_int shift = (r - at) * (int)(8 * sizeof(VOXEL_T));
-    const lane_int first = word >> shift;
-#if defined(VH_VOXEL_UCHAR)
-    *c0 = convert_float16(first & 0xff);
-    *c1 = sx ? convert_float16((first >> 8) & 0xff) : *c0;
-#elif defined(VH_VOXEL_USHORT)
-    *c0 = convert_float16(first & 0xffff);
-    *c1 = sx ? convert_float16((first >> 16) & 0xffff) : *c0;
-#else /* short */
-    *c0 = convert_float16((first << 16) >> 16);
-    *c1 = sx ? convert_float16(first >> 16) : *c0;
-#endif
-#endif
-}
-
-/* The voxel at index r as an int (bytes and 16-bit voxels; the value-table path). */
-inline lane_int voxel_int(__global const VOXEL_T* volume, lane_int r, int count) {
-    const lane_int at = min(r, (lane_int)(count - (int)(4 / sizeof(VOXEL_T))));
-    const lane_int first = gather_words(volume, at * (int)sizeof(VOXEL_T)) >> ((r - at) * (int)(8 * sizeof(VOXEL_T)));
-#if defined(VH_VOXEL_UCHAR)
-    return first & 0xff;
-#elif defined(VH_VOXEL_USHORT)
-    return first & 0xffff;
-#else
-    return (first << 16) >> 16;
-#endif
-}
-
-/* Prefetches the voxel rows that lanes 0, 4, 8 and 12 (one per packet row when the packet is 4 x 4) and the row
-   after lane 15's will read at voxel index `ahead` (clamped into the volume). */
-inline void prefetch_rows(__global const VOXEL_T* volume, lane_int ahead, int row_step, int count) {
-    const lane_int at = clamp(ahead, 0, count - 1);
-    __builtin_prefetch(volume + at.s0);
-    __builtin_prefetch(volume + at.s4);
-    __builtin_prefetch(volume + at.s8);
-    __builtin_prefetch(volume + at.sC);
-    __builtin_prefetch(volume + min(at.sF + row_step, count - 1));
-}
-
-/* visibility.cl's classify for 16 lanes: trunc(double(rel) * factor / span) clamped to [0, top]. */
-inline lane_int classify_lanes(lane_float rel, float factor, float span, int top) {
-    if (!(span > 0.0f)) return (lane_int)(0);
-    return convert_int16(clamp(convert_double16(rel) * (double)factor / (double)span, 0.0, (double)top));
-}
 
 /* Adds the runs of the lanes set in `lanes` (bin, fixed-point sum, count) to the work-item's histogram: the vectors go
    to private arrays once, then each lane is read from them. */
@@ -215,19 +102,6 @@ inline void log_runs(RunLog* log, __local ulong* local_sum, __local uint* local_
 #else
 #define VH_FLUSH_RUNS(LANES) flush_lanes(local_sum, local_count, LANES, run_bin, run_sum, run_count, fixed_scale)
 #endif
-
-/* Bit l set where lane l of mask (0 or -1 per lane) is set. */
-inline uint lane_bits(lane_int mask) {
-#if VH_GATHER
-    return (ushort)__builtin_ia32_cvtd2mask512(mask);
-#else
-    const lane_int bit = (lane_int)(1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 1024, 2048, 4096, 8192, 16384, 32768);
-    const int8 a = (mask & bit).lo | (mask & bit).hi;
-    const int4 b = a.lo | a.hi;
-    const int2 c = b.lo | b.hi;
-    return (uint)(c.x | c.y);
-#endif
-}
 
 /* The axis a packet runs along (docs/performance.md, "Packets of rays", axis packets): where the rays have no step
    across one axis and every lane starts at the same coordinate along it, every lane samples the same coordinate along
