@@ -64,9 +64,10 @@ struct KernelConfig {
     // histograms bit for bit.
     bool count_cache = true;
     // ... where at least this share of the bricks is clear for the TF (no entry with opacity > 0 meets their
-    // range); below it the counting march runs again (on CPUs the packet kernel is faster per sample than the
-    // sums-only march, docs/performance.md "Adaptive marching"). 0: always. Without the packet kernel the
-    // sums-only march beat visibility.cl's full march from 75 % clear (nearest; trilinear from 64 %).
+    // range); below it the counting march runs again, which is faster where few bricks are clear
+    // (docs/performance.md "Adaptive marching"). 0: always. visibility.cl's sums-only march beat its full march
+    // from 75 % clear (nearest; trilinear from 64 %); the CPU value, for the packet sums-only march, is in
+    // default_kernel_config.
     double sums_only_min_clear = 0.75;
 };
 
