@@ -7,18 +7,9 @@ RunCachePool::RunCachePool(std::shared_ptr<const vh::DeviceVolume> volume, vh::K
                            std::size_t capacity, std::uint64_t byte_budget)
     : volume_(std::move(volume)), config_(config), capacity_(capacity), byte_budget_(byte_budget) {}
 
-namespace {
-// Device bytes one pooled engine holds of its own: its run cache (runs, per-ray offsets); the volume is shared.
-std::uint64_t engine_bytes(const vh::HistogramEngine& engine) {
-    std::uint64_t bytes = 0;
-    if (const auto info = engine.run_cache_info()) bytes += info->runs * sizeof(cl_uint) + (info->rays + 1) * sizeof(cl_ulong);
-    return bytes;
-}
-}  // namespace
-
 std::uint64_t RunCachePool::bytes() const {
     std::uint64_t total = 0;
-    for (const auto& entry : engines_) total += engine_bytes(*entry.second);
+    for (const auto& entry : engines_) total += entry.second->cached_device_bytes();
     return total;
 }
 

@@ -10,7 +10,7 @@ namespace vishist::detail {
 
 class RunCachePool {
 public:
-    // At most `capacity` views and `byte_budget` bytes of run caches (and per-engine device buffers).
+    // At most `capacity` views and `byte_budget` device bytes of caches (HistogramEngine::cached_device_bytes).
     RunCachePool(std::shared_ptr<const vh::DeviceVolume> volume, vh::KernelConfig config, std::size_t capacity,
                  std::uint64_t byte_budget);
     // The engine holding `view`'s run cache (created on first use; the least recently used is dropped at capacity).

@@ -132,6 +132,13 @@ std::optional<RunCacheInfo> HistogramEngine::run_cache_info() const {
     return run_cache_->info;
 }
 
+std::uint64_t HistogramEngine::cached_device_bytes() const {
+    std::uint64_t bytes = 0;
+    if (run_cache_) bytes += run_cache_->info.runs * sizeof(cl_uint) + (run_cache_->info.rays + 1) * sizeof(cl_ulong);
+    if (single_tf_cache_) bytes += single_tf_cache_->bytes;
+    return bytes;
+}
+
 bool HistogramEngine::run_cache_applies(const std::vector<TfTable>& tfs, const HistogramSettings& settings) const {
     const DeviceInfo& info = runtime().info();
     if (!info.fp64 || settings.ert > 0.0) return false;             // runs cannot stop part-way at T < ert

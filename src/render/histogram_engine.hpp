@@ -86,6 +86,9 @@ public:
     using RunCacheInfo = vh::RunCacheInfo;
     // The per-view run cache of compute_many: how it was built (for benches and docs).
     std::optional<RunCacheInfo> run_cache_info() const;
+    // Device bytes of the caches this engine holds of its own (the run cache and its one-TF compaction); the volume
+    // is shared and not counted.
+    std::uint64_t cached_device_bytes() const;
     // Whether compute_many can use the run cache for these settings/TFs (else it loops over compute).
     bool run_cache_applies(const std::vector<TfTable>& tfs, const HistogramSettings& settings) const;
     // The run cache of `view` for `settings`, built when the last one does not match (for kernels over the cache).

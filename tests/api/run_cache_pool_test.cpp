@@ -24,17 +24,20 @@ TEST(RunCachePool, DropsTheLeastRecentlyUsed) {
     EXPECT_EQ(by_count.size(), 2u);
     EXPECT_EQ(&by_count.engine_for({0, 0}), first);
 
-    // A budget that holds one view's runs but not two.
+    // A budget that holds one view's caches but not two. They are the run cache (runs, per-ray offsets) and, once
+    // one TF is evaluated alone, its compaction for single_tf.cl.
     vh::HistogramEngine probe(device_volume, config);
     probe.compute_many({ramp}, settings, {0, 0});
-    const std::uint64_t one_view = probe.run_cache_info()->runs * 4 + (probe.run_cache_info()->rays + 1) * 8;
+    const std::uint64_t runs_bytes = probe.run_cache_info()->runs * 4 + (probe.run_cache_info()->rays + 1) * 8;
+    const std::uint64_t one_view = probe.cached_device_bytes();
+    EXPECT_GE(one_view, runs_bytes);
     vishist::detail::RunCachePool by_bytes(device_volume, config, 100, one_view * 3 / 2);
     for (double yaw : {0.0, 45.0, 90.0}) {
         vh::HistogramEngine& e = by_bytes.engine_for({yaw, 0});
         e.compute_many({ramp}, settings, {yaw, 0});
         by_bytes.trim();
     }
-    // Each engine holds about one view's runs (the volume is shared): only the latest fits the budget.
+    // Each engine holds about one view's caches (the volume is shared): only the latest fits the budget.
     EXPECT_EQ(by_bytes.size(), 1u);
     EXPECT_GT(by_bytes.bytes(), one_view / 2);
     EXPECT_LE(by_bytes.bytes(), one_view * 3 / 2);
