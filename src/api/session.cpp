@@ -219,7 +219,8 @@ OptimizeResult Session::optimize(const OptimizeRequest& r, const ProgressFn& pro
         } else {
             if (r.scale.has_value() == r.add.has_value())
                 throw vh::UsageError("with an interval give exactly one of scale F and add D");
-            q.amount = r.scale ? vh::GoalAmount{vh::GoalKind::Scale, *r.scale} : vh::GoalAmount{vh::GoalKind::Add, *r.add};
+            q.amount = r.scale ? vh::GoalAmount{vh::GoalKind::Scale, *r.scale, {}}
+                               : vh::GoalAmount{vh::GoalKind::Add, *r.add, {}};
             vh::validate(q.amount);
         }
         vh::validate(q.interval);

@@ -175,8 +175,8 @@ std::vector<double> goal(const std::vector<double>& current, Interval interval, 
         if (scale.has_value() == add.has_value()) throw vh::UsageError("goal: give exactly one of scale and add");
         const vh::Interval in{interval.x0, interval.x1};
         vh::validate(in);
-        const vh::GoalAmount amount = scale ? vh::GoalAmount{vh::GoalKind::Scale, *scale}
-                                            : vh::GoalAmount{vh::GoalKind::Add, *add};
+        const vh::GoalAmount amount = scale ? vh::GoalAmount{vh::GoalKind::Scale, *scale, {}}
+                                            : vh::GoalAmount{vh::GoalKind::Add, *add, {}};
         vh::validate(amount);
         vh::validate_histogram(current, "histogram");
         return vh::make_goal(current, in, amount);
