@@ -133,4 +133,30 @@ inline uint lane_bits(lane_int mask) {
 #endif
 }
 
+/* The rays of the packet whose lane 0 is ray (a0, b0) (lane l: ray (a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)):
+   each lane's start and clipped sample range [first, last] (INT_MAX, -1 for a ray off the grid or missing the box),
+   and the packet's range [k_lo, k_hi] (empty when no lane has a sample). Needs vh_rays.h and vh_sampling.h. */
+inline void packet_rays(__global const VhView* v, const VhLaunch* launch, int a0, int b0, real3 step, real3 upper,
+                        double* start_x, double* start_y, double* start_z, int* first_k, int* last_k, int* k_lo,
+                        int* k_hi) {
+    *k_lo = INT_MAX;
+    *k_hi = -1;
+    for (int l = 0; l < 16; ++l) {
+        const int a = a0 + l % VH_PACKET_W, b = b0 + l / VH_PACKET_W;
+        const real3 start = ray_start(v, a, b);
+        start_x[l] = start.x;
+        start_y[l] = start.y;
+        start_z[l] = start.z;
+        int first = 0, last = -1;
+        if (!(a < launch->width && b < launch->height && clip_ray(start, step, upper, launch->samples, &first, &last))) {
+            first = INT_MAX;
+            last = -1;
+        }
+        first_k[l] = first;
+        last_k[l] = last;
+        *k_lo = min(*k_lo, first);
+        *k_hi = max(*k_hi, last);
+    }
+}
+
 #endif /* VH_PACKET_LANES_H */

@@ -244,26 +244,10 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
     const real3 upper = convert_real3(dims) - (real)0.5;
     const real3 step = view_vector(v->step, v->step_lo);
-    /* Per lane: the start and the clipped sample range (empty for rays off the grid or missing the box). */
     double start_x[16], start_y[16], start_z[16];
     int first_k[16], last_k[16];
-    int k_lo = INT_MAX, k_hi = -1;
-    for (int l = 0; l < 16; ++l) {
-        const int a = a0 + l % VH_PACKET_W, b = b0 + l / VH_PACKET_W;
-        const real3 start = ray_start(v, a, b);
-        start_x[l] = start.x;
-        start_y[l] = start.y;
-        start_z[l] = start.z;
-        int first = 0, last = -1;
-        if (!(a < launch->width && b < launch->height && clip_ray(start, step, upper, launch->samples, &first, &last))) {
-            first = INT_MAX;
-            last = -1;
-        }
-        first_k[l] = first;
-        last_k[l] = last;
-        k_lo = min(k_lo, first);
-        k_hi = max(k_hi, last);
-    }
+    int k_lo, k_hi;
+    packet_rays(v, launch, a0, b0, step, upper, start_x, start_y, start_z, first_k, last_k, &k_lo, &k_hi);
     if (k_lo > k_hi) return;
     /* Statistics as visibility.cl keeps them: samples classified from the volume (all of them: the packet kernel
        is the full march) and samples that changed the sums (opacity > 0 on a live ray with T > 0). */

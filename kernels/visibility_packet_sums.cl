@@ -112,24 +112,8 @@ inline void march_packet_sums(__global const VOXEL_T* volume, __global const rea
     const real3 step = view_vector(v->step, v->step_lo);
     double start_x[16], start_y[16], start_z[16];
     int first_k[16], last_k[16];
-    int k_lo = INT_MAX, k_hi = -1;
-    for (int l = 0; l < 16; ++l) {
-        const int a = a0 + l % VH_PACKET_W, b = b0 + l / VH_PACKET_W;
-        const real3 start = ray_start(v, a, b);
-        start_x[l] = start.x;
-        start_y[l] = start.y;
-        start_z[l] = start.z;
-        int first = 0, last = -1;
-        const bool on_grid = a < launch->width && b < launch->height;
-        if (!(on_grid && clip_ray(start, step, upper, launch->samples, &first, &last))) {
-            first = INT_MAX;
-            last = -1;
-        }
-        first_k[l] = first;
-        last_k[l] = last;
-        k_lo = min(k_lo, first);
-        k_hi = max(k_hi, last);
-    }
+    int k_lo, k_hi;
+    packet_rays(v, launch, a0, b0, step, upper, start_x, start_y, start_z, first_k, last_k, &k_lo, &k_hi);
     if (k_lo > k_hi) return;
     const lane_real sx0 = vload16(0, start_x), sy0 = vload16(0, start_y), sz0 = vload16(0, start_z);
     const lane_int first = vload16(0, first_k), last = vload16(0, last_k);
