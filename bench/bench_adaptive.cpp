@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "cl/cl_runtime.hpp"
 #include "io/volume_reader.hpp"
 #include "render/histogram_engine.hpp"
@@ -22,12 +23,8 @@
 namespace {
 
 using namespace vh;
+using bench::runtime;
 using Clock = std::chrono::steady_clock;
-
-ClRuntime& runtime() {
-    static ClRuntime instance;
-    return instance;
-}
 
 struct Dataset {
     std::string name, path;

@@ -16,6 +16,7 @@
 
 #include <sys/resource.h>
 
+#include "bench_support.hpp"
 #include "cl/cl_runtime.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/device_volume.hpp"
@@ -27,6 +28,7 @@
 namespace {
 
 using namespace vh;
+using bench::runtime;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kEdge = 256, kWidth = 256, kSamples = 256, kBins = 256;
@@ -38,11 +40,6 @@ double cpu_seconds() {
     getrusage(RUSAGE_SELF, &u);
     return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
            1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-ClRuntime& runtime() {
-    static ClRuntime instance;
-    return instance;
 }
 
 // cref.c's synthetic volume (its main's formula): a radial ramp with waves and seeded noise, as uint8 or uint16.
