@@ -14,16 +14,6 @@
 #if !VH_DOUBLE
 #error "visibility_packet.cl needs double accumulation (the host selects it only then)"
 #endif
-#ifndef VH_CLASS_LUT
-#define VH_CLASS_LUT 0 /* 1: nearest sampling of integer voxels; (entry, bin) of every voxel value from a table */
-#endif
-#ifndef VH_LUT_OFFSET
-#define VH_LUT_OFFSET 0 /* added to a voxel value to index the table (32768 for short) */
-#endif
-#ifndef VH_PACKET_W
-#define VH_PACKET_W 16 /* lanes of a packet along a; VH_PACKET_W * VH_PACKET_H == 16 */
-#endif
-#define VH_PACKET_H (16 / VH_PACKET_W)
 
 #include "vh_packet_lanes.h"
 
