@@ -145,6 +145,41 @@ inline uint lane_bits(lane_int mask) {
 #endif
 }
 
+/* VH_PREFETCH steps of a ray in voxel indices, rounded (only where to prefetch: no value depends on it; 0 without
+   prefetch). */
+inline int prefetch_ahead(real3 step, int3 dims) {
+    return (int)rint(VH_PREFETCH * step.x) +
+           dims.x * ((int)rint(VH_PREFETCH * step.y) + dims.y * (int)rint(VH_PREFETCH * step.z));
+}
+
+/* sample_field, trilinear, for 16 lanes at positions (cx, cy, cz): the clamped cell, its weights and its 8 voxels
+   (index strides sx, sy, sz of the +1 neighbours; the rows `ahead` voxels on prefetched when VH_PREFETCH). */
+/* always_inline: without it PoCL's code for the oblique march ran ~12 % slower (bench_cref, u8 trilinear oblique). */
+inline __attribute__((always_inline)) lane_float trilinear_lanes(__global const VOXEL_T* volume, lane_real cx,
+                                                                 lane_real cy, lane_real cz, int3 dims, int3 top_cell,
+                                                                 int sx, int sy, int sz, int count, int ahead) {
+    const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
+                    ccz = clamp(cz, 0.0, (double)(dims.z - 1));
+    const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y),
+                   iz = min(convert_int16(ccz), top_cell.z);
+    const lane_float wx = convert_float16(ccx - convert_double16(ix)),
+                     wy = convert_float16(ccy - convert_double16(iy)),
+                     wz = convert_float16(ccz - convert_double16(iz));
+    const lane_int base = ix + dims.x * (iy + dims.y * iz);
+#if VH_PREFETCH
+    prefetch_rows(volume, base + ahead, sy + sz, count);
+#endif
+    lane_float c000, c100, c010, c110, c001, c101, c011, c111;
+    voxel_pair(volume, base, sx, count, &c000, &c100);
+    voxel_pair(volume, base + sy, sx, count, &c010, &c110);
+    voxel_pair(volume, base + sz, sx, count, &c001, &c101);
+    voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
+    const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
+    const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
+    const lane_float c0 = mad(wy, c10 - c00, c00), c1 = mad(wy, c11 - c01, c01);
+    return mad(wz, c1 - c0, c0);
+}
+
 /* The rays of the packet whose lane 0 is ray (a0, b0) (lane l: ray (a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)):
    each lane's start and clipped sample range [first, last] (INT_MAX, -1 for a ray off the grid or missing the box),
    and the packet's range [k_lo, k_hi] (empty when no lane has a sample). Needs vh_rays.h and vh_sampling.h. */

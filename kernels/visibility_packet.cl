@@ -256,11 +256,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     const int count = dims.x * dims.y * dims.z;
     /* index strides of the +1 neighbour along x, y, z (0 on a one-voxel axis) */
     const int sx = dims.x > 1 ? 1 : 0, sy = dims.y > 1 ? dims.x : 0, sz = dims.z > 1 ? dims.x * dims.y : 0;
-#if VH_PREFETCH
-    /* VH_PREFETCH steps of the ray in voxel indices, rounded (only where to prefetch: no value depends on it) */
-    const int ahead = (int)rint(VH_PREFETCH * step.x) +
-                      dims.x * ((int)rint(VH_PREFETCH * step.y) + dims.y * (int)rint(VH_PREFETCH * step.z));
-#endif
+    const int ahead = prefetch_ahead(step, dims);
     const int axis = step.x == 0.0 && step.y == 0.0 && all(sz0 == (lane_real)(sz0.s0))   ? VH_AXIS_Z
                      : step.x == 0.0 && step.z == 0.0 && all(sy0 == (lane_real)(sy0.s0)) ? VH_AXIS_Y
                      : step.y == 0.0 && step.z == 0.0 && all(sx0 == (lane_real)(sx0.s0)) ? VH_AXIS_X
@@ -506,26 +502,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
-            const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
-                            ccz = clamp(cz, 0.0, (double)(dims.z - 1));
-            const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y),
-                           iz = min(convert_int16(ccz), top_cell.z);
-            const lane_float wx = convert_float16(ccx - convert_double16(ix)),
-                             wy = convert_float16(ccy - convert_double16(iy)),
-                             wz = convert_float16(ccz - convert_double16(iz));
-            const lane_int base = ix + dims.x * (iy + dims.y * iz);
-#if VH_PREFETCH
-            prefetch_rows(volume, base + ahead, sy + sz, count);
-#endif
-            lane_float c000, c100, c010, c110, c001, c101, c011, c111;
-            voxel_pair(volume, base, sx, count, &c000, &c100);
-            voxel_pair(volume, base + sy, sx, count, &c010, &c110);
-            voxel_pair(volume, base + sz, sx, count, &c001, &c101);
-            voxel_pair(volume, base + sy + sz, sx, count, &c011, &c111);
-            const lane_float c00 = mad(wx, c100 - c000, c000), c10 = mad(wx, c110 - c010, c010);
-            const lane_float c01 = mad(wx, c101 - c001, c001), c11 = mad(wx, c111 - c011, c011);
-            const lane_float c0 = mad(wy, c10 - c00, c00), c1 = mad(wy, c11 - c01, c01);
-            const lane_float f = mad(wz, c1 - c0, c0);
+            const lane_float f = trilinear_lanes(volume, cx, cy, cz, dims, top_cell, sx, sy, sz, count, ahead);
             VH_CLASSIFY_STEP(f)
             VH_STEP_END
         }
