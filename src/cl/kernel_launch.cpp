@@ -1,7 +1,9 @@
 // Kernel launches and device buffers with errors naming the kernel (or buffer) and the device.
 #include "cl/kernel_launch.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 
 namespace vh {
 
@@ -28,11 +30,29 @@ void KernelLaunch::set(cl_uint index, const cl::Buffer& buffer) {
 void KernelLaunch::set(cl_uint index, const LocalMemory& local) {
     const std::string call = "clSetKernelArg(" + name_ + ", " + std::to_string(index) + ")";
     cl_call(runtime_, call.c_str(), [&] { kernel_.setArg(index, cl::Local(local.bytes)); });
+    if (local_argument_bytes_.size() <= index) local_argument_bytes_.resize(index + 1, 0);
+    local_argument_bytes_[index] = local.bytes;
 }
 
 void KernelLaunch::set_bytes(cl_uint index, std::size_t size, const void* value) {
     const std::string call = "clSetKernelArg(" + name_ + ", " + std::to_string(index) + ")";
     cl_call(runtime_, call.c_str(), [&] { kernel_.setArg(index, size, value); });
+}
+
+void KernelLaunch::check_local_memory() const {
+    std::size_t arguments = 0;
+    for (const std::size_t bytes : local_argument_bytes_) arguments += bytes;
+    cl_ulong reported = 0;
+    const std::string call = "clGetKernelWorkGroupInfo(" + name_ + ", CL_KERNEL_LOCAL_MEM_SIZE)";
+    cl_call(runtime_, call.c_str(),
+            [&] { reported = kernel_.getWorkGroupInfo<CL_KERNEL_LOCAL_MEM_SIZE>(runtime_.device()); });
+    // The reported size should include the __local arguments; not every driver adds them, so take the larger.
+    const std::uint64_t needed = std::max<std::uint64_t>(reported, arguments);
+    const std::uint64_t available = runtime_.info().local_memory;
+    if (needed <= available) return;
+    throw Error("kernel " + name_ + " needs " + std::to_string((needed + 1023) / 1024) +
+                " KiB of local memory per work-group and " + runtime_.description() + " has " +
+                std::to_string(available / 1024) + " KiB (the histogram bins take most of it: use fewer bins)");
 }
 
 double KernelLaunch::run(const LaunchRange& range) {
@@ -44,6 +64,7 @@ double KernelLaunch::run(const LaunchRange& range) {
 }
 
 void KernelLaunch::enqueue(const LaunchRange& range) {
+    check_local_memory();
     const std::string call = "clEnqueueNDRangeKernel(" + name_ + ")";
     cl_call(runtime_, call.c_str(), [&] {
         const bool offset = range.offset != std::array<std::size_t, 3>{0, 0, 0};

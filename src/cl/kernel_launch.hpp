@@ -35,6 +35,8 @@ public:
     }
 
     // Enqueues the kernel over `range` and waits for it; returns the milliseconds from enqueue to completion.
+    // Both throw vh::Error, before enqueueing, when the kernel's local memory (its __local variables and the
+    // LocalMemory arguments) exceeds the device's: some drivers (PoCL) abort the process instead of failing the call.
     double run(const LaunchRange& range);
     // Enqueues the kernel over `range` without waiting (the caller waits once for several launches and reads).
     void enqueue(const LaunchRange& range);
@@ -51,9 +53,12 @@ private:
         set_bytes(index, sizeof(T), &value);
     }
 
+    void check_local_memory() const;
+
     ClRuntime& runtime_;
     std::string name_;
     cl::Kernel kernel_;
+    std::vector<std::size_t> local_argument_bytes_;  // per argument index; 0 where the argument is not __local
 };
 
 // A read-only device copy of `values` (at least one element is allocated); `what` names it in errors.

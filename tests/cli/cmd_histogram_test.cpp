@@ -1,4 +1,6 @@
 // The histogram command end to end: JSON keys, CSV, bad input (one line naming the file, non-zero exit, no output).
+#include <sys/wait.h>
+
 #include <cstdio>
 #include <algorithm>
 #include <cmath>
@@ -112,6 +114,15 @@ TEST(HistogramCli, BadInputFailsCleanly) {
     expect_clean_failure("histogram data/neghip.nhdr --step -1", "--step", "");
     expect_clean_failure("histogram data/neghip.nhdr --ray-spacing 0.001", "ray spacing", "rays per side");
     expect_clean_failure("histogram data/neghip.nhdr --device no-such-device", "no-such-device", "");
+}
+
+// 65536 bins need more local memory per work-group than a CPU device has (PoCL: 512 KiB): PoCL aborts the process
+// inside clEnqueueNDRangeKernel, so the launch must refuse first, with one line naming the kernel and the bins.
+TEST(HistogramCli, BinsBeyondTheDevicesLocalMemoryFailCleanly) {
+    expect_clean_failure("histogram data/neghip.nhdr --bins 65536", "local memory", "fewer bins");
+    const Result r = run("histogram data/neghip.nhdr --bins 65536", test::temp_dir("hist-bins"));
+    EXPECT_FALSE(WIFSIGNALED(r.status)) << r.err;  // killed by an abort before the check
+    EXPECT_EQ(WEXITSTATUS(r.status), 1) << r.err;
 }
 
 }  // namespace
