@@ -374,13 +374,18 @@ double TwoPassSlabs::kernel_ms() const {
 }
 
 SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig config, const TfTable& tf,
-                         const HistogramSettings& settings, const std::vector<View>& views, int slabs, SlabMode mode) {
+                         const HistogramSettings& settings, const std::vector<View>& views, int slabs, SlabMode mode,
+                         ProgressSink* progress) {
     validate(settings);
     validate(tf, "transfer function");
     SlabRun result;
     if (views.empty()) return result;
     const std::pair<double, double> range = settings.range ? *settings.range : volume.min_max();
     const std::vector<std::int64_t> bounds = slab_bounds(volume.dims[2], slabs);
+    std::uint64_t launches_done = 0, launches_total = 0;
+    auto advance = [&] {
+        if (progress) progress->advance(++launches_done, launches_total);
+    };
     auto upload = [&](int s) {
         auto slab = std::make_unique<UploadedSlab>(runtime, volume, bounds, s);
         ++result.uploads;
@@ -390,13 +395,19 @@ SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig 
     if (mode == SlabMode::TwoPass) {
         // Out of core on one device: each slab uploaded for its pass-1 march and again for pass 2, per group.
         TwoPassSlabs passes(runtime, volume, config, tf, settings, range, views, slabs);
+        launches_total = 2 * static_cast<std::uint64_t>(passes.groups()) * static_cast<std::uint64_t>(slabs);
+        if (progress) progress->advance(0, launches_total);
         for (int g = 0; g < passes.groups(); ++g) {
             std::vector<DepthImage> depths(static_cast<std::size_t>(slabs));
-            for (int s = 0; s < slabs; ++s) depths[static_cast<std::size_t>(s)] = passes.depth(g, *upload(s));
+            for (int s = 0; s < slabs; ++s) {
+                depths[static_cast<std::size_t>(s)] = passes.depth(g, *upload(s));
+                advance();
+            }
             DepthImage incoming(passes.rays(g), 0);  // exclusive front-to-back sum of the depths
             for (int s : crossing_order(slabs, passes.descends(g))) {
                 passes.accumulate(g, *upload(s), incoming);
                 add_depths(incoming, depths[static_cast<std::size_t>(s)]);
+                advance();
             }
         }
         result.views = passes.histograms(passes.totals());
@@ -406,6 +417,8 @@ SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig 
     }
     const SlabSetup setup = make_setup(runtime, volume, config, tf, settings, range, views);
     std::vector<std::uint64_t> totals(views.size() * (2 * setup.bins + VH_EXTRA_COUNT), 0);
+    launches_total = static_cast<std::uint64_t>(setup.members.size()) * static_cast<std::uint64_t>(slabs);
+    if (progress) progress->advance(0, launches_total);
     for (std::size_t g = 0; g < setup.members.size(); ++g) {
         // The whole ray state stays on the device while the group's slabs run in the order its rays cross them.
         SlabJob job(runtime, config, settings.interpolation, setup, setup.members[g], bounds);
@@ -413,7 +426,10 @@ SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig 
         const Outputs out = zeroed_outputs(runtime, setup.members[g].size(), setup.bins);
         const cl::Buffer state_real = job.real_state(setup.dbl, rays);
         const cl::Buffer state_int = job.int_state(rays);
-        for (int s : crossing_order(slabs, setup.descends[g])) job.run(*upload(s), state_real, state_int, true, out);
+        for (int s : crossing_order(slabs, setup.descends[g])) {
+            job.run(*upload(s), state_real, state_int, true, out);
+            advance();
+        }
         add_outputs(runtime, out, setup.members[g], setup.bins, totals);
         result.kernel_ms += job.kernel_ms;
     }

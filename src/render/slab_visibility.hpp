@@ -10,6 +10,7 @@
 #include "cl/cl_runtime.hpp"
 #include "cl/kernel_config.hpp"
 #include "core/histogram_types.hpp"
+#include "core/progress.hpp"
 #include "core/tf_table.hpp"
 #include "core/volume.hpp"
 #include "render/device_volume.hpp"
@@ -42,10 +43,11 @@ struct SlabRun {
     double kernel_ms = 0.0;
 };
 
-// The histograms of engine.compute(tf, settings, views) on `volume`, computed over `slabs` slabs.
+// The histograms of engine.compute(tf, settings, views) on `volume`, computed over `slabs` slabs. `progress`, when
+// given, is told after each slab launch (done and total launches: a slab per group of views, twice in TwoPass).
 SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig config, const TfTable& tf,
                          const HistogramSettings& settings, const std::vector<View>& views, int slabs,
-                         SlabMode mode = SlabMode::Carry);
+                         SlabMode mode = SlabMode::Carry, ProgressSink* progress = nullptr);
 
 // The smallest slab count whose slab (and the launch's other buffers, estimated) fits the device's memory limits;
 // 1 when the whole volume fits.

@@ -22,6 +22,21 @@ namespace {
 
 const std::vector<View> kViews = {{0.0, 0.0}, {90.0, 0.0}, {33.0, -61.0}, {217.0, 47.0}, {0.0, 90.0}, {145.0, -90.0}};
 
+// Records every advance(done, total) of a slab run.
+struct RecordedProgress : ProgressSink {
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> calls;
+    void advance(std::uint64_t done, std::uint64_t total) override { calls.emplace_back(done, total); }
+};
+
+// The progress of a slab run counts its slab launches, one per upload: 0, 1, ..., total of one fixed total.
+void expect_progress_counts_launches(const RecordedProgress& progress, const SlabRun& run, const std::string& what) {
+    ASSERT_EQ(progress.calls.size(), run.uploads + 1) << what;
+    for (std::size_t i = 0; i < progress.calls.size(); ++i) {
+        EXPECT_EQ(progress.calls[i].first, i) << what;
+        EXPECT_EQ(progress.calls[i].second, run.uploads) << what;
+    }
+}
+
 struct Case {
     std::string path;
     Interpolation interpolation;
@@ -42,8 +57,13 @@ void expect_slabs_match(const Volume& volume, Interpolation interpolation, const
     const double unit = std::ldexp(1.0, -fixed_bits_for(g, config.max_fixed_bits));
     const double rays = static_cast<double>(g.width) * g.height;
     for (int k : {2, 3, 5}) {
-        const SlabRun carry = compute_in_slabs(test::runtime(), volume, config, table, settings, kViews, k);
-        const SlabRun two = compute_in_slabs(test::runtime(), volume, config, table, settings, kViews, k, SlabMode::TwoPass);
+        RecordedProgress carry_progress, two_progress;
+        const SlabRun carry =
+            compute_in_slabs(test::runtime(), volume, config, table, settings, kViews, k, SlabMode::Carry, &carry_progress);
+        const SlabRun two =
+            compute_in_slabs(test::runtime(), volume, config, table, settings, kViews, k, SlabMode::TwoPass, &two_progress);
+        expect_progress_counts_launches(carry_progress, carry, what + ", carry, K = " + std::to_string(k));
+        expect_progress_counts_launches(two_progress, two, what + ", two passes, K = " + std::to_string(k));
         ASSERT_EQ(carry.views.size(), kViews.size());
         EXPECT_EQ(carry.uploads, static_cast<std::uint64_t>(k) * 2);  // views crossing up and down: K uploads each
         EXPECT_LT(carry.largest_slab_bytes, volume.data.size());
