@@ -1,10 +1,13 @@
-// Signal handlers for interrupts: remove the pending temporary file, print one line, _exit with 128 + signal.
+// Interrupts (SIGINT/SIGTERM): remove the pending temporary file, print one line, _exit with 128 + signal.
 #include "core/interrupt.hpp"
+
+#include <pthread.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <csignal>
 #include <cstring>
-#include <unistd.h>
+#include <thread>
 
 namespace vh {
 
@@ -36,12 +39,30 @@ extern "C" void on_interrupt(int sig) {
 }  // namespace
 
 void install_interrupt_handlers() {
+    // The signals are taken by one thread in sigwait(), blocked in every other thread (the threads started later,
+    // PoCL's, inherit the mask). A handler alone is not enough: the OpenCL compiler (LLVM) installs its own
+    // handlers with SA_RESETHAND over ours when it first builds a kernel, so a second Ctrl-C arriving while the
+    // first is handled met the default action: death by signal, no message, the temporary file left behind; and
+    // two signals handled in two threads at once printed the message twice.
+    sigset_t interrupts;
+    sigemptyset(&interrupts);
+    sigaddset(&interrupts, SIGINT);
+    sigaddset(&interrupts, SIGTERM);
+    // The handler stays for threads that already run unblocked (an MPI library's, started before this call).
     struct sigaction action {};
     action.sa_handler = on_interrupt;
-    sigemptyset(&action.sa_mask);
+    action.sa_mask = interrupts;
     ::sigaction(SIGINT, &action, nullptr);
     ::sigaction(SIGTERM, &action, nullptr);
     std::signal(SIGXFSZ, SIG_IGN);
+    ::pthread_sigmask(SIG_BLOCK, &interrupts, nullptr);
+    // Process-wide by nature, like the signals it takes; it ends with the process.
+    std::thread([interrupts] {
+        int sig = 0;
+        while (::sigwait(&interrupts, &sig) != 0) {
+        }
+        on_interrupt(sig);
+    }).detach();
 }
 
 void set_pending_temp_file(const char* path) {

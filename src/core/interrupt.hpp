@@ -3,8 +3,10 @@
 
 namespace vh {
 
-// Installs the handlers (main calls it once) and ignores SIGXFSZ, so a file-size limit (RLIMIT_FSIZE) makes
-// write() fail with EFBIG, which the writers report, instead of killing the process.
+// Installs the handling (main calls it once, before any thread but an MPI library's starts): SIGINT and SIGTERM are
+// blocked in the calling thread and the threads it starts later, and taken by one thread of their own. Also ignores
+// SIGXFSZ, so a file-size limit (RLIMIT_FSIZE) makes write() fail with EFBIG, which the writers report, instead of
+// killing the process. Child processes started later (PoCL runs the linker) inherit the blocked mask.
 void install_interrupt_handlers();
 
 // The temporary file being written, removed by the handler if a signal arrives before the rename
