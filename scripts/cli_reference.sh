@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Regenerates docs/cli.md from the built binary's --help texts (the CLI reference is never written by hand).
+# Usage: scripts/cli_reference.sh [BINARY [OUTPUT]]; the test CliReference.DocsMatchTheHelp writes OUTPUT elsewhere
+# and compares it with docs/cli.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin="${1:-build/vishist}"
+out="${2:-docs/cli.md}"
 {
   echo "# CLI reference"
   echo
@@ -23,5 +26,5 @@ bin="${1:-build/vishist}"
     done
     echo '```'
   done
-} > docs/cli.md
-echo "wrote docs/cli.md"
+} > "$out"
+echo "wrote $out"

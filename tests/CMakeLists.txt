@@ -43,6 +43,13 @@ if(TARGET vishist AND TARGET test_cli)
   add_dependencies(test_cli vishist)
   target_compile_definitions(test_cli PRIVATE VISHIST_BINARY="$<TARGET_FILE:vishist>")
 endif()
+# docs/cli.md is generated from --help (scripts/cli_reference.sh): this fails when an option changed and the reference
+# was not regenerated.
+if(TARGET vishist)
+  add_test(NAME CliReference.DocsMatchTheHelp
+    COMMAND bash -c "scripts/cli_reference.sh '$<TARGET_FILE:vishist>' '${CMAKE_CURRENT_BINARY_DIR}/cli.md' && diff -u docs/cli.md '${CMAKE_CURRENT_BINARY_DIR}/cli.md'"
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endif()
 # The GPU configuration (8 x 8 work-groups of one ray each, local atomics, VH_SHARED_LOCAL=1) on PoCL's CPU device:
 # the kernel tests against the CPU reference and the closed forms again, with VISHIST_KERNEL_CONFIG=gpu forcing it
 # into every engine and renderer that takes the device's configuration (docs/performance.md).

@@ -1,6 +1,7 @@
 // Shared option parsing and loading for the CLI subcommands.
 #include "cli/cli_common.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <unistd.h>
 
@@ -81,6 +82,16 @@ void add_march_option(CLI::App& cmd, std::string& march) {
                    "full: march every sample; adaptive: skip the sampling and compositing that cannot change the "
                    "histograms, by a min/max brick grid (same result bit for bit, docs/semantics.md)")
         ->check(CLI::IsMember({"full", "adaptive"}))->capture_default_str();
+}
+
+CLI::Validator finite_number() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            double value = 0.0;
+            if (!CLI::detail::lexical_cast(text, value)) return "Value " + text + " is not a number";
+            return std::isfinite(value) ? std::string() : "Value " + text + " is not a finite number";
+        },
+        "FINITE");
 }
 
 void add_device_option(CLI::App& cmd, std::string& device) {

@@ -37,6 +37,9 @@ struct SettingsOptions {
 void add_settings_options(CLI::App& cmd, SettingsOptions& options);
 HistogramSettings resolve(const SettingsOptions& options);
 
+// Refuses NaN and infinities (CLI11's Range lets NaN through): for angles and other plain numbers.
+CLI::Validator finite_number();
+
 // --device: a substring of "platform: name" choosing the OpenCL device.
 void add_device_option(CLI::App& cmd, std::string& device);
 // The OpenCL runtime on `device` (empty: the default choice); prints which device runs to stderr.

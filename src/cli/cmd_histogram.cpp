@@ -162,8 +162,8 @@ void add_histogram_command(CLI::App& app, const dist::World& world) {
     add_volume_options(*cmd, options->volume);
     cmd->add_option("--tf", options->tf, "Transfer function JSON (vishist or ParaView preset); default ramp alpha = x");
     add_settings_options(*cmd, options->settings);
-    cmd->add_option("--yaw", options->yaw, "View yaw in degrees")->capture_default_str();
-    cmd->add_option("--pitch", options->pitch, "View pitch in degrees")->capture_default_str();
+    cmd->add_option("--yaw", options->yaw, "View yaw in degrees")->check(finite_number())->capture_default_str();
+    cmd->add_option("--pitch", options->pitch, "View pitch in degrees")->check(finite_number())->capture_default_str();
     cmd->add_option("--views", options->views, "Sweep V yaws i*360/V at --pitch (1 = the single view --yaw)")
         ->check(CLI::Range(1, 100000))->capture_default_str();
     cmd->add_option("--json", options->json, "Write the histograms as JSON here (default: JSON to stdout)");

@@ -217,8 +217,8 @@ void add_optimize_command(CLI::App& app, const dist::World& world) {
     CLI::Option* add = cmd->add_option("--add", o->add, "With --interval: goal = max(0, start + D) on the interval");
     cmd->add_option("--method", o->method, "ga, heuristic or gradient")
         ->check(CLI::IsMember({"ga", "heuristic", "gradient"}))->required();
-    CLI::Option* yaw = cmd->add_option("--yaw", o->yaw, "View yaw in degrees (default: the goal's, else 0)");
-    CLI::Option* pitch = cmd->add_option("--pitch", o->pitch, "View pitch in degrees (default: the goal's, else 0)");
+    CLI::Option* yaw = cmd->add_option("--yaw", o->yaw, "View yaw in degrees (default: the goal's, else 0)")->check(finite_number());
+    CLI::Option* pitch = cmd->add_option("--pitch", o->pitch, "View pitch in degrees (default: the goal's, else 0)")->check(finite_number());
     cmd->add_option("--seed", o->ga.seed, "GA random seed")->capture_default_str();
     cmd->add_option("--population", o->ga.population, "GA population P (even)")->capture_default_str();
     cmd->add_option("--excluded", o->ga.excluded, "GA: the U least fit left out of selection")->capture_default_str();

@@ -71,8 +71,8 @@ void add_render_command(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("render", "Direct volume rendering (emission-absorption, front to back) to PNG");
     add_volume_options(*cmd, options->volume);
     cmd->add_option("--tf", options->tf, "Transfer function JSON with colour; default ramp alpha = x, white");
-    cmd->add_option("--yaw", options->yaw, "View yaw in degrees")->capture_default_str();
-    cmd->add_option("--pitch", options->pitch, "View pitch in degrees")->capture_default_str();
+    cmd->add_option("--yaw", options->yaw, "View yaw in degrees")->check(finite_number())->capture_default_str();
+    cmd->add_option("--pitch", options->pitch, "View pitch in degrees")->check(finite_number())->capture_default_str();
     add_render_options(*cmd, options->settings, options->interpolation, options->size, options->background);
     cmd->add_option("--range", options->range, "Value range LO HI (default: the volume's min and max)")->expected(2);
     cmd->add_option("-o,--output", options->output, "PNG file to write")->required();

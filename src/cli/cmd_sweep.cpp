@@ -123,8 +123,8 @@ void add_sweep_command(CLI::App& app, const dist::World& world) {
     cmd->add_option("--tf", options->tf, "Transfer function JSON (with colour for the rendering); default ramp");
     add_settings_options(*cmd, options->settings);
     cmd->add_option("--views", options->views, "Views V: yaws i*360/V")->check(CLI::Range(1, 100000))->capture_default_str();
-    cmd->add_option("--pitch", options->pitch, "Pitch of every view, degrees")->capture_default_str();
-    cmd->add_option("--yaw", options->yaw, "Yaw of the centre rendering, degrees")->capture_default_str();
+    cmd->add_option("--pitch", options->pitch, "Pitch of every view, degrees")->check(finite_number())->capture_default_str();
+    cmd->add_option("--yaw", options->yaw, "Yaw of the centre rendering, degrees")->check(finite_number())->capture_default_str();
     cmd->add_flag("--linear", options->linear, "Colour cells by plain mean visibility (default: log scale)");
     cmd->add_flag("--shading", options->shading, "Blinn-Phong shading in the centre rendering");
     cmd->add_option("--background", options->background, "Background of the centre rendering, R,G,B in [0,1]")
