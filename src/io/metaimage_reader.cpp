@@ -128,7 +128,9 @@ Volume read_metaimage(const std::string& path) {
     VoxelBytes bytes =
         compressed ? read_compressed_payload(*data, offset, compressed_size, Inflater::Format::Auto, 0, expected)
                    : read_raw_payload(*data, offset, header_size == -1, expected);
-    return make_volume(path, dims, spacing, type, std::move(bytes), big_endian);
+    Volume v = make_volume(path, dims, spacing, type, std::move(bytes), big_endian);
+    v.format = std::string("MetaImage (") + (compressed ? "zlib" : "raw") + ")";  // what `info` shows
+    return v;
 }
 
 }  // namespace vh

@@ -93,6 +93,20 @@ TEST_P(RoundTrip, MetaImageHeaderSizeSkips) {
     expect_matches(load(p), s, s.type);
 }
 
+// `info` shows the format each reader names; MetaImage named none ("format: unknown").
+TEST_P(RoundTrip, MetaImageNamesItsFormat) {
+    const auto p = dir / "v.mha";
+    write_file(p, "NDims = 3\nDimSize = " + dims_text(s.dims) + "\nElementType = " + met_type(s.type) +
+                      "\nElementDataFile = LOCAL\n" + s.bytes(false));
+    EXPECT_EQ(load(p).format, "MetaImage (raw)");
+    const std::string z = zlib_bytes(s.bytes(false));
+    write_file(dir / "v.zraw", z);
+    const auto q = dir / "v.mhd";
+    write_file(q, "NDims = 3\nDimSize = " + dims_text(s.dims) + "\nCompressedData = True\nElementType = " +
+                      met_type(s.type) + "\nElementDataFile = v.zraw\n");
+    EXPECT_EQ(load(q).format, "MetaImage (zlib)");
+}
+
 TEST_P(RoundTrip, NiftiLittleEndian) {
     const auto p = dir / "v.nii";
     write_file(p, nifti_file(nifti_options_for(s), s.bytes(false)));
