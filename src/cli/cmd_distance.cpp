@@ -77,7 +77,8 @@ void run_distance(const DistanceCliOptions& o) {
         d = distance(a, b, options);
     }
     const std::string name = metric_name(options);
-    std::printf("%s %.10g\n", name.c_str(), d);
+    // With --json - standard output carries the JSON alone, so the line goes to stderr.
+    std::fprintf(o.json == "-" ? stderr : stdout, "%s %.10g\n", name.c_str(), d);
     if (!o.json.empty()) {
         nlohmann::json j;
         j["metric"] = name;

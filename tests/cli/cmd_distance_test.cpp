@@ -133,6 +133,17 @@ TEST_F(DistanceCli, OtherMetricsByClosedForm) {
     EXPECT_NEAR(value_of(ab + " --metric quadratic", "quadratic"), std::sqrt(q), 1e-9);
 }
 
+// `--json -`: standard output is the JSON alone (it began with the "emd 3" line, which no JSON parser reads).
+TEST_F(DistanceCli, JsonToStandardOutputIsJsonAlone) {
+    const std::string A = write_hist("a.json", {{1, 0, 0, 0}}), B = write_hist("b.json", {{0, 0, 0, 1}});
+    const ProcessResult r = run(quote(A) + " " + quote(B) + " --json -");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << r.out;
+    EXPECT_NEAR(j.at("distance").get<double>(), 3.0, 1e-12);
+    EXPECT_NE(r.err.find("emd 3\n"), std::string::npos) << r.err;
+}
+
 TEST_F(DistanceCli, JsonOutputHasEveryField) {
     const std::string A = write_hist("a.json", {{1, 0, 0, 0}}), B = write_hist("b.json", {{0, 0, 0, 1}});
     const std::string out = path("out.json");
