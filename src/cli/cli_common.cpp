@@ -31,7 +31,11 @@ Volume load_volume(const VolumeOptions& o) {
     if (!o.dims.empty()) {
         RawLayout layout;
         for (int a = 0; a < 3; ++a) layout.dims[a] = o.dims[a];
-        layout.type = parse_voxel_type(o.type);
+        try {
+            layout.type = parse_voxel_type(o.type);
+        } catch (const UsageError& e) {
+            throw UsageError(std::string("--type: ") + e.what());  // say which option holds the bad name
+        }
         if (!o.spacing.empty())
             for (int a = 0; a < 3; ++a) layout.spacing[a] = o.spacing[a];
         layout.big_endian = o.endian == "big";

@@ -43,12 +43,13 @@ std::vector<ViewHistogram> slab_histograms(const dist::World& world, ClRuntime& 
     const auto [first, last] = dist::block(views.size(), world.size(), world.rank());
     const std::vector<View> mine(views.begin() + static_cast<std::ptrdiff_t>(first),
                                  views.begin() + static_cast<std::ptrdiff_t>(last));
-    std::fprintf(stderr, "vishist: %s in %d depth slabs of at most %lld layers (out of core)\n", volume.path.c_str(),
-                 slabs, static_cast<long long>((volume.dims[2] + slabs - 1) / slabs));
     std::vector<ViewHistogram> part;
     if (!mine.empty())
         part = compute_in_slabs(runtime, volume, config, dist::rows_for_views(table, first, last), settings, mine, slabs)
                    .views;
+    // After the work, so that a refused --slabs gives its error line alone.
+    std::fprintf(stderr, "vishist: %s in %d depth slabs of at most %lld layers (out of core)\n", volume.path.c_str(),
+                 slabs, static_cast<long long>((volume.dims[2] + slabs - 1) / slabs));
     if (world.size() == 1) return part;
     std::vector<ViewHistogram> out;
     for (const std::vector<std::byte>& bytes : world.all_gather(dist::serialize(part)))

@@ -1,5 +1,7 @@
 // Options shared by the subcommands (src/cli/cli_common.cpp): a view angle that is NaN or infinite is refused by
 // every command that takes one, with one line naming the option, a non-zero exit and no output.
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include "support/test_support.hpp"
@@ -38,6 +40,27 @@ TEST(CliCommon, ViewAnglesMustBeFinite) {
         test::run_vishist("histogram " + vol + " --bins 8 --yaw -400.5 --pitch 1e3 --json " + (dir / "h.json").string(), dir);
     EXPECT_EQ(ok.status, 0) << ok.err;
     EXPECT_TRUE(fs::exists(dir / "h.json"));
+}
+
+// A raw volume's bad --type and a --slabs beyond the volume's layers: the error line alone, naming the option (the
+// --type message did not; the slab run printed its "in N depth slabs" line before refusing).
+TEST(CliCommon, BadTypeAndSlabsGiveTheErrorLineAlone) {
+    const struct {
+        std::string args, message;
+    } cases[] = {{"histogram data/neghip.raw --dims 66 66 66 --type int64 --json ", "vishist: error: --type: unsupported voxel type 'int64'"},
+                 {"histogram data/neghip.nhdr --slabs 1000 --json ", "vishist: error: --slabs must be between 1 and the volume's 66 z layers"}};
+    for (const auto& c : cases) {
+        const auto dir = test::temp_dir("cli-one-line");
+        const test::CliRun r = test::run_vishist(c.args + (dir / "h.json").string(), dir);
+        EXPECT_EQ(r.status, 1) << c.args << "\n" << r.err;
+        std::string lines;  // stderr without the device line
+        std::istringstream in(r.err);
+        for (std::string line; std::getline(in, line);)
+            if (line.rfind("vishist: device ", 0) != 0) lines += line + "\n";
+        EXPECT_EQ(lines.rfind(c.message, 0), 0u) << c.args << "\n" << r.err;
+        EXPECT_EQ(lines.find('\n'), lines.size() - 1) << c.args << ": one line\n" << r.err;
+        EXPECT_FALSE(fs::exists(dir / "h.json"));
+    }
 }
 
 }  // namespace
