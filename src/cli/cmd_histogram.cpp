@@ -8,6 +8,7 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 #include "dist/slab_split.hpp"
 #include "dist/view_split.hpp"
 #include "io/histogram_json.hpp"
@@ -97,6 +98,10 @@ void run_histogram_slab_split(const HistogramOptions& o, const dist::World& worl
 }
 
 void run_histogram(const HistogramOptions& o, const dist::World& world) {
+    // A wrong output path fails now, not after the work (rank 0 alone writes).
+    if (world.is_root())
+        for (const std::string* path : {&o.json, &o.csv})
+            if (!path->empty()) check_output_path(*path);
     if (o.split == "slabs") return run_histogram_slab_split(o, world);
     const auto t0 = std::chrono::steady_clock::now();
     const HistogramSettings settings = resolve(o.settings);

@@ -9,6 +9,7 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 #include "dist/view_split.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
@@ -101,6 +102,13 @@ void run_optimize(OptimizeOptions o, const Given& given, const dist::World& worl
     q.settings = resolve(o.settings);
     if (q.method == SearchMethod::Genetic) validate(q.ga, q.settings.tf_entries);
 
+    // A wrong output path fails now, not after the search (rank 0 alone writes).
+    if (world.is_root()) {
+        check_output_path(o.output);
+        if (!o.report.empty()) check_output_path(o.report);
+        if (!o.histograms.empty())
+            for (const char* name : {".start.json", ".goal.json", ".result.json"}) check_output_path(o.histograms + name);
+    }
     const Volume volume = load_volume(o.volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
     const KernelConfig config = kernel_config_for(runtime, o.precision);

@@ -7,6 +7,7 @@
 #include "io/json_file.hpp"
 #include "tf/tf_table_file.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 #include "image/image.hpp"
 #include "render/volume_renderer.hpp"
 
@@ -32,6 +33,7 @@ void run_render(const RenderOptions& o) {
     if (o.background.size() != 3) throw UsageError("--background needs R,G,B");
     for (int c = 0; c < 3; ++c) settings.background[c] = o.background[c];
     validate(settings);
+    check_output_path(o.output);  // a wrong output path fails now, not after the rendering
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
     // A TF file with an exact "table" (e.g. the depth TF of `optimize --method heuristic`) renders that table.

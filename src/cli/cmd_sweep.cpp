@@ -7,6 +7,7 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 #include "dist/view_split.hpp"
 #include "image/ring_figure.hpp"
 #include "io/histogram_json.hpp"
@@ -36,6 +37,10 @@ struct SweepOptions {
 
 void run_sweep(const SweepOptions& o, const dist::World& world) {
     const auto t0 = Clock::now();
+    // A wrong output path fails now, not after the work (rank 0 alone writes).
+    if (world.is_root())
+        for (const std::string* path : {&o.output, &o.json})
+            if (!path->empty()) check_output_path(*path);
     const HistogramSettings settings = resolve(o.settings);
     const std::vector<View> views = view_sweep(o.views, o.pitch);
     const Volume volume = load_volume(o.volume);

@@ -124,6 +124,15 @@ OutputTarget resolve_output(const std::string& path) {
     }
 }
 
+void check_output_path(const std::string& path) {
+    const OutputTarget target = resolve_output(path);
+    if (target.kind != OutputKind::File) return;
+    const fs::path dir = target.resolved.has_parent_path() ? target.resolved.parent_path() : fs::path(".");
+    // The temporary file is created in `dir`: it must be a folder we may write and enter.
+    if (::faccessat(AT_FDCWD, dir.c_str(), W_OK | X_OK, AT_EACCESS) != 0)
+        throw InputError(target.given, "cannot create a file in " + dir.string() + ": " + why() + " (nothing was written)");
+}
+
 void write_output_file(const std::string& path, std::string_view bytes) {
     const OutputTarget target = resolve_output(path);
     switch (target.kind) {

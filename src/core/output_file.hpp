@@ -23,6 +23,11 @@ struct OutputTarget {
 // for a directory or a symlink loop.
 OutputTarget resolve_output(const std::string& path);
 
+// Checks before long work that `path` can be written as write_output_file would ("-", a FIFO or device, or a file in
+// a folder that exists and may be written), so a wrong path fails at once rather than after the work; throws the
+// InputError write_output_file would. Writes nothing and opens no FIFO.
+void check_output_path(const std::string& path);
+
 // Writes `bytes` to `path` as described by OutputKind. A failure (full disk, RLIMIT_FSIZE, unwritable folder)
 // throws InputError(path, ...) and leaves an existing file unchanged and no temporary file behind; an interrupt
 // (core/interrupt.hpp) while writing removes the temporary file too.

@@ -132,6 +132,32 @@ TEST(ReliabilityCli, CtrlCDuringASweepLeavesNoOutput) {
     EXPECT_EQ(names_in(dir), std::vector<std::string>{"stderr.txt"});  // no PNG, no JSON, no temporary file
 }
 
+// An output into a folder that does not exist, or onto a folder, fails before the volume is read and the device
+// opened (no "vishist: device" line), not after minutes of work; one line naming the path, exit 1, nothing written.
+TEST(ReliabilityCli, AWrongOutputPathFailsBeforeTheWork) {
+    const auto dir = test::temp_dir("rel-early");
+    const std::string missing = (dir / "no/such/folder/out").string(), folder = dir.string();
+    const std::string vol = "data/neghip.nhdr --ray-spacing 3";
+    const std::string commands[] = {
+        "histogram " + vol + " --json " + missing + ".json",
+        "histogram " + vol + " --json " + (dir / "ok.json").string() + " --csv " + folder,
+        "sweep " + vol + " --views 2 -o " + missing + ".png",
+        "sweep " + vol + " --views 2 -o " + (dir / "ok.png").string() + " --json " + missing + ".json",
+        "render " + vol + " -o " + folder,
+        "optimize " + vol + " --method heuristic --interval 0.4 0.6 --scale 2 -o " + missing + ".json",
+        "optimize " + vol + " --method heuristic --interval 0.4 0.6 --scale 2 -o " + (dir / "ok.json").string() +
+            " --histograms " + missing,
+    };
+    for (const std::string& args : commands) {
+        const Result r = run(args, dir);
+        EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+        EXPECT_EQ(r.err.find("vishist: device"), std::string::npos) << args << ": failed after opening the device\n" << r.err;
+        EXPECT_EQ(error_lines(r.err), 1) << args << "\n" << r.err;
+        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": one line\n" << r.err;
+        EXPECT_EQ(names_in(dir), (std::vector<std::string>{"stderr.txt", "stdout.txt"})) << args;
+    }
+}
+
 TEST(ReliabilityCli, VolumeLargerThanTheDeviceAllocationIsRefusedBeforeUpload) {
     const auto dir = test::temp_dir("rel-devmem");
     // neghip is 287496 bytes; a 256 KiB cap (docs/reliability.md) stands in for a small device.

@@ -136,6 +136,29 @@ int in_child(const std::function<int()>& body) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// check_output_path: what write_output_file would refuse, refused before any work, without writing or opening.
+TEST(OutputFile, CheckOutputPathRefusesWhatAWriteWouldAndWritesNothing) {
+    const auto dir = test::temp_dir("out-check");
+    EXPECT_NO_THROW(check_output_path((dir / "new.json").string()));
+    EXPECT_NO_THROW(check_output_path("-"));
+    const auto fifo = dir / "pipe";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_NO_THROW(check_output_path(fifo.string()));  // no reader: opening it would block
+    fs::create_symlink(dir / "store/h.json", dir / "dangling.json");
+    try {
+        check_output_path((dir / "dangling.json").string());  // its target's folder does not exist
+        ADD_FAILURE() << "no error for a symlink into a missing folder";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("cannot create a file in " + (dir / "store").string()), std::string::npos)
+            << e.what();
+    }
+    EXPECT_THROW(check_output_path((dir / "missing/x.json").string()), InputError);
+    EXPECT_THROW(check_output_path(dir.string()), InputError);  // a folder
+    test::write_file(dir / "plain", "x");
+    EXPECT_THROW(check_output_path((dir / "plain/x.json").string()), InputError);  // a file is no folder
+    EXPECT_EQ(names_in(dir), (std::vector<std::string>{"dangling.json", "pipe", "plain"}));
+}
+
 TEST(OutputFile, FullFileSystemLeavesTheOldFile) {
     const auto dir = test::temp_dir("out-full");
     const auto path = dir / "h.json";
