@@ -101,6 +101,10 @@ void run_optimize(OptimizeOptions o, const Given& given, const dist::World& worl
     q.view = {o.yaw, o.pitch};
     q.settings = resolve(o.settings);
     if (q.method == SearchMethod::Genetic) validate(q.ga, q.settings.tf_entries);
+    if (q.method == SearchMethod::Gradient) {
+        q.gradient = o.gradient;
+        validate(q.gradient);  // before the work, so a bad option gives its error line alone
+    }
 
     // A wrong output path fails now, not after the search (rank 0 alone writes).
     if (world.is_root()) {
@@ -140,8 +144,6 @@ void run_optimize(OptimizeOptions o, const Given& given, const dist::World& worl
         q.progress = [&progress](std::uint64_t done, std::uint64_t total) { progress->advance(std::min(done, total), total); };
     }
     if (q.method == SearchMethod::Gradient) {
-        q.gradient = o.gradient;
-        validate(q.gradient);
         // The knots start from the start's control points (normalised); a table-only start has none.
         if (o.tf.empty()) q.start_points = ramp_transfer_function();
         else if (!start_tf.opacity.empty()) q.start_points = normalized(start_tf, lo, hi);

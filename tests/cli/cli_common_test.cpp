@@ -42,13 +42,18 @@ TEST(CliCommon, ViewAnglesMustBeFinite) {
     EXPECT_TRUE(fs::exists(dir / "h.json"));
 }
 
-// A raw volume's bad --type and a --slabs beyond the volume's layers: the error line alone, naming the option (the
-// --type message did not; the slab run printed its "in N depth slabs" line before refusing).
-TEST(CliCommon, BadTypeAndSlabsGiveTheErrorLineAlone) {
+// A raw volume's bad --type, a --slabs beyond the volume's layers and bad gradient-search options: the error line
+// alone, naming the option (the --type message did not; the slab run printed its "in N depth slabs" line, and
+// optimize its "gradient on ..." line, before refusing).
+TEST(CliCommon, BadOptionsGiveTheErrorLineAlone) {
     const struct {
         std::string args, message;
     } cases[] = {{"histogram data/neghip.raw --dims 66 66 66 --type int64 --json ", "vishist: error: --type: unsupported voxel type 'int64'"},
-                 {"histogram data/neghip.nhdr --slabs 1000 --json ", "vishist: error: --slabs must be between 1 and the volume's 66 z layers"}};
+                 {"histogram data/neghip.nhdr --slabs 1000 --json ", "vishist: error: --slabs must be between 1 and the volume's 66 z layers"},
+                 {"optimize data/neghip.nhdr --method gradient --interval 0.4 0.6 --scale 2 --max-evaluations -5 -o ",
+                  "vishist: error: --max-evaluations must be at least"},
+                 {"optimize data/neghip.nhdr --method gradient --interval 0.4 0.6 --scale 2 --control-points 0 -o ",
+                  "vishist: error: --control-points must be in 2..256"}};
     for (const auto& c : cases) {
         const auto dir = test::temp_dir("cli-one-line");
         const test::CliRun r = test::run_vishist(c.args + (dir / "h.json").string(), dir);
