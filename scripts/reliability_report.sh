@@ -125,7 +125,8 @@ changing a reader, a writer or the kernels' sampling.
   \`h.json: "settings.bins" is 10000000000, must be a whole number in [1, 65536]\`.
 - **No partial output.** A regular output file is written to a temporary file beside its target and renamed over it
   only when complete and flushed (\`fsync\`): a full disk, a file-size limit, an unwritable folder or Ctrl-C leaves
-  the old file (or none) and no temporary file. Ctrl-C (SIGINT) or SIGTERM prints
+  the old file (or none) and no temporary file. An output path that cannot be written (a missing folder, a
+  folder) is refused before the work starts. Ctrl-C (SIGINT) or SIGTERM prints
   \`vishist: error: interrupted (SIGINT); unfinished outputs were not written\` and exits with 130 (143).
 - **Outputs go where the user points.** A symlink is followed (the link stays, its target is replaced, the
   temporary file is made in the target's folder); a FIFO, a character device or a socket is opened and written in
@@ -161,8 +162,11 @@ vishist: histogram: 100% (72/72 views) in 1 min 42 s
   so the histograms and images are **bitwise** those of one launch (\`ChunkedLaunch.*\`, tests/render: every shipped
   volume, trilinear and nearest, double and float, ERT on and off, CPU and GPU configurations, per-view TFs).
   The time left is the elapsed time (from the first chunk, after reading and compiling) times the share not done.
-- **Ctrl-C** stops at once, whichever chunk is running: the handler removes the temporary output file, ends an
-  open progress line, prints \`vishist: error: interrupted (SIGINT); unfinished outputs were not written\` and exits
+- **Ctrl-C** stops at once, whichever chunk is running: one thread of its own takes SIGINT and SIGTERM (blocked in
+  every other thread, so the OpenCL compiler's own handlers, which LLVM installs at the first kernel build, never
+  see them, and a second Ctrl-C cannot kill the process half-way; \`Interrupt.*\`, tests/core); it removes the
+  temporary output file, ends an open progress line,
+  prints \`vishist: error: interrupted (SIGINT); unfinished outputs were not written\` and exits
   with 130; no output file is written (\`InterruptCli.*\`, tests/cli: SIGINT sent once the first progress line of
   \`histogram --views\`, \`render\` and \`optimize\` has appeared; \`ReliabilityCli.CtrlCDuringASweepLeavesNoOutput\`).
 - The library API (\`Session::histogram\`, \`Session::optimize\`) reports through its \`ProgressFn\` (return false to
