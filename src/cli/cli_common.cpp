@@ -21,7 +21,12 @@ void add_volume_options(CLI::App& cmd, VolumeOptions& o) {
         ->check(CLI::NonNegativeNumber)->capture_default_str();
     cmd.add_option("--dims", o.dims, "Raw volumes: nx ny nz")->expected(3);
     cmd.add_option("--type", o.type, "Raw volumes: voxel type (uint8, uint16, int16, float32)")->capture_default_str();
-    cmd.add_option("--spacing", o.spacing, "Raw volumes: sx sy sz")->expected(3);
+    const RawLayout raw_defaults;
+    cmd.add_option("--spacing", o.spacing,
+                   "Raw volumes: sx sy sz (default " + CLI::detail::to_string(raw_defaults.spacing[0]) + " " +
+                       CLI::detail::to_string(raw_defaults.spacing[1]) + " " +
+                       CLI::detail::to_string(raw_defaults.spacing[2]) + ")")
+        ->expected(3);
     cmd.add_option("--endian", o.endian, "Raw volumes: byte order")->check(CLI::IsMember({"little", "big"}))->capture_default_str();
     cmd.add_option("--byte-skip", o.byte_skip, "Raw volumes: header bytes to skip")->capture_default_str();
 }

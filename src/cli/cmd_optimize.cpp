@@ -244,7 +244,11 @@ void add_optimize_command(CLI::App& app, const dist::World& world) {
         ->capture_default_str();
     cmd->add_option("--elite", o->ga.elite, "GA: fittest members copied unchanged to the next generation")
         ->capture_default_str();
-    cmd->add_option("--outside-factor", o->outside, "GA: range LO HI of the random factors outside the goal interval")
+    const GaOptions ga_defaults;
+    cmd->add_option("--outside-factor", o->outside,
+                    "GA: range LO HI of the random factors outside the goal interval (default " +
+                        CLI::detail::to_string(ga_defaults.outside_low) + " " +
+                        CLI::detail::to_string(ga_defaults.outside_high) + ")")
         ->expected(2);
     cmd->add_flag("!--no-start", o->ga.include_start, "GA: leave the start TF itself out of the first generation");
     CLI::Option* factor = cmd->add_option("--factor", o->factor,

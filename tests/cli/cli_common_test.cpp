@@ -68,5 +68,18 @@ TEST(CliCommon, BadOptionsGiveTheErrorLineAlone) {
     }
 }
 
+// --help shows every default: also those of options held in a vector, which CLI11 cannot show (raw --spacing,
+// optimize --outside-factor: their help said nothing of 1 1 1 and 0 2).
+TEST(CliCommon, HelpShowsTheDefaultsOfVectorOptions) {
+    const auto dir = test::temp_dir("cli-help");
+    for (const std::string command : {"histogram", "sweep", "render", "optimize", "info"}) {
+        const test::CliRun r = test::run_vishist(command + " --help", dir);
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_NE(r.out.find("Raw volumes: sx sy sz (default 1 1 1)"), std::string::npos) << command << "\n" << r.out;
+    }
+    const test::CliRun r = test::run_vishist("optimize --help", dir);
+    EXPECT_NE(r.out.find("outside the goal interval (default 0 2)"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace vh
