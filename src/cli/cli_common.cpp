@@ -1,6 +1,7 @@
 // Shared option parsing and loading for the CLI subcommands.
 #include "cli/cli_common.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <unistd.h>
 
@@ -20,7 +21,12 @@ void add_volume_options(CLI::App& cmd, VolumeOptions& o) {
         ->check(CLI::NonNegativeNumber)->capture_default_str();
     cmd.add_option("--dims", o.dims, "Raw volumes: nx ny nz")->expected(3);
     cmd.add_option("--type", o.type, "Raw volumes: voxel type (uint8, uint16, int16, float32)")->capture_default_str();
-    cmd.add_option("--spacing", o.spacing, "Raw volumes: sx sy sz")->expected(3);
+    const RawLayout raw_defaults;
+    cmd.add_option("--spacing", o.spacing,
+                   "Raw volumes: sx sy sz (default " + CLI::detail::to_string(raw_defaults.spacing[0]) + " " +
+                       CLI::detail::to_string(raw_defaults.spacing[1]) + " " +
+                       CLI::detail::to_string(raw_defaults.spacing[2]) + ")")
+        ->expected(3);
     cmd.add_option("--endian", o.endian, "Raw volumes: byte order")->check(CLI::IsMember({"little", "big"}))->capture_default_str();
     cmd.add_option("--byte-skip", o.byte_skip, "Raw volumes: header bytes to skip")->capture_default_str();
 }
@@ -30,7 +36,11 @@ Volume load_volume(const VolumeOptions& o) {
     if (!o.dims.empty()) {
         RawLayout layout;
         for (int a = 0; a < 3; ++a) layout.dims[a] = o.dims[a];
-        layout.type = parse_voxel_type(o.type);
+        try {
+            layout.type = parse_voxel_type(o.type);
+        } catch (const UsageError& e) {
+            throw UsageError(std::string("--type: ") + e.what());  // say which option holds the bad name
+        }
         if (!o.spacing.empty())
             for (int a = 0; a < 3; ++a) layout.spacing[a] = o.spacing[a];
         layout.big_endian = o.endian == "big";
@@ -81,6 +91,16 @@ void add_march_option(CLI::App& cmd, std::string& march) {
                    "full: march every sample; adaptive: skip the sampling and compositing that cannot change the "
                    "histograms, by a min/max brick grid (same result bit for bit, docs/semantics.md)")
         ->check(CLI::IsMember({"full", "adaptive"}))->capture_default_str();
+}
+
+CLI::Validator finite_number() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            double value = 0.0;
+            if (!CLI::detail::lexical_cast(text, value)) return "Value " + text + " is not a number";
+            return std::isfinite(value) ? std::string() : "Value " + text + " is not a finite number";
+        },
+        "FINITE");
 }
 
 void add_device_option(CLI::App& cmd, std::string& device) {

@@ -8,6 +8,7 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 #include "dist/slab_split.hpp"
 #include "dist/view_split.hpp"
 #include "io/histogram_json.hpp"
@@ -43,12 +44,13 @@ std::vector<ViewHistogram> slab_histograms(const dist::World& world, ClRuntime& 
     const auto [first, last] = dist::block(views.size(), world.size(), world.rank());
     const std::vector<View> mine(views.begin() + static_cast<std::ptrdiff_t>(first),
                                  views.begin() + static_cast<std::ptrdiff_t>(last));
-    std::fprintf(stderr, "vishist: %s in %d depth slabs of at most %lld layers (out of core)\n", volume.path.c_str(),
-                 slabs, static_cast<long long>((volume.dims[2] + slabs - 1) / slabs));
     std::vector<ViewHistogram> part;
     if (!mine.empty())
         part = compute_in_slabs(runtime, volume, config, dist::rows_for_views(table, first, last), settings, mine, slabs)
                    .views;
+    // After the work, so that a refused --slabs gives its error line alone.
+    std::fprintf(stderr, "vishist: %s in %d depth slabs of at most %lld layers (out of core)\n", volume.path.c_str(),
+                 slabs, static_cast<long long>((volume.dims[2] + slabs - 1) / slabs));
     if (world.size() == 1) return part;
     std::vector<ViewHistogram> out;
     for (const std::vector<std::byte>& bytes : world.all_gather(dist::serialize(part)))
@@ -96,6 +98,10 @@ void run_histogram_slab_split(const HistogramOptions& o, const dist::World& worl
 }
 
 void run_histogram(const HistogramOptions& o, const dist::World& world) {
+    // A wrong output path fails now, not after the work (rank 0 alone writes).
+    if (world.is_root())
+        for (const std::string* path : {&o.json, &o.csv})
+            if (!path->empty()) check_output_path(*path);
     if (o.split == "slabs") return run_histogram_slab_split(o, world);
     const auto t0 = std::chrono::steady_clock::now();
     const HistogramSettings settings = resolve(o.settings);
@@ -162,8 +168,8 @@ void add_histogram_command(CLI::App& app, const dist::World& world) {
     add_volume_options(*cmd, options->volume);
     cmd->add_option("--tf", options->tf, "Transfer function JSON (vishist or ParaView preset); default ramp alpha = x");
     add_settings_options(*cmd, options->settings);
-    cmd->add_option("--yaw", options->yaw, "View yaw in degrees")->capture_default_str();
-    cmd->add_option("--pitch", options->pitch, "View pitch in degrees")->capture_default_str();
+    cmd->add_option("--yaw", options->yaw, "View yaw in degrees")->check(finite_number())->capture_default_str();
+    cmd->add_option("--pitch", options->pitch, "View pitch in degrees")->check(finite_number())->capture_default_str();
     cmd->add_option("--views", options->views, "Sweep V yaws i*360/V at --pitch (1 = the single view --yaw)")
         ->check(CLI::Range(1, 100000))->capture_default_str();
     cmd->add_option("--json", options->json, "Write the histograms as JSON here (default: JSON to stdout)");

@@ -9,6 +9,7 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 #include "dist/view_split.hpp"
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
@@ -100,7 +101,18 @@ void run_optimize(OptimizeOptions o, const Given& given, const dist::World& worl
     q.view = {o.yaw, o.pitch};
     q.settings = resolve(o.settings);
     if (q.method == SearchMethod::Genetic) validate(q.ga, q.settings.tf_entries);
+    if (q.method == SearchMethod::Gradient) {
+        q.gradient = o.gradient;
+        validate(q.gradient);  // before the work, so a bad option gives its error line alone
+    }
 
+    // A wrong output path fails now, not after the search (rank 0 alone writes).
+    if (world.is_root()) {
+        check_output_path(o.output);
+        if (!o.report.empty()) check_output_path(o.report);
+        if (!o.histograms.empty())
+            for (const char* name : {".start.json", ".goal.json", ".result.json"}) check_output_path(o.histograms + name);
+    }
     const Volume volume = load_volume(o.volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
     const KernelConfig config = kernel_config_for(runtime, o.precision);
@@ -132,8 +144,6 @@ void run_optimize(OptimizeOptions o, const Given& given, const dist::World& worl
         q.progress = [&progress](std::uint64_t done, std::uint64_t total) { progress->advance(std::min(done, total), total); };
     }
     if (q.method == SearchMethod::Gradient) {
-        q.gradient = o.gradient;
-        validate(q.gradient);
         // The knots start from the start's control points (normalised); a table-only start has none.
         if (o.tf.empty()) q.start_points = ramp_transfer_function();
         else if (!start_tf.opacity.empty()) q.start_points = normalized(start_tf, lo, hi);
@@ -217,8 +227,8 @@ void add_optimize_command(CLI::App& app, const dist::World& world) {
     CLI::Option* add = cmd->add_option("--add", o->add, "With --interval: goal = max(0, start + D) on the interval");
     cmd->add_option("--method", o->method, "ga, heuristic or gradient")
         ->check(CLI::IsMember({"ga", "heuristic", "gradient"}))->required();
-    CLI::Option* yaw = cmd->add_option("--yaw", o->yaw, "View yaw in degrees (default: the goal's, else 0)");
-    CLI::Option* pitch = cmd->add_option("--pitch", o->pitch, "View pitch in degrees (default: the goal's, else 0)");
+    CLI::Option* yaw = cmd->add_option("--yaw", o->yaw, "View yaw in degrees (default: the goal's, else 0)")->check(finite_number());
+    CLI::Option* pitch = cmd->add_option("--pitch", o->pitch, "View pitch in degrees (default: the goal's, else 0)")->check(finite_number());
     cmd->add_option("--seed", o->ga.seed, "GA random seed")->capture_default_str();
     cmd->add_option("--population", o->ga.population, "GA population P (even)")->capture_default_str();
     cmd->add_option("--excluded", o->ga.excluded, "GA: the U least fit left out of selection")->capture_default_str();
@@ -234,7 +244,11 @@ void add_optimize_command(CLI::App& app, const dist::World& world) {
         ->capture_default_str();
     cmd->add_option("--elite", o->ga.elite, "GA: fittest members copied unchanged to the next generation")
         ->capture_default_str();
-    cmd->add_option("--outside-factor", o->outside, "GA: range LO HI of the random factors outside the goal interval")
+    const GaOptions ga_defaults;
+    cmd->add_option("--outside-factor", o->outside,
+                    "GA: range LO HI of the random factors outside the goal interval (default " +
+                        CLI::detail::to_string(ga_defaults.outside_low) + " " +
+                        CLI::detail::to_string(ga_defaults.outside_high) + ")")
         ->expected(2);
     cmd->add_flag("!--no-start", o->ga.include_start, "GA: leave the start TF itself out of the first generation");
     CLI::Option* factor = cmd->add_option("--factor", o->factor,

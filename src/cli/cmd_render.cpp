@@ -7,6 +7,7 @@
 #include "io/json_file.hpp"
 #include "tf/tf_table_file.hpp"
 #include "core/error.hpp"
+#include "core/output_file.hpp"
 #include "image/image.hpp"
 #include "render/volume_renderer.hpp"
 
@@ -32,6 +33,7 @@ void run_render(const RenderOptions& o) {
     if (o.background.size() != 3) throw UsageError("--background needs R,G,B");
     for (int c = 0; c < 3; ++c) settings.background[c] = o.background[c];
     validate(settings);
+    check_output_path(o.output);  // a wrong output path fails now, not after the rendering
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
     // A TF file with an exact "table" (e.g. the depth TF of `optimize --method heuristic`) renders that table.
@@ -71,8 +73,8 @@ void add_render_command(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("render", "Direct volume rendering (emission-absorption, front to back) to PNG");
     add_volume_options(*cmd, options->volume);
     cmd->add_option("--tf", options->tf, "Transfer function JSON with colour; default ramp alpha = x, white");
-    cmd->add_option("--yaw", options->yaw, "View yaw in degrees")->capture_default_str();
-    cmd->add_option("--pitch", options->pitch, "View pitch in degrees")->capture_default_str();
+    cmd->add_option("--yaw", options->yaw, "View yaw in degrees")->check(finite_number())->capture_default_str();
+    cmd->add_option("--pitch", options->pitch, "View pitch in degrees")->check(finite_number())->capture_default_str();
     add_render_options(*cmd, options->settings, options->interpolation, options->size, options->background);
     cmd->add_option("--range", options->range, "Value range LO HI (default: the volume's min and max)")->expected(2);
     cmd->add_option("-o,--output", options->output, "PNG file to write")->required();
