@@ -40,13 +40,14 @@ struct HistogramOptions {
 std::vector<ViewHistogram> slab_histograms(const dist::World& world, ClRuntime& runtime, const Volume& volume,
                                            const KernelConfig& config, const TfTable& table,
                                            const HistogramSettings& settings, const std::vector<View>& views,
-                                           int slabs) {
+                                           int slabs, ProgressSink* progress) {
     const auto [first, last] = dist::block(views.size(), world.size(), world.rank());
     const std::vector<View> mine(views.begin() + static_cast<std::ptrdiff_t>(first),
                                  views.begin() + static_cast<std::ptrdiff_t>(last));
     std::vector<ViewHistogram> part;
     if (!mine.empty())
-        part = compute_in_slabs(runtime, volume, config, dist::rows_for_views(table, first, last), settings, mine, slabs)
+        part = compute_in_slabs(runtime, volume, config, dist::rows_for_views(table, first, last), settings, mine, slabs,
+                                SlabMode::Carry, progress)
                    .views;
     // After the work, so that a refused --slabs gives its error line alone.
     std::fprintf(stderr, "vishist: %s in %d depth slabs of at most %lld layers (out of core)\n", volume.path.c_str(),
@@ -56,6 +57,12 @@ std::vector<ViewHistogram> slab_histograms(const dist::World& world, ClRuntime& 
     for (const std::vector<std::byte>& bytes : world.all_gather(dist::serialize(part)))
         for (ViewHistogram& h : dist::deserialize(bytes)) out.push_back(std::move(h));
     return out;
+}
+
+// The "wrote" lines of the outputs a histogram command wrote.
+void print_written(const HistogramOptions& o) {
+    for (const std::string* path : {&o.json, &o.csv})
+        if (!path->empty()) std::fprintf(stderr, "vishist: wrote %s\n", path->c_str());
 }
 
 // --split slabs: the depth slabs across the ranks, two passes and an MPI_Exscan of depth images (docs/scale-out.md);
@@ -112,14 +119,26 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     if (const int slabs = o.slabs > 0 ? o.slabs : slabs_for_device(runtime, volume); slabs > 1) {
         const auto range = settings.range ? *settings.range : volume.min_max();
         const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
+        // Progress in slab launches (a slab per group of views: each is one launch), rank 0 alone.
+        const std::unique_ptr<ProgressReporter> progress =
+            !world.is_root() ? nullptr : make_progress(o.progress, "histogram", "slab launches");
+        const auto t_compute = std::chrono::steady_clock::now();
         HistogramRun run = make_histogram_run(
             volume, settings, range, runtime.description(), tf.source,
             slab_histograms(world, runtime, volume, config, sample_table(tf, settings.tf_entries, range.first, range.second),
-                            settings, views, slabs));
+                            settings, views, slabs, progress.get()));
+        const double compute_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compute).count();
+        if (progress) progress->finish();
         if (!world.is_root()) return;
+        run.timing_ms = {{"compute", compute_ms},
+                         {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()}};
         if (!o.json.empty()) write_histogram_json(run, o.json);
         if (!o.csv.empty()) write_histogram_csv(run, o.csv);
         if (o.json.empty() && o.csv.empty()) std::cout << to_json(run).dump(1) << "\n";
+        std::fprintf(stderr, "vishist: %zu view(s), %d bins, image %dx%d, %d samples/ray, %.1f ms\n", views.size(),
+                     settings.bins, run.image_width, run.image_height, run.samples_per_ray, compute_ms);
+        print_written(o);
         return;
     }
     HistogramEngine engine(runtime, volume, config);
@@ -156,8 +175,7 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     std::fprintf(stderr, "vishist: %zu view(s), %d bins, image %dx%d, %d samples/ray, %.1f ms (%.1f M samples/s)\n",
                  views.size(), settings.bins, run.image_width, run.image_height, run.samples_per_ray, compute_ms,
                  t.kernel_ms > 0 ? t.samples / (t.kernel_ms * 1000.0) : 0.0);
-    if (!o.json.empty()) std::fprintf(stderr, "vishist: wrote %s\n", o.json.c_str());
-    if (!o.csv.empty()) std::fprintf(stderr, "vishist: wrote %s\n", o.csv.c_str());
+    print_written(o);
 }
 
 }  // namespace

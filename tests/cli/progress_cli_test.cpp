@@ -78,6 +78,18 @@ TEST(ProgressCli, OneViewReportsItsRowChunks) {
     expect_progress_lines(r.err, "histogram", "views", 1);
 }
 
+// Out of core (a device limit below the volume): progress counts the slab launches, 3 slabs for each of the two
+// groups of views (crossing the slabs up and down), and the command says what it wrote.
+TEST(ProgressCli, OutOfCoreHistogramReportsItsSlabLaunches) {
+    const auto dir = test::temp_dir("progress-slabs");
+    const Result r = run("histogram data/neghip.nhdr --views 3 --bins 8 --slabs 0 --progress --json " +
+                             (dir / "h.json").string(), dir, "VISHIST_DEVICE_MEMORY_LIMIT=300000");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("in 3 depth slabs"), std::string::npos) << r.err;
+    expect_progress_lines(r.err, "histogram", "slab launches", 6);
+    EXPECT_NE(r.err.find("vishist: wrote " + (dir / "h.json").string()), std::string::npos) << r.err;
+}
+
 TEST(ProgressCli, SweepRenderAndOptimizeReportProgress) {
     const auto dir = test::temp_dir("progress-cmds");
     const Result sweep = run("sweep data/neghip.nhdr --views 6 --ray-spacing 2 --figure-size 300 --progress -o " +
