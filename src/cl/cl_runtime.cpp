@@ -10,6 +10,7 @@
 
 #include "cl/cl_error.hpp"
 #include "cl/device_memory.hpp"
+#include "cl/program_build_child.hpp"
 #include "core/error.hpp"
 
 namespace vh::embedded {
@@ -135,25 +136,86 @@ std::string inline_kernel_includes(const std::string& source,
     return out;
 }
 
+cl::Program build_program_source(const ClRuntime& runtime, const std::string& source, const std::string& options,
+                                 const std::string& what) {
+    cl::Program program;
+    cl_call(runtime, "clCreateProgramWithSource", [&] { program = cl::Program(runtime.context(), source); });
+    try {
+        program.build(std::vector<cl::Device>{runtime.device()}, options.c_str());
+    } catch (const cl::Error& e) {
+        std::string log;
+        try {
+            log = program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(runtime.device());
+        } catch (const cl::Error&) {
+            log = "(no build log)";
+        }
+        throw ClError("clBuildProgram(" + what + ", \"" + options + "\"): build log:\n" + log + "\n", e.err(),
+                      runtime.description());
+    }
+    return program;
+}
+
+ProgramBinary program_binary(const ClRuntime& runtime, const cl::Program& program) {
+    std::vector<ProgramBinary> binaries;
+    cl_call(runtime, "clGetProgramInfo(CL_PROGRAM_BINARIES)", [&] { binaries = program.getInfo<CL_PROGRAM_BINARIES>(); });
+    return binaries.size() == 1 ? binaries.front() : ProgramBinary{};
+}
+
+std::optional<cl::Program> program_from_binary(const ClRuntime& runtime, const ProgramBinary& binary,
+                                               const std::string& options) {
+    try {
+        cl::Program program(runtime.context(), std::vector<cl::Device>{runtime.device()}, cl::Program::Binaries{binary});
+        program.build(std::vector<cl::Device>{runtime.device()}, options.c_str());
+        return program;
+    } catch (const cl::Error&) {
+        return std::nullopt;  // CL_INVALID_BINARY or a failed build: the caller builds from source, which reports
+    }
+}
+
+std::string ClRuntime::device_identity() const {
+    const cl::Platform platform(device_.getInfo<CL_DEVICE_PLATFORM>());
+    return info_.platform + " (" + platform.getInfo<CL_PLATFORM_VERSION>() + "): " + info_.name + " (" + info_.version +
+           ", driver " + device_.getInfo<CL_DRIVER_VERSION>() + ")";
+}
+
+cl::Program ClRuntime::obtain_program(const std::string& file, const std::string& options, const std::string& source) {
+    std::optional<ProgramBinaryCache> cache;
+    std::string cache_key;
+    if (policy_.cache_dir) {
+        cache.emplace(*policy_.cache_dir, policy_.cache_max_bytes);
+        cache_key = program_cache_key(device_identity(), options, source);
+        if (const std::optional<ProgramBinary> binary = cache->load(cache_key)) {
+            if (std::optional<cl::Program> program = program_from_binary(*this, *binary, options)) {
+                ++build_counts_.from_cache;
+                return *program;
+            }
+            cache->remove(cache_key);  // refused by the driver: rebuilt below and stored again
+        }
+    }
+    if (policy_.child_executable) {
+        if (const std::optional<ProgramBinary> binary =
+                build_program_in_child(*policy_.child_executable, description(), options, source)) {
+            if (std::optional<cl::Program> program = program_from_binary(*this, *binary, options)) {
+                if (cache) cache->store(cache_key, *binary);
+                ++build_counts_.from_child;
+                return *program;
+            }
+        }
+    }
+    cl::Program program = build_program_source(*this, source, options, file);
+    ++build_counts_.in_process;
+    if (cache) {
+        if (const ProgramBinary binary = program_binary(*this, program); !binary.empty()) cache->store(cache_key, binary);
+    }
+    return program;
+}
+
 cl::Program ClRuntime::program(const std::string& file, const std::string& options) {
     const std::string key = file + "|" + options;
     for (const auto& [k, p] : programs_)
         if (k == key) return p;
     const std::string source = inline_kernel_includes(kernel_source(file), kernel_source);
-    cl::Program program;
-    cl_call(*this, "clCreateProgramWithSource", [&] { program = cl::Program(context_, source); });
-    try {
-        program.build(std::vector<cl::Device>{device_}, options.c_str());
-    } catch (const cl::Error& e) {
-        std::string log;
-        try {
-            log = program.getBuildInfo<CL_PROGRAM_BUILD_LOG>(device_);
-        } catch (const cl::Error&) {
-            log = "(no build log)";
-        }
-        throw ClError("clBuildProgram(" + file + ", \"" + options + "\"): build log:\n" + log + "\n", e.err(),
-                      description());
-    }
+    cl::Program program = obtain_program(file, options, source);
     programs_.emplace_back(key, program);
     return program;
 }

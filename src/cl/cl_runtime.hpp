@@ -8,7 +8,17 @@
 
 #include <CL/opencl.hpp>
 
+#include "cl/program_binary_cache.hpp"
+#include "cl/program_build_policy.hpp"
+
 namespace vh {
+
+// How the programs of a runtime were obtained (tests check which path ran).
+struct ProgramBuildCounts {
+    int in_process = 0;  // built from source in this process
+    int from_cache = 0;  // loaded from the program binary cache
+    int from_child = 0;  // built by a child process
+};
 
 struct DeviceInfo {
     std::string platform;
@@ -44,7 +54,15 @@ public:
 
     // Builds (or takes from the in-process cache) a program from kernels/<file> with build options `options`.
     // Each `#include "x.h"` of a kernel file is inlined. The build log is part of the error on failure.
+    // The build policy decides where a program not built yet in this process comes from: the program binary cache,
+    // a child process, else a build here (always the last resort, so a failing cache or child never fails a build).
     cl::Program program(const std::string& file, const std::string& options);
+
+    void set_build_policy(ProgramBuildPolicy policy) { policy_ = std::move(policy); }
+    const ProgramBuildPolicy& build_policy() const { return policy_; }
+    const ProgramBuildCounts& build_counts() const { return build_counts_; }
+    // The platform, device and driver with their versions: what a program binary is valid for.
+    std::string device_identity() const;
 
     // Volumes uploaded to this device (DeviceVolume counts each upload), so tests can check "uploaded once".
     std::uint64_t volume_uploads() const { return volume_uploads_; }
@@ -55,9 +73,25 @@ private:
     cl::Context context_;
     cl::CommandQueue queue_;
     DeviceInfo info_;
+    cl::Program obtain_program(const std::string& file, const std::string& options, const std::string& source);
+
     std::vector<std::pair<std::string, cl::Program>> programs_;
     std::uint64_t volume_uploads_ = 0;
+    ProgramBuildPolicy policy_;
+    ProgramBuildCounts build_counts_;
 };
+
+// `source` built with `options` on the runtime's device; a failure throws ClError with the build log (`what` names
+// the program in the message).
+cl::Program build_program_source(const ClRuntime& runtime, const std::string& source, const std::string& options,
+                                 const std::string& what);
+
+// The device binary of a built program (CL_PROGRAM_BINARIES); empty when the driver gives none.
+ProgramBinary program_binary(const ClRuntime& runtime, const cl::Program& program);
+
+// A program from a binary of program_binary, built with `options`; nullopt when the driver refuses the binary.
+std::optional<cl::Program> program_from_binary(const ClRuntime& runtime, const ProgramBinary& binary,
+                                               const std::string& options);
 
 // Source of a kernel file: from $VISHIST_KERNEL_DIR when set (development), else the copy embedded at build time.
 std::string kernel_source(const std::string& file);

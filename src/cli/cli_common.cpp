@@ -89,6 +89,7 @@ void add_device_option(CLI::App& cmd, std::string& device) {
 
 ClRuntime open_runtime(const std::string& device, std::size_t local_slot) {
     ClRuntime runtime(device.empty() ? std::nullopt : std::optional<std::string>(device), local_slot);
+    runtime.set_build_policy(command_line_build_policy());  // cached binaries, builds in a child (docs/cli.md)
     std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
     return runtime;
 }

@@ -2,13 +2,17 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <string_view>
 
+#include "cl/program_build_child.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
 #include "dist/world.hpp"
 
 int main(int argc, char** argv) {
+    // A child that builds one OpenCL program for the command that spawned it (cl/program_build_child.hpp).
+    if (argc > 1 && std::string_view(argv[1]) == vh::program_build_child_flag) return vh::run_program_build_child(argc, argv);
     // Under mpirun every rank runs this; an error on any rank ends all of them with its message (dist/world.hpp).
     const vh::dist::World world(argc, argv);
     vh::install_interrupt_handlers();  // Ctrl-C: one line, exit 130, no temporary file left

@@ -1,0 +1,32 @@
+// Where and how programs are built: the one place that decides the binary cache and the build in a child process.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace vh {
+
+struct ProgramBuildPolicy {
+    // The program binary cache's folder; nullopt: none (every run builds from source).
+    std::optional<std::filesystem::path> cache_dir;
+    // The cache's bound: the oldest entries go past it (an entry is 0.3-3 MB; a run needs 1-4 of them).
+    std::uint64_t cache_max_bytes = std::uint64_t{256} << 20;
+    // The executable that builds a program in a child process (`<it> --build-program-child`), so this process never
+    // holds the compiler's memory; nullopt: build in this process.
+    std::optional<std::string> child_executable;
+};
+
+// The work-group functions a child puts into a program binary besides PoCL's generic one (the value of
+// POCL_BINARY_SPECIALIZE_WG; program_build_policy.cpp says which and why).
+const char* pocl_binary_specializations();
+
+// The library's policy (the API, Python, tests): build in this process, no files written, as OpenCL programs do.
+inline ProgramBuildPolicy in_process_build_policy() { return {}; }
+
+// The command-line tool's policy, from the environment (docs/cli.md, "Environment"):
+// VISHIST_PROGRAM_CACHE: unset, the cache in $XDG_CACHE_HOME/vishist (else ~/.cache/vishist); 0 or off, no cache;
+// else the cache's folder. VISHIST_BUILD_CHILD=0: build in this process (for debugging a build).
+ProgramBuildPolicy command_line_build_policy();
+
+}  // namespace vh
