@@ -28,7 +28,7 @@ std::optional<std::filesystem::path> default_cache_dir() {
 // launch with a shape not listed runs the same code, PoCL compiling that work-group function in the command's process.
 const char* pocl_binary_specializations() { return "1-1-1-goffs0-smallgrid,1-1-1-smallgrid"; }
 
-ProgramBuildPolicy command_line_build_policy() {
+ProgramBuildPolicy command_line_build_policy(std::uint64_t volume_bytes) {
     ProgramBuildPolicy policy;
     const std::string cache = env("VISHIST_PROGRAM_CACHE");
     if (cache == "0" || cache == "off")
@@ -37,7 +37,9 @@ ProgramBuildPolicy command_line_build_policy() {
         policy.cache_dir = std::filesystem::path(cache);
     else
         policy.cache_dir = default_cache_dir();
-    if (env("VISHIST_BUILD_CHILD") != "0") policy.child_executable = "/proc/self/exe";
+    const std::string child = env("VISHIST_BUILD_CHILD");
+    if (child == "1" || (child != "0" && volume_bytes >= child_build_min_volume_bytes))
+        policy.child_executable = "/proc/self/exe";
     return policy;
 }
 

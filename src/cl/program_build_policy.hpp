@@ -24,9 +24,14 @@ const char* pocl_binary_specializations();
 // The library's policy (the API, Python, tests): build in this process, no files written, as OpenCL programs do.
 inline ProgramBuildPolicy in_process_build_policy() { return {}; }
 
-// The command-line tool's policy, from the environment (docs/cli.md, "Environment"):
-// VISHIST_PROGRAM_CACHE: unset, the cache in $XDG_CACHE_HOME/vishist (else ~/.cache/vishist); 0 or off, no cache;
-// else the cache's folder. VISHIST_BUILD_CHILD=0: build in this process (for debugging a build).
-ProgramBuildPolicy command_line_build_policy();
+// The command-line tool's policy for a command on a volume of `volume_bytes`, from the environment (docs/cli.md,
+// "Environment"): VISHIST_PROGRAM_CACHE unset, the cache in $XDG_CACHE_HOME/vishist (else ~/.cache/vishist); 0 or
+// off, no cache; else the cache's folder. VISHIST_BUILD_CHILD unset, a child builds for volumes of at least
+// child_build_min_volume_bytes; 1, always; 0, never (a build in this process, for debugging a build).
+ProgramBuildPolicy command_line_build_policy(std::uint64_t volume_bytes);
+
+// Below this volume size the child is not worth its start (docs/performance.md, "Peak memory"): the compiler's
+// memory, which the child keeps out of the command, is then the larger part of the command's peak either way.
+inline constexpr std::uint64_t child_build_min_volume_bytes = std::uint64_t{64} << 20;
 
 }  // namespace vh

@@ -87,9 +87,10 @@ void add_device_option(CLI::App& cmd, std::string& device) {
     cmd.add_option("--device", device, "OpenCL device: a substring of 'platform: name' (see `devices`)");
 }
 
-ClRuntime open_runtime(const std::string& device, std::size_t local_slot) {
+ClRuntime open_runtime(const std::string& device, std::size_t local_slot, const Volume& volume) {
     ClRuntime runtime(device.empty() ? std::nullopt : std::optional<std::string>(device), local_slot);
-    runtime.set_build_policy(command_line_build_policy());  // cached binaries, builds in a child (docs/cli.md)
+    const auto volume_bytes = static_cast<std::uint64_t>(volume.voxel_count()) * voxel_size(volume.type);
+    runtime.set_build_policy(command_line_build_policy(volume_bytes));  // cached binaries, a child's builds
     std::fprintf(stderr, "vishist: device %s\n", runtime.description().c_str());
     return runtime;
 }

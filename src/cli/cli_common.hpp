@@ -41,7 +41,8 @@ HistogramSettings resolve(const SettingsOptions& options);
 void add_device_option(CLI::App& cmd, std::string& device);
 // The OpenCL runtime on `device` (empty: the default choice); prints which device runs to stderr.
 // `local_slot`: an MPI rank's rank on its machine, spreading ranks over the machine's devices (ClRuntime).
-ClRuntime open_runtime(const std::string& device, std::size_t local_slot = 0);
+// `volume`: the volume the command computes on; its size picks how programs are built (cl/program_build_policy.hpp).
+ClRuntime open_runtime(const std::string& device, std::size_t local_slot, const Volume& volume);
 
 // --precision double|float (default double), described by `help`.
 void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help);

@@ -64,7 +64,7 @@ void run_histogram_slab_split(const HistogramOptions& o, const dist::World& worl
     const HistogramSettings settings = resolve(o.settings);
     Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
-    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
+    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
     const KernelConfig config = kernel_config_for(runtime, o.precision, o.march);
     const int slabs = o.slabs > 0 ? o.slabs : std::max(slabs_for_device(runtime, volume), world.size());
     const auto range = settings.range ? *settings.range : volume.min_max();
@@ -101,7 +101,7 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     const HistogramSettings settings = resolve(o.settings);
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
-    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
+    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
     const KernelConfig config = kernel_config_for(runtime, o.precision, o.march);
     if (const int slabs = o.slabs > 0 ? o.slabs : slabs_for_device(runtime, volume); slabs > 1) {
         const auto range = settings.range ? *settings.range : volume.min_max();

@@ -102,7 +102,7 @@ void run_optimize(OptimizeOptions o, const Given& given, const dist::World& worl
     if (q.method == SearchMethod::Genetic) validate(q.ga, q.settings.tf_entries);
 
     const Volume volume = load_volume(o.volume);
-    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
+    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
     const KernelConfig config = kernel_config_for(runtime, o.precision);
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(q.settings);

@@ -36,7 +36,7 @@ void run_render(const RenderOptions& o) {
     const TransferFunction tf = load_tf(o.tf, volume);
     // A TF file with an exact "table" (e.g. the depth TF of `optimize --method heuristic`) renders that table.
     if (!o.tf.empty()) settings.opacity_table = read_tf_table_if_present(o.tf);
-    ClRuntime runtime = open_runtime(o.device);
+    ClRuntime runtime = open_runtime(o.device, 0, volume);
     VolumeRenderer renderer(runtime, volume, o.precision == "double");
     const std::unique_ptr<ProgressReporter> progress = make_progress(o.progress, "render", "rows");
     renderer.set_progress(progress.get());

@@ -40,7 +40,7 @@ void run_sweep(const SweepOptions& o, const dist::World& world) {
     const std::vector<View> views = view_sweep(o.views, o.pitch);
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
-    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()));
+    ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
     // One upload of the volume serves the histograms and the centre rendering.
     const std::shared_ptr<const DeviceVolume> device_volume = upload_volume(runtime, volume);
     HistogramEngine engine(device_volume, kernel_config_for(runtime, o.precision, o.march));

@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "cl/program_build_child.hpp"
+#include "cl/program_build_policy.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "core/interrupt.hpp"
@@ -29,6 +30,12 @@ int main(int argc, char** argv) {
     vh::cli::add_optimize_command(app, world);
     vh::cli::add_info_command(app);
     vh::cli::add_tf_command(app);
+    // After the subcommands, which would inherit it: once, in the top-level --help.
+    app.footer("Environment:\n  VISHIST_BUILD_CHILD=0|1   build OpenCL programs in this process | always in a child process (unset: "
+               "in a child for volumes of " + std::to_string(vh::child_build_min_volume_bytes >> 20) +
+               " MiB or more, so the compiler's memory is not the command's)\n"
+               "  VISHIST_PROGRAM_CACHE=DIR|off   the program binary cache (unset: $XDG_CACHE_HOME/vishist, else "
+               "~/.cache/vishist; docs/formats.md)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
