@@ -202,11 +202,10 @@ cl::Program ClRuntime::obtain_program(const std::string& file, const std::string
             }
         }
     }
+    // As without a policy. Nothing is stored: PoCL writes a binary only after compiling every kernel's generic
+    // work-group function as well, time and compiler memory spent in this process (docs/performance.md).
     cl::Program program = build_program_source(*this, source, options, file);
     ++build_counts_.in_process;
-    if (cache) {
-        if (const ProgramBinary binary = program_binary(*this, program); !binary.empty()) cache->store(cache_key, binary);
-    }
     return program;
 }
 

@@ -116,7 +116,7 @@ bool ProgramBinaryCache::store(const std::string& key, const ProgramBinary& bina
         std::filesystem::remove(temp, error);
         return false;
     }
-    prune();
+    prune(path);
     return true;
 }
 
@@ -125,7 +125,7 @@ void ProgramBinaryCache::remove(const std::string& key) const {
     std::filesystem::remove(entry_path(key), ignored);
 }
 
-void ProgramBinaryCache::prune() const {
+void ProgramBinaryCache::prune(const std::filesystem::path& keep) const {
     struct Entry {
         std::filesystem::path path;
         std::filesystem::file_time_type time;
@@ -135,16 +135,18 @@ void ProgramBinaryCache::prune() const {
     std::uint64_t total = 0;
     std::error_code error;
     for (std::filesystem::directory_iterator it(dir_, error), end; !error && it != end; it.increment(error)) {
-        if (!is_entry(*it)) continue;
+        if (!is_entry(*it) || it->path() == keep) continue;
         std::error_code e1, e2;
         Entry entry{it->path(), it->last_write_time(e1), it->file_size(e2)};
         if (e1 || e2) continue;
         total += entry.bytes;
         entries.push_back(std::move(entry));
     }
+    std::error_code kept_error;
+    if (const std::uintmax_t kept = std::filesystem::file_size(keep, kept_error); !kept_error) total += kept;
     std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.time < b.time; });
-    // Oldest first; the newest entry (the one just stored) stays even when it alone is over the bound.
-    for (std::size_t i = 0; i + 1 < entries.size() && total > max_bytes_; ++i) {
+    // Oldest first; the entry just stored stays even when it alone is over the bound.
+    for (std::size_t i = 0; i < entries.size() && total > max_bytes_; ++i) {
         std::filesystem::remove(entries[i].path, error);
         if (!error) total -= entries[i].bytes;
     }

@@ -36,7 +36,7 @@ public:
     const std::filesystem::path& dir() const { return dir_; }
 
 private:
-    void prune() const;
+    void prune(const std::filesystem::path& keep) const;
 
     std::filesystem::path dir_;
     std::uint64_t max_bytes_;

@@ -95,14 +95,23 @@ TEST(ProgramBinaryCache, StoresPruneTheOldestEntriesPastTheBound) {
     for (int i = 0; i < 4; ++i) {
         keys.push_back(program_cache_key("dev", "-DI=" + std::to_string(i), "source"));
         ASSERT_TRUE(cache.store(keys.back(), bytes(10000, static_cast<unsigned char>(i))));
-        // Distinct ages (file times have coarse resolution on some file systems).
-        std::filesystem::last_write_time(cache.entry_path(keys.back()),
-                                         std::filesystem::file_time_type::clock::now() + std::chrono::seconds(10 * i));
+        // Distinct ages in the past (file times have a coarse resolution on some file systems).
+        std::filesystem::last_write_time(cache.entry_path(keys.back()), std::filesystem::file_time_type::clock::now() -
+                                                                             std::chrono::seconds(100 - 10 * i));
     }
     EXPECT_EQ(entries(dir), 2u);
     EXPECT_FALSE(cache.load(keys[0]).has_value());
     EXPECT_FALSE(cache.load(keys[1]).has_value());
     EXPECT_TRUE(cache.load(keys[2]).has_value());
+    EXPECT_TRUE(cache.load(keys[3]).has_value());
+    // Entries dated in the future (a clock set back): the entry just stored still stays, the oldest other goes.
+    for (const int i : {2, 3})
+        std::filesystem::last_write_time(cache.entry_path(keys[i]), std::filesystem::file_time_type::clock::now() +
+                                                                        std::chrono::hours(1) + std::chrono::seconds(i));
+    ASSERT_TRUE(cache.store(keys[0], bytes(10000, 0)));
+    EXPECT_EQ(entries(dir), 2u);
+    EXPECT_TRUE(cache.load(keys[0]).has_value());
+    EXPECT_FALSE(cache.load(keys[2]).has_value());
     EXPECT_TRUE(cache.load(keys[3]).has_value());
     // One entry larger than the bound is still kept (the one just stored).
     const ProgramBinaryCache tiny(test::temp_dir("pbc-tiny"), 10);

@@ -16,13 +16,13 @@
 namespace vh {
 namespace {
 
-struct Run {
+struct BuildRun {
     std::vector<ViewHistogram> histograms;
     ProgramBuildCounts counts;
 };
 
 // Two views of neghip on a fresh runtime (so nothing comes from another test's programs) with `policy`.
-Run histograms_with(const ProgramBuildPolicy& policy) {
+BuildRun histograms_with(const ProgramBuildPolicy& policy) {
     ClRuntime runtime;
     runtime.set_build_policy(policy);
     const Volume& volume = test::cached_volume("data/neghip.nhdr");
@@ -46,7 +46,7 @@ void expect_same(const std::vector<ViewHistogram>& a, const std::vector<ViewHist
 }
 
 const std::vector<ViewHistogram>& reference() {
-    static const Run run = histograms_with(in_process_build_policy());
+    static const BuildRun run = histograms_with(in_process_build_policy());
     return run.histograms;
 }
 
@@ -73,7 +73,7 @@ std::string script(const std::string& tag, const std::string& body) {
 }
 
 TEST(ProgramBuild, TheLibraryBuildsInThisProcessAndWritesNoFiles) {
-    const Run run = histograms_with(in_process_build_policy());
+    const BuildRun run = histograms_with(in_process_build_policy());
     EXPECT_GT(run.counts.in_process, 0);
     EXPECT_EQ(run.counts.from_cache, 0);
     EXPECT_EQ(run.counts.from_child, 0);
@@ -83,7 +83,7 @@ TEST(ProgramBuild, TheLibraryBuildsInThisProcessAndWritesNoFiles) {
 TEST(ProgramBuild, AChildsBuildAndTheCacheGiveTheSameHistograms) {
     ASSERT_TRUE(std::filesystem::exists(test::vishist_binary())) << "build the vishist target first";
     const auto cache = test::temp_dir("program-build-child") / "cache";
-    const Run cold = histograms_with(child_policy(cache));
+    const BuildRun cold = histograms_with(child_policy(cache));
     EXPECT_GT(cold.counts.from_child, 0);
     EXPECT_EQ(cold.counts.in_process, 0);
     EXPECT_EQ(cold.counts.from_cache, 0);
@@ -92,7 +92,7 @@ TEST(ProgramBuild, AChildsBuildAndTheCacheGiveTheSameHistograms) {
 
     ProgramBuildPolicy cache_only;  // warm: every program from the cache, no child, no compiler
     cache_only.cache_dir = cache;
-    const Run warm = histograms_with(cache_only);
+    const BuildRun warm = histograms_with(cache_only);
     EXPECT_EQ(warm.counts.from_cache, cold.counts.from_child);
     EXPECT_EQ(warm.counts.in_process, 0);
     expect_same(warm.histograms, reference());
@@ -100,20 +100,20 @@ TEST(ProgramBuild, AChildsBuildAndTheCacheGiveTheSameHistograms) {
 
 TEST(ProgramBuild, ACorruptOrTruncatedEntryIsRebuiltNotUsed) {
     const auto cache = test::temp_dir("program-build-corrupt") / "cache";
-    const Run fill = histograms_with(child_policy(cache));
+    const BuildRun fill = histograms_with(child_policy(cache));
     const auto entries = cache_entries(cache);
     ASSERT_FALSE(entries.empty());
     for (const auto& entry : entries) std::filesystem::resize_file(entry, std::filesystem::file_size(entry) / 2);
     ProgramBuildPolicy cache_only;
     cache_only.cache_dir = cache;
-    const Run rebuilt = histograms_with(cache_only);
+    const BuildRun rebuilt = histograms_with(cache_only);
     EXPECT_EQ(rebuilt.counts.from_cache, 0);
     EXPECT_EQ(rebuilt.counts.in_process, fill.counts.from_child);
     expect_same(rebuilt.histograms, reference());
     // The child replaces the removed entries with whole ones.
-    const Run refill = histograms_with(child_policy(cache));
+    const BuildRun refill = histograms_with(child_policy(cache));
     EXPECT_EQ(refill.counts.from_child, fill.counts.from_child);
-    const Run warm = histograms_with(cache_only);
+    const BuildRun warm = histograms_with(cache_only);
     EXPECT_EQ(warm.counts.from_cache, fill.counts.from_child);
     expect_same(warm.histograms, reference());
 }
@@ -150,7 +150,7 @@ TEST(ProgramBuild, AFailingChildFallsBackToTheBuildHere) {
         ProgramBuildPolicy policy;
         policy.cache_dir = test::temp_dir("program-build-fallback") / "cache";
         policy.child_executable = executable;
-        const Run run = histograms_with(policy);
+        const BuildRun run = histograms_with(policy);
         EXPECT_EQ(run.counts.from_child, 0) << what;
         EXPECT_EQ(run.counts.from_cache, 0) << what;
         EXPECT_GT(run.counts.in_process, 0) << what;
