@@ -64,7 +64,7 @@ TEST(ProgramBuildCli, ASmallVolumeOrACacheTurnedOffWritesNoCache) {
                                        "XDG_CACHE_HOME=" + (dir / "xdg").string() +
                                            " VISHIST_BUILD_CHILD=1 VISHIST_PROGRAM_CACHE=off");
     ASSERT_EQ(off.status, 0) << off.err;
-    EXPECT_FALSE(fs::exists(dir / "xdg"));
+    EXPECT_FALSE(fs::exists(dir / "xdg" / "vishist"));  // (PoCL keeps its own cache in $XDG_CACHE_HOME/pocl)
     EXPECT_EQ(results(dir / "a.json"), results(dir / "b.json"));
     // VISHIST_PROGRAM_CACHE names the folder.
     const auto named = test::run_vishist(kArgs + (dir / "c.json").string(), dir,
@@ -142,7 +142,7 @@ TEST(ProgramBuildCli, CtrlCWhileTheChildBuildsStopsTheCommandAndTheChild) {
     EXPECT_NE(test::read_file(err).find("interrupted (SIGINT)"), std::string::npos) << test::read_file(err);
     EXPECT_FALSE(fs::exists(dir / "h.json"));
     bool gone = false;
-    for (int i = 0; i < 250 && !(gone = !running(child)); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int i = 0; i < 50 && !(gone = !running(child)); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     EXPECT_TRUE(gone) << "the build child " << child << " outlived the command";
     EXPECT_EQ(entries(dir / "cache"), 0u);
 }
