@@ -194,7 +194,8 @@ cl::Program ClRuntime::obtain_program(const std::string& file, const std::string
     }
     if (policy_.child_executable) {
         if (const std::optional<ProgramBinary> binary =
-                build_program_in_child(*policy_.child_executable, description(), options, source)) {
+                build_program_in_child(*policy_.child_executable, description(), options,
+                                       pocl_binary_specializations(file), source)) {
             if (std::optional<cl::Program> program = program_from_binary(*this, *binary, options)) {
                 if (cache) cache->store(cache_key, *binary);
                 ++build_counts_.from_child;

@@ -18,7 +18,6 @@
 #include <unistd.h>
 
 #include "cl/cl_runtime.hpp"
-#include "cl/program_build_policy.hpp"
 
 extern char** environ;
 
@@ -69,7 +68,8 @@ int source_file(const std::string& source) {
 }  // namespace
 
 std::optional<ProgramBinary> build_program_in_child(const std::string& executable, const std::string& device,
-                                                    const std::string& options, const std::string& source) {
+                                                    const std::string& options, const std::string& specializations,
+                                                    const std::string& source) {
     Fd input(source_file(source));
     if (input.get() < 0) return std::nullopt;
     int out_pipe[2];
@@ -83,7 +83,9 @@ std::optional<ProgramBinary> build_program_in_child(const std::string& executabl
     // The child's messages would repeat the in-process build's: a failed child is retried here, which reports.
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
     std::string flag = program_build_child_flag, device_arg = device, options_arg = options, name = "vishist";
-    std::vector<char*> argv = {name.data(), flag.data(), device_arg.data(), options_arg.data(), nullptr};
+    std::string specializations_arg = specializations;
+    std::vector<char*> argv = {name.data(),        flag.data(), device_arg.data(), options_arg.data(),
+                               specializations_arg.data(), nullptr};
     pid_t child = -1;
     const int spawned = posix_spawn(&child, executable.c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
@@ -109,12 +111,13 @@ std::optional<ProgramBinary> build_program_in_child(const std::string& executabl
 int run_program_build_child(int argc, char** argv) {
     // Dies with the command (Ctrl-C or a kill of the parent alone): nothing waits for it any more.
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (argc != 4) {
-        std::fprintf(stderr, "vishist: %s takes a device and build options\n", program_build_child_flag);
+    if (argc != 5) {
+        std::fprintf(stderr, "vishist: %s takes a device, build options and work-group specializations\n",
+                     program_build_child_flag);
         return 2;
     }
     // PoCL reads it when it writes the binary: the work-group functions the command will launch, compiled here.
-    std::string specializations = pocl_binary_specializations();
+    std::string specializations = argv[4];
     if (const char* own = std::getenv("POCL_BINARY_SPECIALIZE_WG"); own && *own) specializations += std::string(",") + own;
     ::setenv("POCL_BINARY_SPECIALIZE_WG", specializations.c_str(), 1);
     try {

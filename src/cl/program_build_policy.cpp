@@ -21,12 +21,19 @@ std::optional<std::filesystem::path> default_cache_dir() {
 
 }  // namespace
 
-// Names as in PoCL's kernel cache: the local size, "goffs0" for launches at global offset 0, "smallgrid". These are
-// the work-groups of the histogram kernels on a CPU device (1 x 1 x 1: the CPU layout, and PoCL's own choice for the
-// packet kernels' NullRange), at offset 0 and past it (chunked launches). Each costs a compile in the child when the
-// cache is cold, so the rarer shapes (the 64 x 1 x 1 helpers of --march adaptive, the GPU layout) are left out: a
-// launch with a shape not listed runs the same code, PoCL compiling that work-group function in the command's process.
-const char* pocl_binary_specializations() { return "1-1-1-goffs0-smallgrid,1-1-1-smallgrid"; }
+// Names as in PoCL's kernel cache: the local size, "goffs0" for launches at global offset 0, "smallgrid". Every
+// kernel of a program gets the program's list; each entry costs a compile in the child when the cache is cold, so the
+// list holds the work-groups the command launches on a CPU device and no more: 1 x 1 x 1 (the CPU layout, and
+// PoCL's own choice for the packet kernels' NullRange) at offset 0 and past it (chunked launches), and 64 x 1 x 1
+// for the brick and slab helpers of the programs that have them (render/visibility.cpp, visibility_packet_sums.cpp,
+// slab_visibility.cpp). A launch of another shape (the GPU layout forced onto PoCL) still runs the same code: PoCL
+// then compiles that work-group function in the command's process (its memory, never its results).
+std::string pocl_binary_specializations(const std::string& kernel_file) {
+    std::string list = "1-1-1-goffs0-smallgrid,1-1-1-smallgrid";
+    for (const char* with_helpers : {"visibility.cl", "visibility_packet_sums.cl", "slab_visibility.cl"})
+        if (kernel_file == with_helpers) list += ",64-1-1-goffs0-smallgrid";
+    return list;
+}
 
 ProgramBuildPolicy command_line_build_policy(std::uint64_t volume_bytes) {
     ProgramBuildPolicy policy;

@@ -17,9 +17,9 @@ struct ProgramBuildPolicy {
     std::optional<std::string> child_executable;
 };
 
-// The work-group functions a child puts into a program binary besides PoCL's generic one (the value of
-// POCL_BINARY_SPECIALIZE_WG; program_build_policy.cpp says which and why).
-const char* pocl_binary_specializations();
+// The work-group functions a child puts into the binary of kernels/<kernel_file> besides PoCL's generic one (the
+// value of POCL_BINARY_SPECIALIZE_WG; program_build_policy.cpp says which and why).
+std::string pocl_binary_specializations(const std::string& kernel_file);
 
 // The library's policy (the API, Python, tests): build in this process, no files written, as OpenCL programs do.
 inline ProgramBuildPolicy in_process_build_policy() { return {}; }

@@ -177,14 +177,26 @@ TEST(ProgramBuildChild, WritesABinaryTheDriverAccepts) {
     const Volume& volume = test::cached_volume("data/neghip.nhdr");
     const std::string options = sampling_build_options(volume, Interpolation::Trilinear, false);
     const std::string source = inline_kernel_includes(kernel_source("brick_grid.cl"), kernel_source);
-    const auto binary = build_program_in_child(test::vishist_binary().string(), runtime.description(), options, source);
+    const auto binary = build_program_in_child(test::vishist_binary().string(), runtime.description(), options,
+                                               pocl_binary_specializations("brick_grid.cl"), source);
     ASSERT_TRUE(binary.has_value());
     EXPECT_GT(binary->size(), 1000u);
     const auto program = program_from_binary(runtime, *binary, options);
     ASSERT_TRUE(program.has_value());
     EXPECT_NO_THROW(cl::Kernel(*program, "brick_min_max"));
+    // The binary carries the specialized work-group functions (the command then launches them without a compiler),
+    // and only when asked for.
+    const std::string text(binary->begin(), binary->end());
+    EXPECT_NE(text.find("brick_min_max/1-1-1-goffs0-smallgrid/"), std::string::npos);
+    EXPECT_NE(text.find("brick_min_max/1-1-1-smallgrid/"), std::string::npos);
+    const auto generic_only =
+        build_program_in_child(test::vishist_binary().string(), runtime.description(), options, "", source);
+    ASSERT_TRUE(generic_only.has_value());
+    EXPECT_EQ(std::string(generic_only->begin(), generic_only->end()).find("goffs0"), std::string::npos);
+    EXPECT_NE(pocl_binary_specializations("visibility.cl").find("64-1-1-goffs0-smallgrid"), std::string::npos);
+    EXPECT_EQ(pocl_binary_specializations("visibility_packet.cl").find("64-1-1"), std::string::npos);
     // A source that does not compile: the child fails, nothing is returned.
-    EXPECT_FALSE(build_program_in_child(test::vishist_binary().string(), runtime.description(), options,
+    EXPECT_FALSE(build_program_in_child(test::vishist_binary().string(), runtime.description(), options, "",
                                         "__kernel void k() { undeclared(); }")
                      .has_value());
 }
