@@ -83,9 +83,9 @@ std::optional<ProgramBinary> build_program_in_child(const std::string& executabl
     // The child's messages would repeat the in-process build's: a failed child is retried here, which reports.
     posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
     std::string flag = program_build_child_flag, device_arg = device, options_arg = options, name = "vishist";
-    std::string specializations_arg = specializations;
-    std::vector<char*> argv = {name.data(),        flag.data(), device_arg.data(), options_arg.data(),
-                               specializations_arg.data(), nullptr};
+    std::string specializations_arg = specializations, parent = std::to_string(::getpid());
+    std::vector<char*> argv = {name.data(),        flag.data(),   device_arg.data(), options_arg.data(),
+                               specializations_arg.data(), parent.data(), nullptr};
     pid_t child = -1;
     const int spawned = posix_spawn(&child, executable.c_str(), &actions, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
@@ -109,13 +109,15 @@ std::optional<ProgramBinary> build_program_in_child(const std::string& executabl
 }
 
 int run_program_build_child(int argc, char** argv) {
-    // Dies with the command (Ctrl-C or a kill of the parent alone): nothing waits for it any more.
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (argc != 5) {
-        std::fprintf(stderr, "vishist: %s takes a device, build options and work-group specializations\n",
+    if (argc != 6) {
+        std::fprintf(stderr, "vishist: %s takes a device, build options, work-group specializations and a pid\n",
                      program_build_child_flag);
         return 2;
     }
+    // Dies with the command (Ctrl-C or a kill of the parent alone): nothing waits for it any more. A command that
+    // died before this line is no longer the parent.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (std::to_string(::getppid()) != argv[5]) return 1;
     // PoCL reads it when it writes the binary: the work-group functions the command will launch, compiled here.
     std::string specializations = argv[4];
     if (const char* own = std::getenv("POCL_BINARY_SPECIALIZE_WG"); own && *own) specializations += std::string(",") + own;

@@ -5,6 +5,8 @@
 
 #include <sys/stat.h>
 
+#include <cstdlib>
+
 #include "cl/cl_error.hpp"
 #include "cl/cl_runtime.hpp"
 #include "cl/kernel_config.hpp"
@@ -185,14 +187,25 @@ TEST(ProgramBuildChild, WritesABinaryTheDriverAccepts) {
     ASSERT_TRUE(program.has_value());
     EXPECT_NO_THROW(cl::Kernel(*program, "brick_min_max"));
     // The binary carries the specialized work-group functions (the command then launches them without a compiler),
-    // and only when asked for.
-    const std::string text(binary->begin(), binary->end());
-    EXPECT_NE(text.find("brick_min_max/1-1-1-goffs0-smallgrid/"), std::string::npos);
-    EXPECT_NE(text.find("brick_min_max/1-1-1-smallgrid/"), std::string::npos);
+    // and only when asked for. (Each child gets an empty PoCL cache: PoCL puts whatever its cache holds for the
+    // program into the binary.)
+    const char* old_pocl_cache = std::getenv("POCL_CACHE_DIR");
+    const std::string saved = old_pocl_cache ? old_pocl_cache : "";
+    ::setenv("POCL_CACHE_DIR", (test::temp_dir("program-build-pocl-generic")).c_str(), 1);
     const auto generic_only =
         build_program_in_child(test::vishist_binary().string(), runtime.description(), options, "", source);
+    ::setenv("POCL_CACHE_DIR", (test::temp_dir("program-build-pocl-special")).c_str(), 1);
+    const auto specialized = build_program_in_child(test::vishist_binary().string(), runtime.description(), options,
+                                                    pocl_binary_specializations("brick_grid.cl"), source);
+    old_pocl_cache ? ::setenv("POCL_CACHE_DIR", saved.c_str(), 1) : ::unsetenv("POCL_CACHE_DIR");
     ASSERT_TRUE(generic_only.has_value());
-    EXPECT_EQ(std::string(generic_only->begin(), generic_only->end()).find("goffs0"), std::string::npos);
+    ASSERT_TRUE(specialized.has_value());
+    const std::string text(specialized->begin(), specialized->end());
+    EXPECT_NE(text.find("brick_min_max/1-1-1-goffs0-smallgrid/"), std::string::npos);
+    EXPECT_NE(text.find("brick_min_max/1-1-1-smallgrid/"), std::string::npos);
+    const std::string generic(generic_only->begin(), generic_only->end());
+    EXPECT_NE(generic.find("brick_min_max/0-0-0/"), std::string::npos);
+    EXPECT_EQ(generic.find("goffs0"), std::string::npos);
     EXPECT_NE(pocl_binary_specializations("visibility.cl").find("64-1-1-goffs0-smallgrid"), std::string::npos);
     EXPECT_EQ(pocl_binary_specializations("visibility_packet.cl").find("64-1-1"), std::string::npos);
     // A source that does not compile: the child fails, nothing is returned.
