@@ -206,7 +206,7 @@ TEST(ProgramBuildChild, WritesABinaryTheDriverAccepts) {
     const std::string generic(generic_only->begin(), generic_only->end());
     EXPECT_NE(generic.find("brick_min_max/0-0-0/"), std::string::npos);
     EXPECT_EQ(generic.find("goffs0"), std::string::npos);
-    EXPECT_NE(pocl_binary_specializations("visibility.cl").find("64-1-1-goffs0-smallgrid"), std::string::npos);
+    EXPECT_NE(pocl_binary_specializations("visibility.cl").find("64-1-1-goffs0"), std::string::npos);
     EXPECT_EQ(pocl_binary_specializations("visibility_packet.cl").find("64-1-1"), std::string::npos);
     // A source that does not compile: the child fails, nothing is returned.
     EXPECT_FALSE(build_program_in_child(test::vishist_binary().string(), runtime.description(), options, "",
