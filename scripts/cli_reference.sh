@@ -11,13 +11,13 @@ bin="${1:-build/vishist}"
   echo '```'
   "$bin" --help | sed "s|$bin|vishist|"
   echo '```'
-  for cmd in $("$bin" --help | awk '/^Subcommands:/{f=1;next} f && NF {print $1}'); do
+  for cmd in $("$bin" --help | awk '/^Subcommands:/{f=1;next} f && !NF {f=0} f {print $1}'); do
     echo
     echo "## vishist $cmd"
     echo
     echo '```'
     "$bin" "$cmd" --help | sed "s|$bin|vishist|"
-    for sub in $("$bin" "$cmd" --help | awk '/^Subcommands:/{f=1;next} f && NF {print $1}'); do
+    for sub in $("$bin" "$cmd" --help | awk '/^Subcommands:/{f=1;next} f && !NF {f=0} f {print $1}'); do
       echo
       "$bin" "$cmd" "$sub" --help | sed "s|$bin|vishist|"
     done
