@@ -183,7 +183,9 @@ cl::Program ClRuntime::obtain_program(const std::string& file, const std::string
     std::string cache_key;
     if (policy_.cache_dir) {
         cache.emplace(*policy_.cache_dir, policy_.cache_max_bytes);
-        cache_key = program_cache_key(device_identity(), options, source);
+        // The work-group functions a binary carries are part of what it is (a changed list is a miss).
+        cache_key = program_cache_key(device_identity() + "\nwork-groups: " + pocl_binary_specializations(file), options,
+                                      source);
         if (const std::optional<ProgramBinary> binary = cache->load(cache_key)) {
             if (std::optional<cl::Program> program = program_from_binary(*this, *binary, options)) {
                 ++build_counts_.from_cache;

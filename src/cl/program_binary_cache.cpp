@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -135,6 +136,13 @@ void ProgramBinaryCache::prune(const std::filesystem::path& keep) const {
     std::uint64_t total = 0;
     std::error_code error;
     for (std::filesystem::directory_iterator it(dir_, error), end; !error && it != end; it.increment(error)) {
+        if (it->path().extension() == ".tmp") {  // left by a process killed between its write and its rename
+            std::error_code e;
+            const auto written = it->last_write_time(e);
+            if (!e && written < std::filesystem::file_time_type::clock::now() - std::chrono::hours(1))
+                std::filesystem::remove(it->path(), e);
+            continue;
+        }
         if (!is_entry(*it) || it->path() == keep) continue;
         std::error_code e1, e2;
         Entry entry{it->path(), it->last_write_time(e1), it->file_size(e2)};

@@ -10,7 +10,7 @@ namespace vh {
 struct ProgramBuildPolicy {
     // The program binary cache's folder; nullopt: none (every run builds from source).
     std::optional<std::filesystem::path> cache_dir;
-    // The cache's bound: the oldest entries go past it (an entry is 0.3-3 MB; a run needs 1-4 of them).
+    // The cache's bound: the oldest entries go past it (an entry is 0.1-0.4 MB; a run needs 1-4 of them).
     std::uint64_t cache_max_bytes = std::uint64_t{256} << 20;
     // The executable that builds a program in a child process (`<it> --build-program-child`), so this process never
     // holds the compiler's memory; nullopt: build in this process.

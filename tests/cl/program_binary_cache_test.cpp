@@ -113,6 +113,14 @@ TEST(ProgramBinaryCache, StoresPruneTheOldestEntriesPastTheBound) {
     EXPECT_TRUE(cache.load(keys[0]).has_value());
     EXPECT_FALSE(cache.load(keys[2]).has_value());
     EXPECT_TRUE(cache.load(keys[3]).has_value());
+    // A temporary file an hour old (a writer killed before its rename) goes at the next store; a recent one stays.
+    test::write_file(dir / "0000000000000000.bin.1.tmp", "half");
+    test::write_file(dir / "0000000000000000.bin.2.tmp", "half");
+    std::filesystem::last_write_time(dir / "0000000000000000.bin.1.tmp",
+                                     std::filesystem::file_time_type::clock::now() - std::chrono::hours(2));
+    ASSERT_TRUE(cache.store(keys[1], bytes(100, 1)));
+    EXPECT_FALSE(std::filesystem::exists(dir / "0000000000000000.bin.1.tmp"));
+    EXPECT_TRUE(std::filesystem::exists(dir / "0000000000000000.bin.2.tmp"));
     // One entry larger than the bound is still kept (the one just stored).
     const ProgramBinaryCache tiny(test::temp_dir("pbc-tiny"), 10);
     ASSERT_TRUE(tiny.store(keys[0], bytes(1000, 3)));
