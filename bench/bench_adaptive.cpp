@@ -67,16 +67,17 @@ double median(std::vector<double> v) {
 }
 
 // The contenders of BM_AdaptiveVsFull, on engines sharing one device volume.
-enum Contender { kScalarFull, kPacketFull, kAdaptive, kCached, kPacketSums, kPacketSums4, kContenders };
-const char* const kContenderNames[kContenders] = {"scalar_full", "packet_full", "adaptive",
-                                                  "cached",      "packet_sums", "packet_sums_brick4"};
+enum Contender { kScalarFull, kPacketFull, kAdaptive, kCached, kPacketSums, kPacketSums4, kPacketNoGate, kContenders };
+const char* const kContenderNames[kContenders] = {"scalar_full", "packet_full", "adaptive",     "cached",
+                                                  "packet_sums", "packet_sums_brick4", "packet_nogate"};
 
 // args: dataset index, interpolation (0 trilinear, 1 nearest), views (1 or 72), axis (0: the oblique view (37, 23),
 // 1: the axis view (0, 0), along z). Each iteration: one compute by each contender, the order rotating per round:
 // visibility.cl's full march (the full march when issue 11 was filed), visibility_packet.cl's full march (the CPU
 // default), the adaptive march counting (a first TF), visibility.cl's sums-only march with the counts of an earlier
-// TF cached (a second TF: clear bricks skipped), and visibility_packet_sums.cl's sums-only march with the counts
-// cached (the CPU default for a second TF).
+// TF cached (a second TF: clear bricks skipped), visibility_packet_sums.cl's sums-only march with the counts
+// cached (the CPU default for a second TF), and the packet full march without the gate (packet_gate_min_clear above
+// 1: the CPU default for a first TF before the gate; packet_full is today's default, with it).
 void BM_AdaptiveVsFull(benchmark::State& state) {
     const std::vector<Dataset> all = datasets();
     if (state.range(0) >= static_cast<long>(all.size())) {
@@ -103,6 +104,7 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     configs[kPacketSums].sums_only_min_clear = 0.0;
     configs[kPacketSums4] = configs[kPacketSums];
     configs[kPacketSums4].brick_size = 4;  // the same march over 4^3 bricks
+    configs[kPacketNoGate].packet_gate_min_clear = 2.0;  // never
     std::vector<std::unique_ptr<HistogramEngine>> engines;
     for (const KernelConfig& c : configs) engines.push_back(std::make_unique<HistogramEngine>(device, c));
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
@@ -144,6 +146,9 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     state.counters["psums/cached"] = median(ms[kCached]) / median(ms[kPacketSums]);
     state.counters["psums4/packet"] = median(ms[kPacketFull]) / median(ms[kPacketSums4]);
     state.counters["psums4/scalar"] = median(ms[kScalarFull]) / median(ms[kPacketSums4]);
+    state.counters["gate/nogate"] = median(ms[kPacketNoGate]) / median(ms[kPacketFull]);
+    state.counters["gate/scalar"] = median(ms[kScalarFull]) / median(ms[kPacketFull]);
+    state.counters["nogate/scalar"] = median(ms[kScalarFull]) / median(ms[kPacketNoGate]);
     const EngineTiming& t = engines[kAdaptive]->last_timing();
     const EngineTiming& tc = engines[kCached]->last_timing();
     const double samples = static_cast<double>(t.samples);

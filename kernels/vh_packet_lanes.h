@@ -132,6 +132,11 @@ inline lane_int classify_lanes(lane_float rel, float factor, float span, int top
     return convert_int16(clamp(convert_double16(rel) * (double)factor / (double)span, 0.0, (double)top));
 }
 
+#ifdef VH_BRICK
+/* Bricks per axis (render/brick_grid.hpp, brick_counts). */
+inline int3 brick_counts(int3 dims) { return (max(dims - 1, (int3)(1)) + VH_BRICK - 1) / VH_BRICK; }
+#endif
+
 /* Bit l set where lane l of mask (0 or -1 per lane) is set. */
 inline uint lane_bits(lane_int mask) {
 #if VH_GATHER

@@ -15,6 +15,23 @@
 #error "visibility_packet.cl needs double accumulation (the host selects it only then)"
 #endif
 
+/* The gate (docs/performance.md, "Adaptive marching and the count cache"): a step where no lane can change the sums
+   takes no TF pair and composites nothing; the sampling, the bins and the runs (the counts) go on. A lane cannot
+   change them where its sample lies in a brick clear for the TF (class code of brick_class_codes, visibility.cl: every
+   entry the brick's value range meets has opacity 0, so the pair is (0, 1) and compositing it changes no bit) or
+   where its sums are final (`done`: T < ert, stopped before its next sample; or, with ert = 0, the stop rule of
+   visibility_packet_sums.cl, proven there and in docs/semantics.md: T * fixed_scale < 1/4 and the open run's
+   fixed-point value the same at s and s + 5 T, so whichever of the later samples are composited, no bit of the
+   histogram changes). The brick of a sample is that of its cell (trilinear) or voxel (nearest): brick j holds the
+   range of voxels 8j .. 8j + 8, every voxel such a sample reads. VH_GATE 0: the march without the brick grid. */
+#ifndef VH_GATE
+#define VH_GATE 0
+#endif
+#if VH_GATE && !defined(VH_BRICK)
+#define VH_BRICK 8 /* cells per brick edge of the brick grid (kernels/brick_grid.cl) */
+#endif
+
+#include "vh_brick_codes.h"
 #include "vh_packet_lanes.h"
 
 /* Fused value table (byte voxels with the value table, one TF row per view): the TF pair of every voxel value,
@@ -167,11 +184,51 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
         held_bin = next_bin;                                                                                       \
         held_alpha = next_alpha;                                                                                   \
         held_keep = next_keep;                                                                                     \
+        held_quiet = next_quiet;                                                                                   \
     }
 #define VH_PIPELINE_STATE                                                                                          \
     lane_int held_bin = (lane_int)(0), next_bin = (lane_int)(0);                                                   \
     lane_real held_alpha = (lane_real)(0.0), held_keep = (lane_real)(0.0), next_alpha = held_alpha,               \
-              next_keep = held_keep;
+              next_keep = held_keep;                                                                               \
+    bool held_quiet = false, next_quiet = false; /* the gate: step takes no TF pair, composites nothing */
+
+#if VH_GATE
+/* Step k is quiet when no lane that samples it needs its TF pair (gate_clear: lanes whose sample lies in a clear
+   brick, set by VH_GATE_AXIS / VH_GATE_CELLS for step k). */
+#define VH_GATE_STEP next_quiet = !lane_bits((first <= k) & (k <= last) & ~gate_clear & ~done);
+/* After a composite: the lanes whose sums are now final (T < ert; with ert = 0 the stop rule above). */
+#define VH_GATE_DONE                                                                                               \
+    done |= convert_int16(transmittance < ert);                                                                    \
+    if (ert <= 0.0) {                                                                                              \
+        const lane_int tiny = composite & ~done & convert_int16(transmittance * fixed_scale < 0.25);               \
+        if (lane_bits(tiny)) {                                                                                     \
+            const lane_real run_end = run_sum + 5.0 * transmittance;                                               \
+            done |= tiny & convert_int16(convert_ulong16(run_sum * fixed_scale + 0.5) ==                           \
+                                         convert_ulong16(run_end * fixed_scale + 0.5));                            \
+        }                                                                                                          \
+    }
+/* Axis packets: the class codes of the lanes' bricks at along-axis cell (or voxel) index I, read when the brick
+   along the axis changes (the bricks across the axis are fixed per packet). */
+#define VH_GATE_AXIS(I)                                                                                            \
+    {                                                                                                              \
+        const int gate_j = min((I) / VH_BRICK, gate_axis_bricks - 1);                                              \
+        if (gate_j != gate_brick_j) {                                                                              \
+            gate_brick_j = gate_j;                                                                                 \
+            gate_clear = (gather_words(codes, (gate_cell + gate_axis_stride * gate_j) << 2) & VH_BRICK_CLEAR) != 0; \
+        }                                                                                                          \
+    }
+/* Oblique packets: the class codes of the bricks of the lanes' cells (or voxels) IX, IY, IZ, each step. */
+#define VH_GATE_CELLS(IX, IY, IZ)                                                                                  \
+    gate_clear = (gather_words(codes, (min((IX) / VH_BRICK, nb.x - 1) +                                            \
+                                       nb.x * (min((IY) / VH_BRICK, nb.y - 1) + nb.y * min((IZ) / VH_BRICK, nb.z - 1)))  \
+                                          << 2) &                                                                  \
+                  VH_BRICK_CLEAR) != 0;
+#else
+#define VH_GATE_STEP
+#define VH_GATE_DONE
+#define VH_GATE_AXIS(I)
+#define VH_GATE_CELLS(IX, IY, IZ)
+#endif
 
 /* The start of iteration k of the sample loop (for (k = k_lo; k <= k_hi + 1; ++k)): sampling of step k follows. */
 #define VH_STEP_BEGIN                                                                                              \
@@ -186,7 +243,9 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
                     ? (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries)                \
                     : tf_row_ptr;                                                                                  \
             next_bin = bin;                                                                                        \
-            if (VH_FUSED_TF && fused_tf) {                                                                         \
+            VH_GATE_STEP                                                                                           \
+            if (next_quiet) {                                                                                      \
+            } else if (VH_FUSED_TF && fused_tf) {                                                                  \
                 next_alpha = gather_local_doubles(fused_tf, fused_pair);                                           \
                 next_keep = gather_local_doubles(fused_tf, fused_pair + 1);                                        \
             } else {                                                                                               \
@@ -218,10 +277,13 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
         live &= ~stopping;                                                                                         \
         terminated |= stopping;                                                                                    \
         composite &= ~stopping;                                                                                    \
-        const long16 composite_wide = convert_long16(composite);                                                   \
-        composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));      \
-        run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                                \
-        transmittance = select(transmittance, transmittance * keep, composite_wide);                               \
+        if (!held_quiet) {                                                                                         \
+            const long16 composite_wide = convert_long16(composite);                                               \
+            composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));  \
+            run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                            \
+            transmittance = select(transmittance, transmittance * keep, composite_wide);                           \
+            VH_GATE_DONE                                                                                           \
+        }                                                                                                          \
     }                                                                                                              \
     VH_HOLD_IF(VH_PIPELINE)
 
@@ -230,7 +292,7 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
 inline void march_packet(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
                          __global const VhView* v, const VhLaunch* launch, int a0, int b0, __local ulong* local_sum,
                          __local uint* local_count, __local ulong* local_extra, __local const double* fused_tf,
-                         double fixed_scale) {
+                         double fixed_scale, __global const int* brick_codes) {
     const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
     const real3 upper = convert_real3(dims) - (real)0.5;
     const real3 step = view_vector(v->step, v->step_lo);
@@ -281,6 +343,22 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     RunLog run_log;
     run_log.size = 0;
 #endif
+#if VH_GATE
+    const int3 nb = brick_counts(dims);
+    __global const int* codes = brick_codes + (size_t)tf_row * ((size_t)nb.x * nb.y * nb.z); /* per-slice: union */
+    lane_int done = convert_int16(transmittance < ert), gate_clear = (lane_int)(0);
+    /* axis packets: the lanes' brick across the axis (gate_cell), the bricks along it and their index stride */
+    lane_int gate_cell = (lane_int)(0);
+    int gate_brick_j = INT_MIN;
+    const int gate_axis_bricks = axis == VH_AXIS_X ? nb.x : axis == VH_AXIS_Y ? nb.y : nb.z;
+    const int gate_axis_stride = axis == VH_AXIS_X ? 1 : axis == VH_AXIS_Y ? nb.x : nb.x * nb.y;
+#define VH_GATE_ACROSS(IX, IY, IZ)                                                                                 \
+    gate_cell = (axis == VH_AXIS_X ? (lane_int)(0) : min((IX) / VH_BRICK, nb.x - 1)) +                             \
+                nb.x * ((axis == VH_AXIS_Y ? (lane_int)(0) : min((IY) / VH_BRICK, nb.y - 1)) +                     \
+                        nb.y * (axis == VH_AXIS_Z ? (lane_int)(0) : min((IZ) / VH_BRICK, nb.z - 1)));
+#else
+#define VH_GATE_ACROSS(IX, IY, IZ)
+#endif
 
 #if VH_NEAREST
     /* nearest_index: c >= -0.5 inside the box, so truncation is floor */
@@ -293,6 +371,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int cell = (axis == VH_AXIS_X ? (lane_int)(0) : ix) +
                               dims.x * ((axis == VH_AXIS_Y ? (lane_int)(0) : iy) +
                                         dims.y * (axis == VH_AXIS_Z ? (lane_int)(0) : iz));
+        VH_GATE_ACROSS(ix, iy, iz)
         int voxel_i = -1;
 #if VH_CLASS_LUT
         lane_int value_class = (lane_int)(0), fused_pair = (lane_int)(0);
@@ -304,6 +383,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
             if (i != voxel_i) {
                 voxel_i = i;
+                VH_GATE_AXIS(i)
                 const lane_int index = cell + axis_stride * i;
 #if VH_PREFETCH
                 if (axis != VH_AXIS_X) prefetch_rows(volume, index + ahead, dims.x, count);
@@ -331,6 +411,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
             if (i != voxel_i) {
                 voxel_i = i;
+                VH_GATE_AXIS(i)
                 const lane_int index = cell + axis_stride * i;
 #if VH_PREFETCH
                 prefetch_rows(volume, index + ahead, dims.x, count);
@@ -350,6 +431,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
             const lane_int iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);
             const lane_int index = ix + dims.x * (iy + dims.y * iz);
+            VH_GATE_CELLS(ix, iy, iz)
 #if VH_PREFETCH
             prefetch_rows(volume, index + ahead, dims.x, count);
 #endif
@@ -375,6 +457,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     const lane_float wx_lo = convert_float16(ccx_lo - convert_double16(ix_lo)),
                      wy_lo = convert_float16(ccy_lo - convert_double16(iy_lo)),
                      wz_lo = convert_float16(ccz_lo - convert_double16(iz_lo));
+    VH_GATE_ACROSS(ix_lo, iy_lo, iz_lo)
     if (axis == VH_AXIS_Z) {
         /* The x-then-y interpolated values of the cell's two z planes are kept: a step that stays in the cell
            gathers nothing, a step into the next cell (either way) gathers the one new plane. */
@@ -386,6 +469,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const double ccz = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.z - 1));
             const int iz = min((int)ccz, top_cell.z);
             const float wz = (float)(ccz - (double)iz);
+            VH_GATE_AXIS(iz)
             if (iz != plane_iz) {
                 const lane_int base = cell + dims.x * dims.y * iz;
 #if VH_PREFETCH
@@ -421,6 +505,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const double ccy = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.y - 1));
             const int iy = min((int)ccy, top_cell.y);
             const float wy = (float)(ccy - (double)iy);
+            VH_GATE_AXIS(iy)
             if (iy != line_iy) {
                 const lane_int base = cell + dims.x * iy;
 #if VH_PREFETCH
@@ -461,6 +546,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const double ccx = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.x - 1));
             const int ix = min((int)ccx, top_cell.x);
             const lane_float wx = (lane_float)((float)(ccx - (double)ix));
+            VH_GATE_AXIS(ix)
             const lane_int base = cell + ix;
             lane_float c000, c100, c010, c110, c001, c101, c011, c111;
 #if !defined(VH_VOXEL_FLOAT)
@@ -502,6 +588,12 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
+#if VH_GATE
+            /* the cell trilinear_lanes samples (the same operations: one computation once inlined) */
+            VH_GATE_CELLS(min(convert_int16(clamp(cx, 0.0, (double)(dims.x - 1))), top_cell.x),
+                          min(convert_int16(clamp(cy, 0.0, (double)(dims.y - 1))), top_cell.y),
+                          min(convert_int16(clamp(cz, 0.0, (double)(dims.z - 1))), top_cell.z))
+#endif
             const lane_float f = trilinear_lanes(volume, cx, cy, cz, dims, top_cell, sx, sy, sz, count, ahead);
             VH_CLASSIFY_STEP(f)
             VH_STEP_END
@@ -523,11 +615,16 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
 
 /* Global size (W', H', V) in work-items of one item per group, each marching a VH_TILE_W x VH_TILE_H tile of rays in
    packets of VH_PACKET_W x VH_PACKET_H (the tile a whole number of packets); local histograms hold `bins` entries.
-   Arguments and outputs as visibility.cl's visibility_histogram. */
+   Arguments and outputs as visibility.cl's visibility_histogram; brick_codes (VH_GATE only) as there: a class code
+   per brick and TF row, one union row for per-slice tables. */
 __kernel void visibility_histogram_packet(__global const VOXEL_T* volume, __global const real2* tf,
                                           __global const ushort2* class_lut, __global const VhView* views,
                                           const VhLaunch launch, __global ulong* out_sum, __global ulong* out_count,
-                                          __global ulong* out_extra, __local ulong* local_sum,
+                                          __global ulong* out_extra,
+#if VH_GATE
+                                          __global const int* brick_codes,
+#endif
+                                          __local ulong* local_sum,
                                           __local uint* local_count, __local ulong* local_extra) {
     const int view = get_global_id(2);
     const int bins = launch.bins;
@@ -554,12 +651,15 @@ __kernel void visibility_histogram_packet(__global const VOXEL_T* volume, __glob
 #else
     __local const double* fused_tf = 0;
 #endif
+#if !VH_GATE
+    __global const int* brick_codes = 0;
+#endif
     const int a_tile = (int)get_global_id(0) * VH_TILE_W, b_tile = (int)get_global_id(1) * VH_TILE_H;
     for (int pb = 0; pb < VH_TILE_H; pb += VH_PACKET_H)
         for (int pa = 0; pa < VH_TILE_W; pa += VH_PACKET_W)
             if (a_tile + pa < launch.width && b_tile + pb < launch.height)
                 march_packet(volume, tf, class_lut, v, &launch, a_tile + pa, b_tile + pb, local_sum, local_count,
-                             local_extra, fused_tf, fixed_scale);
+                             local_extra, fused_tf, fixed_scale, brick_codes);
     __global ulong* view_sum = out_sum + (size_t)view * bins;
     __global ulong* view_count = out_count + (size_t)view * bins;
     for (int i = 0; i < bins; ++i) {

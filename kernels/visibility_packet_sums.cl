@@ -25,9 +25,6 @@
 
 #include "vh_packet_lanes.h"
 
-/* Bricks per axis (render/brick_grid.hpp, brick_counts). */
-inline int3 brick_counts(int3 dims) { return (max(dims - 1, (int3)(1)) + VH_BRICK - 1) / VH_BRICK; }
-
 /* Brick of each lane's sample position c along one axis: clamp(floor(c / VH_BRICK), 0, nb - 1), as visibility.cl's
    axis_brick (so a sample is in the brick the DDA of the adaptive march puts it in). */
 inline lane_int lane_brick(lane_real c, int nb) {

@@ -32,6 +32,11 @@ struct KernelConfig {
     int packet_tile_height = 4;
     // Hardware gathers where the compiler targets AVX-512; false: element-wise loads (the portable path, same values).
     bool packet_gather = true;
+    // visibility_packet.cl's full march (a first TF, counts not cached) with the gate: a step where no lane can change
+    // the sums (each is in a brick clear for the TF, kernel brick_class_codes, or its sums are final) skips the TF
+    // lookups and the compositing; same histograms bit for bit. Used where at least this share of the bricks is
+    // clear; above 1: never (the march without the brick grid). The CPU value is in default_kernel_config.
+    double packet_gate_min_clear = 2.0;
     // The most fraction bits of the 64-bit fixed-point accumulators; fewer are used when a view has many rays.
     int max_fixed_bits = 48;
     // run_cache.cl: a run_tile x run_tile tile of rays per work-item, one work-item per group.

@@ -38,6 +38,14 @@ cl::Buffer brick_class_codes(ClRuntime& runtime, const cl::Program& program, con
     return codes;
 }
 
+// The share of the class codes (bricks x rows) that are clear for the TF.
+double clear_share(ClRuntime& runtime, const cl::Buffer& codes, std::uint64_t count) {
+    const std::vector<std::int32_t> values = read_buffer<std::int32_t>(runtime, codes, count, "brick class codes");
+    const auto clear =
+        std::count_if(values.begin(), values.end(), [](std::int32_t c) { return (c & VH_BRICK_CLEAR) != 0; });
+    return values.empty() ? 0.0 : static_cast<double>(clear) / static_cast<double>(values.size());
+}
+
 
 }  // namespace
 
@@ -61,40 +69,55 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     const cl::Buffer sums = zeroed_buffer(runtime, views * bins * sizeof(cl_ulong), "visibility sums");
     const cl::Buffer counts = zeroed_buffer(runtime, views * bins * sizeof(cl_ulong), "sample counts");
     const cl::Buffer extras = zeroed_buffer(runtime, views * VH_EXTRA_COUNT * sizeof(cl_ulong), "ray extras");
-    // The brick grid is built once per volume (DeviceVolume owns it); the full march reads neither table.
-    const bool adaptive = config.adaptive_march || in.sums_only;
-    const std::shared_ptr<const BrickGrid> grid = adaptive ? volume.brick_grid(config.brick_size) : nullptr;
-    out.upload_ms = ms_since(t_upload);
-
     // The CPU packet variant (kernels/visibility_packet.cl) gives the same histograms bitwise as the full march;
     // uses_packet_kernel decides where it runs (never with the adaptive march).
+    const bool adaptive = config.adaptive_march || in.sums_only;
     KernelConfig march_config = config;
     march_config.adaptive_march = adaptive;
     const bool packet = uses_packet_kernel(volume.volume(), march_config);
+    // The packet full march may skip the TF lookups of steps in clear bricks (the gate, uses_packet_gate).
+    const bool gate_candidate = packet && config.packet_gate_min_clear <= 1.0;
+    // The brick grid is built once per volume (DeviceVolume owns it); the full march without the gate reads neither
+    // table.
+    const std::shared_ptr<const BrickGrid> grid =
+        adaptive || gate_candidate ? volume.brick_grid(config.brick_size) : nullptr;
+    out.upload_ms = ms_since(t_upload);
+
     // With the counts cached, the packet sums-only march (kernels/visibility_packet_sums.cl) where the counting
     // march is the packet kernel; the class codes still come from visibility.cl's brick_class_codes.
     const bool packet_sums = in.sums_only && uses_packet_sums_kernel(volume.volume(), config);
-    const cl::Program program =
-        packet ? visibility_packet_program(volume, config, interpolation)
-               : runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, march_config) +
-                                                      (in.sums_only && !packet_sums ? " -DVH_SUMS_ONLY=1" : ""));
+    // visibility.cl's program: the march where it is not the packet kernel, and the class codes (brick_class_codes)
+    // for the adaptive march, the packet sums-only march and the gate (the options the adaptive march builds with).
+    KernelConfig codes_config = march_config;
+    codes_config.adaptive_march = true;
+    const cl::Program scalar_program =
+        !packet ? runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, march_config) +
+                                                       (in.sums_only && !packet_sums ? " -DVH_SUMS_ONLY=1" : ""))
+        : gate_candidate ? runtime.program("visibility.cl",
+                                           visibility_build_options(volume.volume(), interpolation, codes_config))
+                         : cl::Program();
     const auto t_kernel = Clock::now();
-    const cl::Buffer codes = adaptive ? brick_class_codes(runtime, program, *grid, class_buffer, in)
-                                      : input_buffer(runtime, nullptr, 0, "brick class codes");
+    const cl::Buffer codes = adaptive || gate_candidate
+                                 ? brick_class_codes(runtime, scalar_program, *grid, class_buffer, in)
+                                 : input_buffer(runtime, nullptr, 0, "brick class codes");
+    const std::size_t code_rows = in.alpha_prefix.size() / static_cast<std::size_t>(in.launch.entries + 1);
+    const bool gate = gate_candidate &&
+                      uses_packet_gate(config, packet_gate_needs_share(config)
+                                                   ? clear_share(runtime, codes, grid->brick_total() * code_rows)
+                                                   : 0.0);
+    const cl::Program program = packet ? visibility_packet_program(volume, config, interpolation, gate) : scalar_program;
     const cl::Program march_program =
         packet_sums ? visibility_packet_sums_program(volume, config, interpolation) : program;
     // Held here: a kernel argument does not keep its buffer alive.
-    const cl::Buffer reach = packet_sums ? brick_clear_reach(runtime, march_program, codes, *grid,
-                                                             in.alpha_prefix.size() /
-                                                                 static_cast<std::size_t>(in.launch.entries + 1))
-                                         : cl::Buffer();
+    const cl::Buffer reach =
+        packet_sums ? brick_clear_reach(runtime, march_program, codes, *grid, code_rows) : cl::Buffer();
     KernelLaunch kernel(runtime, march_program,
                         packet        ? "visibility_histogram_packet"
                         : packet_sums ? "visibility_histogram_packet_sums"
                                       : "visibility_histogram");
     const LocalMemory local_sums{page_padded(bins * sizeof(cl_ulong))}, local_counts{page_padded(bins * sizeof(cl_uint))},
         local_extras{page_padded(VH_EXTRA_COUNT * sizeof(cl_ulong))};
-    if (packet)  // the packet kernel marches every sample: no brick grid
+    if (packet && !gate)  // the packet kernel marches every sample: no brick grid
         kernel.args(volume.buffer(), tf, class_buffer, view_buffer, in.launch, sums, counts, extras, local_sums,
                     local_counts, local_extras);
     else if (packet_sums)  // beside the codes, how far rays may skip through clear bricks
@@ -138,11 +161,7 @@ double clear_brick_share(const DeviceVolume& volume, const KernelConfig& config,
         runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, adaptive));
     const cl::Buffer class_buffer = input_buffer(runtime, in.class_table, "class table");
     const std::size_t rows = in.alpha_prefix.size() / static_cast<std::size_t>(in.launch.entries + 1);
-    const std::vector<std::int32_t> codes = read_buffer<std::int32_t>(
-        runtime, brick_class_codes(runtime, program, *grid, class_buffer, in), grid->brick_total() * rows,
-        "brick class codes");
-    const auto clear = std::count_if(codes.begin(), codes.end(), [](std::int32_t c) { return (c & VH_BRICK_CLEAR) != 0; });
-    return codes.empty() ? 0.0 : static_cast<double>(clear) / static_cast<double>(codes.size());
+    return clear_share(runtime, brick_class_codes(runtime, program, *grid, class_buffer, in), grid->brick_total() * rows);
 }
 
 double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,

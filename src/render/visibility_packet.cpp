@@ -22,10 +22,19 @@ void check_packet_shape(const KernelConfig& config) {
 }  // namespace
 
 cl::Program visibility_packet_program(const DeviceVolume& volume, const KernelConfig& config,
-                                      Interpolation interpolation) {
+                                      Interpolation interpolation, bool gate) {
     check_packet_shape(config);
     return volume.runtime().program("visibility_packet.cl",
-                                    visibility_packet_build_options(volume.volume(), interpolation, config));
+                                    visibility_packet_build_options(volume.volume(), interpolation, config) +
+                                        (gate ? " -DVH_GATE=1 -DVH_BRICK=" + std::to_string(config.brick_size) : ""));
+}
+
+bool packet_gate_needs_share(const KernelConfig& config) {
+    return config.packet_gate_min_clear > 0.0 && config.packet_gate_min_clear <= 1.0;
+}
+
+bool uses_packet_gate(const KernelConfig& config, double clear_share) {
+    return config.packet_gate_min_clear <= 1.0 && clear_share >= config.packet_gate_min_clear;
 }
 
 }  // namespace vh

@@ -1,0 +1,242 @@
+// The gate of kernels/visibility_packet.cl's full march (VH_GATE: a step where no lane can change the sums, each lane
+// in a brick clear for the TF or with final sums, takes no TF pair and composites nothing) against visibility.cl's
+// full march and the packet march without the gate: the same counts, fixed-point sums, ray opacity and terminated
+// rays bit for bit, with TFs where the gate fires on most steps and where it never does, volumes built so that a
+// packet straddles clear and non-clear bricks and so that every lane's sums become final inside a brick (T = 0, T < ert,
+// the ert = 0 stop rule), axis and oblique views, both interpolations, per-slice and per-view TFs, every dataset.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "render/histogram_engine.hpp"
+#include "support/cl_fixture.hpp"
+#include "support/test_support.hpp"
+
+namespace vh {
+namespace {
+
+// Axis views both ways along z, x and y, and oblique ones.
+const std::vector<View> kViews = {{0, 0}, {180, 0}, {90, 0}, {270, 0}, {0, 90}, {0, -90}, {37, 23}, {120, -50}};
+
+KernelConfig base_config() {
+    KernelConfig c = default_kernel_config(test::runtime().info().type);
+    c.count_cache = false;  // every compute is a first TF: the counting march
+    return c;
+}
+KernelConfig scalar_config() {
+    KernelConfig c = base_config();
+    c.packet_kernel = false;
+    return c;
+}
+KernelConfig packet_config(bool gate, int width = 4) {
+    KernelConfig c = base_config();
+    c.packet_kernel = true;
+    c.packet_width = width;
+    c.packet_tile_width = width == 16 ? 16 : 8;
+    c.packet_tile_height = width == 16 ? 4 : 8;
+    c.packet_gate_min_clear = gate ? 0.0 : 2.0;
+    return c;
+}
+
+void expect_same(const std::vector<ViewHistogram>& expected, const std::vector<ViewHistogram>& actual,
+                 const std::string& what) {
+    ASSERT_EQ(expected.size(), actual.size()) << what;
+    for (std::size_t v = 0; v < expected.size(); ++v) {
+        std::uint64_t samples = 0;
+        for (std::uint64_t c : expected[v].count) samples += c;
+        ASSERT_GT(samples, 0u) << what << " view " << v;
+        EXPECT_EQ(expected[v].count, actual[v].count) << what << " view " << v;
+        EXPECT_EQ(expected[v].visibility_sum, actual[v].visibility_sum) << what << " view " << v;
+        EXPECT_EQ(expected[v].ray_opacity_sum, actual[v].ray_opacity_sum) << what << " view " << v;
+        EXPECT_EQ(expected[v].terminated_rays, actual[v].terminated_rays) << what << " view " << v;
+    }
+}
+
+// Bone/soft tissue as bench_adaptive's: 0 below `air`, a soft bump, an opaque-ish bone ramp (the gate fires in air).
+TfTable ct_tf(int entries, double air) {
+    TfTable tf;
+    tf.entries = entries;
+    tf.alpha.resize(entries);
+    for (int i = 0; i < entries; ++i) {
+        const double x = (i + 0.5) / entries;
+        const double soft = 0.05 * std::exp(-std::pow((x - (air + 0.08)) / 0.04, 2));
+        const double bone = x > air + 0.2 ? std::min(0.6, (x - air - 0.2) * 3.0) : 0.0;
+        tf.alpha[i] = x < air ? 0.0 : std::min(1.0, soft + bone);
+    }
+    return tf;
+}
+
+// Opacity > 0 everywhere, never close to 1: no brick is clear and T stays far from 0 (the gate never fires).
+TfTable faint_tf(int entries) {
+    TfTable tf;
+    tf.entries = entries;
+    tf.alpha.resize(entries);
+    for (int i = 0; i < entries; ++i) tf.alpha[i] = 0.004 + 0.02 * (i + 0.5) / entries;
+    return tf;
+}
+
+// Opacity 0 below x0, `top` from x1 up, a ramp between.
+TfTable step_tf(int entries, double x0, double x1, double top) {
+    TfTable tf;
+    tf.entries = entries;
+    tf.alpha.resize(entries);
+    for (int i = 0; i < entries; ++i) {
+        const double x = (i + 0.5) / entries;
+        tf.alpha[i] = x < x0 ? 0.0 : x >= x1 ? top : top * (x - x0) / (x1 - x0);
+    }
+    return tf;
+}
+
+// The three marches on `volume` with `tf` at the views, trilinear and nearest, ert 0 and `ert`: the gated packet march
+// equals visibility.cl's full march and the packet march without the gate. Returns the samples composited by the
+// gated and by the scalar march (the gate leaves out samples of lanes whose sums are final).
+std::pair<std::uint64_t, std::uint64_t> expect_gate_like_full(const Volume& volume, const TfTable& tf,
+                                                              const std::string& name, double ert = 0.05,
+                                                              const std::vector<View>& views = kViews,
+                                                              double step = 1.0, int width = 4) {
+    HistogramEngine scalar(test::runtime(), volume, scalar_config());
+    HistogramEngine plain(test::runtime(), volume, packet_config(false, width));
+    HistogramEngine gated(test::runtime(), volume, packet_config(true, width));
+    std::uint64_t gated_composited = 0, scalar_composited = 0;
+    for (Interpolation interpolation : {Interpolation::Trilinear, Interpolation::Nearest})
+        for (double e : {0.0, ert}) {
+            HistogramSettings settings;
+            settings.interpolation = interpolation;
+            settings.tf_entries = tf.entries;
+            settings.ert = e;
+            settings.step = step;
+            const std::string what = name + (interpolation == Interpolation::Nearest ? " nearest" : " trilinear") +
+                                     " ert " + std::to_string(e);
+            const auto reference = scalar.compute(tf, settings, views);
+            scalar_composited += scalar.last_timing().samples_composited;
+            expect_same(reference, plain.compute(tf, settings, views), what + " (packet, no gate)");
+            expect_same(reference, gated.compute(tf, settings, views), what + " (packet, gate)");
+            gated_composited += gated.last_timing().samples_composited;
+            EXPECT_EQ(gated.last_timing().samples_sampled, gated.last_timing().samples) << what;
+        }
+    return {gated_composited, scalar_composited};
+}
+
+// A byte volume of `dims`: value `clear_value` where clear(x, y, z), else a smooth field with seeded noise (so bins
+// change every few steps).
+template <class Clear>
+Volume split_volume(std::array<std::int64_t, 3> dims, Clear clear, int clear_value = 12) {
+    Volume v = test::constant_volume(dims, 0.0);
+    std::uint32_t rng = 777;
+    for (std::int64_t z = 0, i = 0; z < dims[2]; ++z)
+        for (std::int64_t y = 0; y < dims[1]; ++y)
+            for (std::int64_t x = 0; x < dims[0]; ++x, ++i) {
+                rng = rng * 1664525u + 1013904223u;
+                const double f = 0.62 + 0.22 * std::sin(0.3 * x + 0.2 * z) * std::cos(0.23 * y) +
+                                 0.12 * ((rng >> 8) & 255) / 255.0;
+                const int value = clear(x, y, z) ? clear_value : static_cast<int>(std::clamp(f, 0.0, 1.0) * 255.0);
+                v.data[static_cast<std::size_t>(i)] = static_cast<std::byte>(value);
+            }
+    return v;
+}
+
+Volume widened(const Volume& bytes, VoxelType type) {
+    Volume out = bytes;
+    out.type = type;
+    out.data.assign(static_cast<std::size_t>(bytes.voxel_count()) * voxel_size(type), std::byte{0});
+    for (std::int64_t i = 0; i < bytes.voxel_count(); ++i) {
+        const int v = std::to_integer<int>(bytes.data[static_cast<std::size_t>(i)]);
+        std::byte* at = out.data.data() + i * static_cast<std::int64_t>(voxel_size(type));
+        if (type == VoxelType::UInt16) {
+            const auto x = static_cast<std::uint16_t>(v * 257);
+            std::memcpy(at, &x, 2);
+        } else if (type == VoxelType::Int16) {
+            const auto x = static_cast<std::int16_t>(v * 100 - 9000);
+            std::memcpy(at, &x, 2);
+        } else {
+            const float x = static_cast<float>(v) / 7.0f;
+            std::memcpy(at, &x, 4);
+        }
+    }
+    return out;
+}
+
+TEST(PacketGate, EqualsTheFullMarchWhereAPacketStraddlesClearAndOpaqueBricks) {
+    // Clear where x + 2y < 40 (an oblique boundary: the packets along it have lanes in clear bricks and lanes in
+    // bricks that are not), noise elsewhere; the TF is 0 below 0.3 (the clear value 12 is 0.05).
+    const Volume bytes = split_volume({45, 37, 31}, [](auto x, auto y, auto) { return x + 2 * y < 40; });
+    const TfTable tf = step_tf(256, 0.3, 0.7, 0.15);
+    for (VoxelType type : {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32})
+        expect_gate_like_full(type == VoxelType::UInt8 ? bytes : widened(bytes, type), tf,
+                              "straddle type " + std::to_string(static_cast<int>(type)));
+    // Steps below and above one voxel; 16 x 1 packets.
+    expect_gate_like_full(bytes, tf, "straddle step 0.6", 0.05, kViews, 0.6);
+    expect_gate_like_full(bytes, tf, "straddle step 2.3", 0.05, kViews, 2.3);
+    expect_gate_like_full(bytes, tf, "straddle 16x1", 0.05, kViews, 1.0, 16);
+}
+
+TEST(PacketGate, EqualsTheFullMarchWhereEveryLanesSumsBecomeFinalInsideABrick) {
+    // A slab across the whole volume at z = 9 .. 17 (its ends inside bricks: bricks are 8 cells) of value 255, noise
+    // on both sides, no clear voxel. TF: opacity 1 at 255 (T = 0 exactly: keep 0), 0.999 (T under 2^-50 in six
+    // samples: the ert = 0 stop rule) or 0.9 (T < 0.05 for ert = 0.05 in two samples); faint elsewhere. Behind the
+    // slab every lane's sums are final while its bricks are not clear: only the gate's `done` lanes make those steps
+    // quiet.
+    const Volume bytes = split_volume({29, 27, 40}, [](auto, auto, auto z) { return z >= 9 && z <= 17; }, 255);
+    for (double top : {1.0, 0.999, 0.9}) {
+        TfTable tf = faint_tf(256);
+        for (int i = 250; i < 256; ++i) tf.alpha[i] = top;
+        const auto [gated, scalar] =
+            expect_gate_like_full(bytes, tf, "slab " + std::to_string(top), 0.05, {{0, 0}, {180, 0}, {20, 10}});
+        // At ert = 0 the lanes behind the slab (opacity > 0 there, T > 0) are no longer composited: the stop rule
+        // fired (with T = 0, or T < ert, neither march counts those samples as composited).
+        if (top == 0.999) EXPECT_LT(gated, scalar) << top;
+    }
+    // A lane that stops (T < ert) right before a clear brick: terminated as the full march counts it.
+    const Volume clear_behind =
+        split_volume({29, 27, 40}, [](auto, auto, auto z) { return z >= 14 && z < 30; });
+    TfTable tf = step_tf(256, 0.3, 0.5, 0.6);
+    expect_gate_like_full(clear_behind, tf, "stop before clear", 0.2, {{0, 0}, {180, 0}, {20, 10}});
+}
+
+TEST(PacketGate, EqualsTheFullMarchWhenItNeverFiresAndWithTfRows) {
+    const Volume bytes = split_volume({45, 37, 31}, [](auto x, auto y, auto) { return x + 2 * y < 40; });
+    expect_gate_like_full(bytes, faint_tf(256), "faint");
+    // Per slice: clear below 0.3 in every row (the union row), the opacity growing with depth; per view: one row
+    // clear nearly everywhere, one never clear, one opaque.
+    const ViewGeometry g = make_view_geometry(bytes, {0, 0}, 1.0, 1.0);
+    const TfTable base = step_tf(256, 0.3, 0.7, 0.4);
+    TfTable depth;
+    depth.entries = 256;
+    depth.rows = g.samples_per_ray / 2;
+    depth.row_kind = TfRows::PerSlice;
+    for (int r = 0; r < depth.rows; ++r)
+        for (int i = 0; i < 256; ++i) depth.alpha.push_back(base.alpha[i] * (0.2 + 0.8 * r / depth.rows));
+    expect_gate_like_full(bytes, depth, "per slice");
+    TfTable per_view;
+    per_view.entries = 256;
+    per_view.rows = 3;
+    per_view.row_kind = TfRows::PerView;
+    const TfTable rows[3] = {step_tf(256, 0.9, 0.95, 0.3), faint_tf(256), step_tf(256, 0.3, 0.35, 1.0)};
+    for (const TfTable& row : rows) per_view.alpha.insert(per_view.alpha.end(), row.alpha.begin(), row.alpha.end());
+    expect_gate_like_full(bytes, per_view, "per view", 0.05, {{0, 0}, {37, 23}, {90, 0}, {120, -50}});
+}
+
+TEST(DatasetsPacketGate, EqualsTheFullMarchOnEveryDataset) {
+    VISHIST_REQUIRE_DATASETS();
+    struct Case {
+        const char* path;
+        double air;
+    };
+    for (const Case& c : {Case{"cthead/CThead.nhdr", 0.25}, Case{"lidc2_chest_ct/LIDC2.nhdr", 0.35},
+                          Case{"engine/engine.nhdr", 0.2}, Case{"mri_colin27/ch2.nhdr", 0.2},
+                          Case{"neghip/neghip.nhdr", 0.2}, Case{"headsq_quarter_mri/headsq_quarter.nhdr", 0.2}}) {
+        const Volume& volume = test::cached_volume(c.path);
+        expect_gate_like_full(volume, ct_tf(256, c.air), std::string(c.path) + " ct tf", 0.05,
+                              {{0, 0}, {90, 0}, {0, -90}, {37, 23}});
+        expect_gate_like_full(volume, faint_tf(256), std::string(c.path) + " faint tf", 0.05, {{180, 0}, {200, -65}});
+    }
+}
+
+}  // namespace
+}  // namespace vh
