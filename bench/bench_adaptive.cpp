@@ -158,6 +158,10 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     state.counters["psums_sampled_%"] =
         100.0 * static_cast<double>(engines[kPacketSums]->last_timing().samples_sampled) / samples;
     state.counters["Msamples"] = samples / 1e6;
+    state.counters["gate_sampled_%"] =
+        100.0 * static_cast<double>(engines[kPacketFull]->last_timing().samples_sampled) / samples;
+    state.counters["gate_composited_%"] =
+        100.0 * static_cast<double>(engines[kPacketFull]->last_timing().samples_composited) / samples;
     // The march kernels' own time (EngineTiming::kernel_ms of the last compute; the rest is the end-to-end overhead:
     // uploads, class codes, the clear share).
     state.counters["packet_full_kernel_ms"] = engines[kPacketFull]->last_timing().kernel_ms;

@@ -165,13 +165,13 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
    termination and compositing follow in VH_STEP_END, exactly as in visibility.cl's march_ray. */
 #if VH_CLASS_LUT
 #define VH_CLASSIFY_STEP(VALUE_CLASS)                                                                              \
-    const lane_int entry = (VALUE_CLASS) & 0xffff, bin = ((VALUE_CLASS) >> 16) & 0xffff;
+    entry = (VALUE_CLASS) & 0xffff;                                                                                \
+    bin = ((VALUE_CLASS) >> 16) & 0xffff;
 #else
 #define VH_CLASSIFY_STEP(F)                                                                                        \
     const lane_float rel = (F) - lo;                                                                               \
-    const lane_int entry = classify_lanes(rel, entry_factor, span, entries - 1);                                   \
-    const lane_int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift                                       \
-                                                : classify_lanes(rel, bin_factor, span, bins - 1);
+    entry = classify_lanes(rel, entry_factor, span, entries - 1);                                                  \
+    bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift : classify_lanes(rel, bin_factor, span, bins - 1);
 #endif
 /* Software pipelining: iteration k samples step k and looks up its TF pair (the gathers' chain: voxel, value class,
    TF pair), then composites step k - 1 from the values held since the iteration before, so the chain of step k
@@ -214,26 +214,48 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
         const int gate_j = min((I) / VH_BRICK, gate_axis_bricks - 1);                                              \
         if (gate_j != gate_brick_j) {                                                                              \
             gate_brick_j = gate_j;                                                                                 \
-            gate_clear = (gather_words(codes, (gate_cell + gate_axis_stride * gate_j) << 2) & VH_BRICK_CLEAR) != 0; \
+            VH_GATE_CODES(gather_words(codes, (gate_cell + gate_axis_stride * gate_j) << 2))                       \
         }                                                                                                          \
     }
 /* Oblique packets: the class codes of the bricks of the lanes' cells (or voxels) IX, IY, IZ, each step. */
 #define VH_GATE_CELLS(IX, IY, IZ)                                                                                  \
-    gate_clear = (gather_words(codes, (min((IX) / VH_BRICK, nb.x - 1) +                                            \
+    VH_GATE_CODES(gather_words(codes, (min((IX) / VH_BRICK, nb.x - 1) +                                            \
                                        nb.x * (min((IY) / VH_BRICK, nb.y - 1) + nb.y * min((IZ) / VH_BRICK, nb.z - 1)))  \
-                                          << 2) &                                                                  \
-                  VH_BRICK_CLEAR) != 0;
+                                          << 2))
+#define VH_GATE_CODES(CODE)                                                                                        \
+    {                                                                                                              \
+        const lane_int gate_code = (CODE);                                                                         \
+        gate_clear = (gate_code & VH_BRICK_CLEAR) != 0;                                                            \
+        gate_bin = (gate_code & VH_BRICK_BIN_MASK) - 1;                                                            \
+    }
+/* Counting without sampling (VH_GATE_COUNT): step k needs no sample when every lane that samples it lies in a brick
+   of one bin (its samples' bin, gate_bin: the brick's range classifies to one bin) and needs no TF pair there (a
+   clear brick or final sums): its bin is the brick's, the TF pair is not needed, so the voxels are not read. The
+   caches of the axis packets are keyed by their voxel, cell or plane index, so a step that reads nothing leaves
+   them right. */
+#ifndef VH_GATE_COUNT
+#define VH_GATE_COUNT 1
+#endif
+#define VH_COUNT_ONLY                                                                                              \
+    (VH_GATE_COUNT && !lane_bits((first <= k) & (k <= last) & ~((gate_clear | done) & (gate_bin >= 0))))
+#define VH_COUNT_STEP                                                                                              \
+    entry = (lane_int)(0);                                                                                         \
+    bin = gate_bin;                                                                                                \
+    sampled -= popcount(lane_bits((first <= k) & (k <= last))); /* not read from the volume */
 #else
 #define VH_GATE_STEP
 #define VH_GATE_DONE
 #define VH_GATE_AXIS(I)
 #define VH_GATE_CELLS(IX, IY, IZ)
+#define VH_COUNT_ONLY 0
+#define VH_COUNT_STEP
 #endif
 
 /* The start of iteration k of the sample loop (for (k = k_lo; k <= k_hi + 1; ++k)): sampling of step k follows. */
 #define VH_STEP_BEGIN                                                                                              \
     if (k <= k_hi) {                                                                                               \
-        const double kk = (double)k + 0.5;
+        const double kk = (double)k + 0.5;                                                                         \
+        lane_int entry, bin;
 
 /* The end of iteration k: the TF pair of step k's entry (from its TF row), then step k - 1 composited. */
 #define VH_STEP_END                                                                                                \
@@ -301,8 +323,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     int k_lo, k_hi;
     packet_rays(v, launch, a0, b0, step, upper, start_x, start_y, start_z, first_k, last_k, &k_lo, &k_hi);
     if (k_lo > k_hi) return;
-    /* Statistics as visibility.cl keeps them: samples classified from the volume (all of them: the packet kernel
-       is the full march) and samples that changed the sums (opacity > 0 on a live ray with T > 0). */
+    /* Statistics as visibility.cl keeps them: samples read from the volume (all of them, less those the gate counts
+       without sampling) and samples that changed the sums (opacity > 0 on a live ray with T > 0; with the gate, less
+       those of rays whose sums were final). */
     ulong sampled = 0, composited = 0;
     for (int l = 0; l < 16; ++l)
         if (first_k[l] <= last_k[l]) sampled += (ulong)(last_k[l] - first_k[l] + 1);
@@ -346,7 +369,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
 #if VH_GATE
     const int3 nb = brick_counts(dims);
     __global const int* codes = brick_codes + (size_t)tf_row * ((size_t)nb.x * nb.y * nb.z); /* per-slice: union */
-    lane_int done = convert_int16(transmittance < ert), gate_clear = (lane_int)(0);
+    lane_int done = convert_int16(transmittance < ert), gate_clear = (lane_int)(0), gate_bin = (lane_int)(-1);
     /* axis packets: the lanes' brick across the axis (gate_cell), the bricks along it and their index stride */
     lane_int gate_cell = (lane_int)(0);
     int gate_brick_j = INT_MIN;
@@ -381,9 +404,12 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            VH_GATE_AXIS(i)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             if (i != voxel_i) {
                 voxel_i = i;
-                VH_GATE_AXIS(i)
                 const lane_int index = cell + axis_stride * i;
 #if VH_PREFETCH
                 if (axis != VH_AXIS_X) prefetch_rows(volume, index + ahead, dims.x, count);
@@ -402,6 +428,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 fused_pair = voxel << 1;
             }
             VH_CLASSIFY_STEP(value_class)
+            }
             VH_STEP_END
         }
 #else
@@ -409,9 +436,12 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            VH_GATE_AXIS(i)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             if (i != voxel_i) {
                 voxel_i = i;
-                VH_GATE_AXIS(i)
                 const lane_int index = cell + axis_stride * i;
 #if VH_PREFETCH
                 prefetch_rows(volume, index + ahead, dims.x, count);
@@ -420,6 +450,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 voxel_pair(volume, index, 0, count, &f, &unused);
             }
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
 #endif
@@ -432,11 +463,20 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_int iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);
             const lane_int index = ix + dims.x * (iy + dims.y * iz);
             VH_GATE_CELLS(ix, iy, iz)
+#if VH_FUSED_TF
+            lane_int fused_pair = (lane_int)(0);
+#endif
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
 #if VH_PREFETCH
             prefetch_rows(volume, index + ahead, dims.x, count);
 #endif
 #if VH_CLASS_LUT
-            const lane_int voxel = voxel_int(volume, index, count), fused_pair = voxel << 1;
+            const lane_int voxel = voxel_int(volume, index, count);
+#if VH_FUSED_TF
+            fused_pair = voxel << 1;
+#endif
             const lane_int value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
             VH_CLASSIFY_STEP(value_class)
 #else
@@ -444,6 +484,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             voxel_pair(volume, index, 0, count, &f, &unused);
             VH_CLASSIFY_STEP(f)
 #endif
+            }
             VH_STEP_END
         }
     }
@@ -470,6 +511,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const int iz = min((int)ccz, top_cell.z);
             const float wz = (float)(ccz - (double)iz);
             VH_GATE_AXIS(iz)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             if (iz != plane_iz) {
                 const lane_int base = cell + dims.x * dims.y * iz;
 #if VH_PREFETCH
@@ -492,6 +536,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             const lane_float f = mad((lane_float)(wz), plane1 - plane0, plane0);
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
     } else if (axis == VH_AXIS_Y) {
@@ -506,6 +551,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const int iy = min((int)ccy, top_cell.y);
             const float wy = (float)(ccy - (double)iy);
             VH_GATE_AXIS(iy)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             if (iy != line_iy) {
                 const lane_int base = cell + dims.x * iy;
 #if VH_PREFETCH
@@ -531,6 +579,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_float c0 = mad((lane_float)(wy), c10 - c00, c00), c1 = mad((lane_float)(wy), c11 - c01, c01);
             const lane_float f = mad(wz_lo, c1 - c0, c0);
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
     } else if (axis == VH_AXIS_X) {
@@ -547,6 +596,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const int ix = min((int)ccx, top_cell.x);
             const lane_float wx = (lane_float)((float)(ccx - (double)ix));
             VH_GATE_AXIS(ix)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             const lane_int base = cell + ix;
             lane_float c000, c100, c010, c110, c001, c101, c011, c111;
 #if !defined(VH_VOXEL_FLOAT)
@@ -582,6 +634,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_float c0 = mad(wy_lo, c10 - c00, c00), c1 = mad(wy_lo, c11 - c01, c01);
             const lane_float f = mad(wz_lo, c1 - c0, c0);
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
     } else {
@@ -594,8 +647,12 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                           min(convert_int16(clamp(cy, 0.0, (double)(dims.y - 1))), top_cell.y),
                           min(convert_int16(clamp(cz, 0.0, (double)(dims.z - 1))), top_cell.z))
 #endif
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             const lane_float f = trilinear_lanes(volume, cx, cy, cz, dims, top_cell, sx, sy, sz, count, ahead);
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
     }

@@ -102,6 +102,7 @@ double expect_adaptive_equals_full(const Volume& volume, double ray_spacing, con
         KernelConfig full_config = config, uncached_config = config;
         full_config.adaptive_march = false;
         full_config.count_cache = false;  // the full march on every TF
+        full_config.packet_gate_min_clear = 2.0;  // every sample read (the gate counts some without sampling)
         uncached_config.count_cache = false;  // the adaptive march counting on every TF
         // `adaptive` keeps the counts of its first TF: the later TFs (same views and settings) run the sums-only march.
         HistogramEngine adaptive(test::runtime(), volume, config), full(test::runtime(), volume, full_config);
@@ -110,6 +111,7 @@ double expect_adaptive_equals_full(const Volume& volume, double ray_spacing, con
         // visibility_packet_sums.cl where the accumulation is double (visibility.cl's sums-only march otherwise).
         KernelConfig packet_config = full_config;
         packet_config.count_cache = true;
+        packet_config.packet_gate_min_clear = config.packet_gate_min_clear;  // the CPU default's first TF
         HistogramEngine packet(adaptive.device_volume(), packet_config);
         EXPECT_EQ(uses_packet_sums_kernel(volume, packet.config()),
                   c.double_accumulation && default_kernel_config(test::runtime().info().type).packet_kernel);

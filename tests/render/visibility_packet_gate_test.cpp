@@ -1,7 +1,8 @@
 // The gate of kernels/visibility_packet.cl's full march (VH_GATE: a step where no lane can change the sums, each lane
 // in a brick clear for the TF or with final sums, takes no TF pair and composites nothing) against visibility.cl's
 // full march and the packet march without the gate: the same counts, fixed-point sums, ray opacity and terminated
-// rays bit for bit, with TFs where the gate fires on most steps and where it never does, volumes built so that a
+// rays bit for bit (and, with VH_GATE_COUNT, steps where every lane is in such a brick of one bin counted without
+// reading the volume), with TFs where the gate fires on most steps and where it never does, volumes built so that a
 // packet straddles clear and non-clear bricks and so that every lane's sums become final inside a brick (T = 0, T < ert,
 // the ert = 0 stop rule), axis and oblique views, both interpolations, per-slice and per-view TFs, every dataset.
 #include <algorithm>
@@ -93,17 +94,20 @@ TfTable step_tf(int entries, double x0, double x1, double top) {
     return tf;
 }
 
+// Statistics of the gated march beside visibility.cl's: samples composited by each (the gate leaves out those of lanes
+// whose sums are final), samples read by the gated march (the gate counts some without reading them) and in all.
+struct GateStats {
+    std::uint64_t gated_composited = 0, scalar_composited = 0, gated_sampled = 0, samples = 0;
+};
+
 // The three marches on `volume` with `tf` at the views, trilinear and nearest, ert 0 and `ert`: the gated packet march
-// equals visibility.cl's full march and the packet march without the gate. Returns the samples composited by the
-// gated and by the scalar march (the gate leaves out samples of lanes whose sums are final).
-std::pair<std::uint64_t, std::uint64_t> expect_gate_like_full(const Volume& volume, const TfTable& tf,
-                                                              const std::string& name, double ert = 0.05,
-                                                              const std::vector<View>& views = kViews,
-                                                              double step = 1.0, int width = 4) {
+// equals visibility.cl's full march and the packet march without the gate.
+GateStats expect_gate_like_full(const Volume& volume, const TfTable& tf, const std::string& name, double ert = 0.05,
+                                const std::vector<View>& views = kViews, double step = 1.0, int width = 4) {
     HistogramEngine scalar(test::runtime(), volume, scalar_config());
     HistogramEngine plain(test::runtime(), volume, packet_config(false, width));
     HistogramEngine gated(test::runtime(), volume, packet_config(true, width));
-    std::uint64_t gated_composited = 0, scalar_composited = 0;
+    GateStats stats;
     for (Interpolation interpolation : {Interpolation::Trilinear, Interpolation::Nearest})
         for (double e : {0.0, ert}) {
             HistogramSettings settings;
@@ -114,13 +118,16 @@ std::pair<std::uint64_t, std::uint64_t> expect_gate_like_full(const Volume& volu
             const std::string what = name + (interpolation == Interpolation::Nearest ? " nearest" : " trilinear") +
                                      " ert " + std::to_string(e);
             const auto reference = scalar.compute(tf, settings, views);
-            scalar_composited += scalar.last_timing().samples_composited;
+            stats.scalar_composited += scalar.last_timing().samples_composited;
             expect_same(reference, plain.compute(tf, settings, views), what + " (packet, no gate)");
             expect_same(reference, gated.compute(tf, settings, views), what + " (packet, gate)");
-            gated_composited += gated.last_timing().samples_composited;
-            EXPECT_EQ(gated.last_timing().samples_sampled, gated.last_timing().samples) << what;
+            stats.gated_composited += gated.last_timing().samples_composited;
+            stats.gated_sampled += gated.last_timing().samples_sampled;
+            stats.samples += gated.last_timing().samples;
+            EXPECT_EQ(gated.last_timing().samples, scalar.last_timing().samples) << what;
+            EXPECT_EQ(plain.last_timing().samples_sampled, plain.last_timing().samples) << what;
         }
-    return {gated_composited, scalar_composited};
+    return stats;
 }
 
 // A byte volume of `dims`: value `clear_value` where clear(x, y, z), else a smooth field with seeded noise (so bins
@@ -167,9 +174,12 @@ TEST(PacketGate, EqualsTheFullMarchWhereAPacketStraddlesClearAndOpaqueBricks) {
     // bricks that are not), noise elsewhere; the TF is 0 below 0.3 (the clear value 12 is 0.05).
     const Volume bytes = split_volume({45, 37, 31}, [](auto x, auto y, auto) { return x + 2 * y < 40; });
     const TfTable tf = step_tf(256, 0.3, 0.7, 0.15);
-    for (VoxelType type : {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32})
-        expect_gate_like_full(type == VoxelType::UInt8 ? bytes : widened(bytes, type), tf,
-                              "straddle type " + std::to_string(static_cast<int>(type)));
+    for (VoxelType type : {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32}) {
+        const GateStats s = expect_gate_like_full(type == VoxelType::UInt8 ? bytes : widened(bytes, type), tf,
+                                                  "straddle type " + std::to_string(static_cast<int>(type)));
+        // The packets wholly inside the clear part (one bin there) were counted without reading their samples.
+        EXPECT_LT(s.gated_sampled, s.samples) << static_cast<int>(type);  // measured 94 %
+    }
     // Steps below and above one voxel; 16 x 1 packets.
     expect_gate_like_full(bytes, tf, "straddle step 0.6", 0.05, kViews, 0.6);
     expect_gate_like_full(bytes, tf, "straddle step 2.3", 0.05, kViews, 2.3);
@@ -186,11 +196,11 @@ TEST(PacketGate, EqualsTheFullMarchWhereEveryLanesSumsBecomeFinalInsideABrick) {
     for (double top : {1.0, 0.999, 0.9}) {
         TfTable tf = faint_tf(256);
         for (int i = 250; i < 256; ++i) tf.alpha[i] = top;
-        const auto [gated, scalar] =
+        const GateStats s =
             expect_gate_like_full(bytes, tf, "slab " + std::to_string(top), 0.05, {{0, 0}, {180, 0}, {20, 10}});
         // At ert = 0 the lanes behind the slab (opacity > 0 there, T > 0) are no longer composited: the stop rule
         // fired (with T = 0, or T < ert, neither march counts those samples as composited).
-        if (top == 0.999) EXPECT_LT(gated, scalar) << top;
+        if (top == 0.999) EXPECT_LT(s.gated_composited, s.scalar_composited) << top;
     }
     // A lane that stops (T < ert) right before a clear brick: terminated as the full march counts it.
     const Volume clear_behind =
@@ -201,7 +211,9 @@ TEST(PacketGate, EqualsTheFullMarchWhereEveryLanesSumsBecomeFinalInsideABrick) {
 
 TEST(PacketGate, EqualsTheFullMarchWhenItNeverFiresAndWithTfRows) {
     const Volume bytes = split_volume({45, 37, 31}, [](auto x, auto y, auto) { return x + 2 * y < 40; });
-    expect_gate_like_full(bytes, faint_tf(256), "faint");
+    const GateStats faint = expect_gate_like_full(bytes, faint_tf(256), "faint");
+    EXPECT_EQ(faint.gated_sampled, faint.samples);  // no clear brick, no final sums: every sample read
+    EXPECT_EQ(faint.gated_composited, faint.scalar_composited);
     // Per slice: clear below 0.3 in every row (the union row), the opacity growing with depth; per view: one row
     // clear nearly everywhere, one never clear, one opaque.
     const ViewGeometry g = make_view_geometry(bytes, {0, 0}, 1.0, 1.0);
