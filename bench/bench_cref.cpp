@@ -172,6 +172,7 @@ VisibilityInputs kernel_inputs(bool wide, bool nearest, int view, const KernelCo
     tf.entries = kBins;
     for (float a : cref_tf()) tf.alpha.push_back(a);
     in.tf_pairs = corrected_tf_pairs(tf, 1.0);
+    in.alpha_prefix = alpha_prefix_table(in.tf_pairs, kBins, 1, false, true);  // the class codes of the gate
     HistogramSettings settings;
     settings.bins = settings.tf_entries = kBins;
     settings.interpolation = nearest ? Interpolation::Nearest : Interpolation::Trilinear;

@@ -76,7 +76,7 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     march_config.adaptive_march = adaptive;
     const bool packet = uses_packet_kernel(volume.volume(), march_config);
     // The packet full march may skip the TF lookups of steps in clear bricks (the gate, uses_packet_gate).
-    const bool gate_candidate = packet && config.packet_gate_min_clear <= 1.0;
+    const bool gate_candidate = packet && config.packet_gate_min_clear <= 1.0 && !in.alpha_prefix.empty();
     // The brick grid is built once per volume (DeviceVolume owns it); the full march without the gate reads neither
     // table.
     const std::shared_ptr<const BrickGrid> grid =
