@@ -182,7 +182,8 @@ VisibilityInputs kernel_inputs(bool wide, bool nearest, int view, const KernelCo
 
 // variant 0: visibility.cl (the scalar kernel); 1: visibility_packet.cl as configured for CPU devices; 2: the packet
 // kernel without hardware gathers; 3: packets of 16 x 1 rays; 4: packets of 8 x 2 rays; 5: a 16 x 16 tile per item;
-// 6: the CPU configuration without the gate (KernelConfig::packet_gate_min_clear; cref.c's TF has no clear brick).
+// 6: the CPU configuration without the gate (KernelConfig::packet_gate_min_clear; cref.c's TF has no clear brick, so
+// the CPU rule leaves it off); 7: with the gate whatever the share of clear bricks (what it costs where it never fires).
 KernelConfig variant_config(int variant) {
     KernelConfig config = default_kernel_config(runtime().info().type);
     config.packet_kernel = variant >= 1;
@@ -197,6 +198,7 @@ KernelConfig variant_config(int variant) {
         config.packet_tile_width = config.packet_tile_height = 16;
     }
     if (variant == 6) config.packet_gate_min_clear = 2.0;
+    if (variant == 7) config.packet_gate_min_clear = 0.0;
     return config;
 }
 
@@ -224,7 +226,7 @@ void BM_Kernel(benchmark::State& state) {
 }
 BENCHMARK(BM_Kernel)
     ->ArgNames({"variant", "u16", "nearest", "view"})
-    ->ArgsProduct({{0, 1, 2, 3, 4, 5, 6}, {0, 1}, {0, 1}, {0, 1, 2, 3}})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7}, {0, 1}, {0, 1}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(0.5);

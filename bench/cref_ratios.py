@@ -60,12 +60,14 @@ def report(args, runs):
                   "packet": "BM_Kernel/variant:1/u16:{u}/nearest:{n}/view:{o}",
                   "packet_no_gather": "BM_Kernel/variant:2/u16:{u}/nearest:{n}/view:{o}",
                   "packet_no_gate": "BM_Kernel/variant:6/u16:{u}/nearest:{n}/view:{o}",
+                  "packet_gate_forced": "BM_Kernel/variant:7/u16:{u}/nearest:{n}/view:{o}",
                   "sampling_only": "BM_SamplingOnly/nearest:{n}/view:{o}"}
     rows = []
     print(f"median of {args.repetitions} interleaved repetitions, {args.counter}")
     print("| case | cref.c | visibility.cl | packet | packet, no gathers | sampling-only | packet / cref | "
-          "visibility.cl / cref | packet / visibility.cl | packet, no gate / cref | packet / packet, no gate |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+          "visibility.cl / cref | packet / visibility.cl | packet, no gate / cref | packet / packet, no gate | "
+          "gate forced / no gate |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for u in (0, 1):
         for n in (0, 1):
             for o in (0, 2, 3, 1):
@@ -78,7 +80,8 @@ def report(args, runs):
                 row = {"u16": u, "nearest": n, "view": VIEWS[o], **got, "packet_over_cref": ratio("packet", "cref"),
                        "scalar_over_cref": ratio("scalar", "cref"), "packet_over_scalar": ratio("packet", "scalar"),
                        "no_gate_over_cref": ratio("packet_no_gate", "cref"),
-                       "packet_over_no_gate": ratio("packet", "packet_no_gate")}
+                       "packet_over_no_gate": ratio("packet", "packet_no_gate"),
+                       "forced_over_no_gate": ratio("packet_gate_forced", "packet_no_gate")}
                 rows.append(row)
                 fmt = lambda x, d=1: "–" if x is None else f"{x:.{d}f}"
                 case = f"{'u16' if u else 'u8'} {'nearest' if n else 'trilinear'} {VIEWS[o]}"
@@ -86,7 +89,7 @@ def report(args, runs):
                       f"{fmt(got['packet_no_gather'])} | {fmt(got['sampling_only'])} | "
                       f"{fmt(row['packet_over_cref'], 2)} | {fmt(row['scalar_over_cref'], 2)} | "
                       f"{fmt(row['packet_over_scalar'], 2)} | {fmt(row['no_gate_over_cref'], 2)} | "
-                      f"{fmt(row['packet_over_no_gate'], 2)} |")
+                      f"{fmt(row['packet_over_no_gate'], 2)} | {fmt(row['forced_over_no_gate'], 2)} |")
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"repetitions": args.repetitions, "counter": args.counter, "medians": medians, "rows": rows}, f,

@@ -193,20 +193,28 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
     bool held_quiet = false, next_quiet = false; /* the gate: step takes no TF pair, composites nothing */
 
 #if VH_GATE
-/* Step k is quiet when no lane that samples it needs its TF pair (gate_clear: lanes whose sample lies in a clear
-   brick, set by VH_GATE_AXIS / VH_GATE_CELLS for step k). */
-#define VH_GATE_STEP next_quiet = !lane_bits((first <= k) & (k <= last) & ~gate_clear & ~done);
-/* After a composite: the lanes whose sums are now final (T < ert; with ert = 0 the stop rule above). */
+/* Step k is quiet when no lane that samples it needs its TF pair (gate_quiet: lanes whose sample lies in a clear
+   brick, set by VH_GATE_AXIS / VH_GATE_CELLS for step k, or whose sums are final). */
+#define VH_GATE_STEP next_quiet = !lane_bits((first <= k) & (k <= last) & ~gate_quiet);
+/* After a composite, every 8th step (a lane found final later only composites a little longer): the lanes whose sums
+   are now final (T < ert; with ert = 0 the stop rule above). */
 #define VH_GATE_DONE                                                                                               \
-    done |= convert_int16(transmittance < ert);                                                                    \
-    if (ert <= 0.0) {                                                                                              \
-        const lane_int tiny = composite & ~done & convert_int16(transmittance * fixed_scale < 0.25);               \
-        if (lane_bits(tiny)) {                                                                                     \
-            const lane_real run_end = run_sum + 5.0 * transmittance;                                               \
-            done |= tiny & convert_int16(convert_ulong16(run_sum * fixed_scale + 0.5) ==                           \
-                                         convert_ulong16(run_end * fixed_scale + 0.5));                            \
+    if ((kc & 7) == 0) {                                                                                           \
+        done |= convert_int16(transmittance < ert);                                                                \
+        if (ert <= 0.0) {                                                                                          \
+            const lane_int tiny = composite & ~done & convert_int16(transmittance * fixed_scale < 0.25);           \
+            if (lane_bits(tiny)) {                                                                                 \
+                const lane_real run_end = run_sum + 5.0 * transmittance;                                           \
+                done |= tiny & convert_int16(convert_ulong16(run_sum * fixed_scale + 0.5) ==                       \
+                                             convert_ulong16(run_end * fixed_scale + 0.5));                        \
+            }                                                                                                      \
         }                                                                                                          \
+        VH_GATE_MASKS                                                                                              \
     }
+/* The lanes that need no TF pair at the current step, and those whose bin is also known (their brick's). */
+#define VH_GATE_MASKS                                                                                              \
+    gate_quiet = gate_clear | done;                                                                                \
+    gate_countable = gate_quiet & (gate_bin >= 0);
 /* Axis packets: the class codes of the lanes' bricks at along-axis cell (or voxel) index I, read when the brick
    along the axis changes (the bricks across the axis are fixed per packet). */
 #define VH_GATE_AXIS(I)                                                                                            \
@@ -227,6 +235,7 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
         const lane_int gate_code = (CODE);                                                                         \
         gate_clear = (gate_code & VH_BRICK_CLEAR) != 0;                                                            \
         gate_bin = (gate_code & VH_BRICK_BIN_MASK) - 1;                                                            \
+        VH_GATE_MASKS                                                                                              \
     }
 /* Counting without sampling (VH_GATE_COUNT): step k needs no sample when every lane that samples it lies in a brick
    of one bin (its samples' bin, gate_bin: the brick's range classifies to one bin) and needs no TF pair there (a
@@ -237,7 +246,7 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
 #define VH_GATE_COUNT 1
 #endif
 #define VH_COUNT_ONLY                                                                                              \
-    (VH_GATE_COUNT && !lane_bits((first <= k) & (k <= last) & ~((gate_clear | done) & (gate_bin >= 0))))
+    (VH_GATE_COUNT && !lane_bits((first <= k) & (k <= last) & ~gate_countable))
 #define VH_COUNT_STEP                                                                                              \
     entry = (lane_int)(0);                                                                                         \
     bin = gate_bin;                                                                                                \
@@ -370,6 +379,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     const int3 nb = brick_counts(dims);
     __global const int* codes = brick_codes + (size_t)tf_row * ((size_t)nb.x * nb.y * nb.z); /* per-slice: union */
     lane_int done = convert_int16(transmittance < ert), gate_clear = (lane_int)(0), gate_bin = (lane_int)(-1);
+    lane_int gate_quiet = done, gate_countable = (lane_int)(0);
     /* axis packets: the lanes' brick across the axis (gate_cell), the bricks along it and their index stride */
     lane_int gate_cell = (lane_int)(0);
     int gate_brick_j = INT_MIN;

@@ -208,9 +208,11 @@ KernelConfig default_kernel_config(const std::string& device_type) {
         // (bench_adaptive BM_SumsOnlyRule): 1.15-1.16x at 43 % of the bricks clear, 1.2-3.3x at 55-90 %, 0.64-0.91x
         // at 0 % (docs/performance.md, "Adaptive marching").
         config.sums_only_min_clear = 0.4;
-        // The packet full march's gate (a first TF): bench_adaptive BM_PacketGate (docs/performance.md, "Adaptive
-        // marching and the count cache").
-        config.packet_gate_min_clear = 0.0;
+        // The packet full march's gate (a first TF) against the march without it (bench_adaptive BM_AdaptiveVsFull,
+        // bench_cref variants 6 and 7): 1.0-1.4x at 64-90 % of the bricks clear (CT volumes, bone TF), 0.8-1.0x where
+        // it never fires (cref.c's TF, no brick clear: the class codes' read per step) (docs/performance.md,
+        // "Adaptive marching and the count cache").
+        config.packet_gate_min_clear = 0.6;
     }
     return config;
 }
