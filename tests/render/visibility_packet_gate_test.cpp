@@ -202,11 +202,46 @@ TEST(PacketGate, EqualsTheFullMarchWhereEveryLanesSumsBecomeFinalInsideABrick) {
         // fired (with T = 0, or T < ert, neither march counts those samples as composited).
         if (top == 0.999) EXPECT_LT(s.gated_composited, s.scalar_composited) << top;
     }
-    // A lane that stops (T < ert) right before a clear brick: terminated as the full march counts it.
-    const Volume clear_behind =
-        split_volume({29, 27, 40}, [](auto, auto, auto z) { return z >= 14 && z < 30; });
-    TfTable tf = step_tf(256, 0.3, 0.5, 0.6);
-    expect_gate_like_full(clear_behind, tf, "stop before clear", 0.2, {{0, 0}, {180, 0}, {20, 10}});
+    // Slow decay: 0.5 in a slab 60 voxels thick, so T crosses 1 / (4 fixed_scale) a factor 2 per sample and the
+    // open run's fixed-point value is still moving there (the stop rule's check of it decides).
+    const Volume thick = split_volume({29, 27, 80}, [](auto, auto, auto z) { return z >= 9 && z <= 70; }, 255);
+    TfTable half = faint_tf(256);
+    for (int i = 250; i < 256; ++i) half.alpha[i] = 0.5;
+    const GateStats s = expect_gate_like_full(thick, half, "thick slab", 0.05, {{0, 0}, {180, 0}});
+    EXPECT_LT(s.gated_composited, s.scalar_composited);
+}
+
+TEST(PacketGate, CountsARayThatStopsRightBeforeAClearBrickAsTerminated) {
+    // Clear (value 12, opacity 0) but for an opaque layer at z = 13 .. 15; the samples from z = 16 on lie in clear
+    // bricks (bricks of 8 cells). Along +z a ray's T falls below ert = 0.2 in the layer, so the full march terminates
+    // it at the next sample, in a clear brick, where the gated march's step is quiet: the stop test still runs there.
+    Volume layer = test::constant_volume({29, 27, 40}, 12.0);
+    for (std::int64_t z = 13; z <= 15; ++z)
+        for (std::int64_t i = 0; i < 29 * 27; ++i) layer.data[static_cast<std::size_t>(z * 29 * 27 + i)] = std::byte{255};
+    layer.data[0] = std::byte{0};  // a value range 0 .. 255
+    const TfTable tf = step_tf(256, 0.3, 0.5, 0.9);
+    HistogramEngine scalar(test::runtime(), layer, scalar_config());
+    HistogramSettings settings;
+    settings.ert = 0.2;
+    ASSERT_GT(scalar.compute(tf, settings, {{0, 0}})[0].terminated_rays, 0u);
+    expect_gate_like_full(layer, tf, "stop before clear", 0.2, {{0, 0}, {180, 0}, {20, 10}});
+}
+
+TEST(PacketGate, EqualsTheFullMarchWithOpaqueVoxelsBesideBrickFaces) {
+    // Clear (value 12) but for lines of voxels along each axis where the other two coordinates are 7 mod 16 (the last
+    // voxel of a brick before a face: the brick past the face holds no such voxel and is clear): a sample whose cell or
+    // voxel is assigned to the wrong brick takes a clear brick's code beside an opaque voxel.
+    const auto near_face = [](std::int64_t c) { return c % 16 == 7; };
+    const Volume bytes = split_volume({45, 41, 37}, [&](auto x, auto y, auto z) {
+        return !((near_face(x) && near_face(y)) || (near_face(y) && near_face(z)) || (near_face(x) && near_face(z)));
+    });
+    // Opacity from just above the clear value (12 of 0 .. 255): a sample that interpolates an opaque voxel at all has
+    // opacity > 0.
+    const TfTable tf = step_tf(256, 0.06, 0.2, 0.8);
+    for (VoxelType type : {VoxelType::UInt8, VoxelType::Int16})
+        expect_gate_like_full(type == VoxelType::UInt8 ? bytes : widened(bytes, type), tf,
+                              "face voxels type " + std::to_string(static_cast<int>(type)));
+    expect_gate_like_full(bytes, tf, "face voxels 16x1", 0.05, kViews, 1.0, 16);
 }
 
 TEST(PacketGate, EqualsTheFullMarchWhenItNeverFiresAndWithTfRows) {
