@@ -183,7 +183,9 @@ VisibilityInputs kernel_inputs(bool wide, bool nearest, int view, const KernelCo
 // variant 0: visibility.cl (the scalar kernel); 1: visibility_packet.cl as configured for CPU devices; 2: the packet
 // kernel without hardware gathers; 3: packets of 16 x 1 rays; 4: packets of 8 x 2 rays; 5: a 16 x 16 tile per item;
 // 6: the CPU configuration without the gate (KernelConfig::packet_gate_min_clear; cref.c's TF has no clear brick, so
-// the CPU rule leaves it off); 7: with the gate whatever the share of clear bricks (what it costs where it never fires).
+// the CPU rule leaves it off); 7: with the gate whatever the share of clear bricks (cref.c's TF has no entry of
+// opacity 0, so the host makes no class codes and 7 runs the march of 6; docs/performance.md has what the gate cost
+// there when it was forced on).
 KernelConfig variant_config(int variant) {
     KernelConfig config = default_kernel_config(runtime().info().type);
     config.packet_kernel = variant >= 1;

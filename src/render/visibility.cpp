@@ -75,8 +75,14 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     KernelConfig march_config = config;
     march_config.adaptive_march = adaptive;
     const bool packet = uses_packet_kernel(volume.volume(), march_config);
-    // The packet full march may skip the TF lookups of steps in clear bricks (the gate, uses_packet_gate).
-    const bool gate_candidate = packet && config.packet_gate_min_clear <= 1.0 && !in.alpha_prefix.empty();
+    // The packet full march may skip the TF lookups of steps in clear bricks (the gate, uses_packet_gate); no brick
+    // can be clear where every TF entry has opacity > 0 (no class codes made then, no visibility.cl program built).
+    const std::size_t prefix_row = static_cast<std::size_t>(in.launch.entries + 1);
+    const std::size_t code_rows = in.alpha_prefix.size() / prefix_row;  // alpha_prefix_table's rows
+    bool some_entry_clear = false;
+    for (std::size_t r = 0; r < code_rows; ++r)
+        some_entry_clear |= in.alpha_prefix[r * prefix_row + prefix_row - 1] < in.launch.entries;
+    const bool gate_candidate = packet && config.packet_gate_min_clear <= 1.0 && some_entry_clear;
     // The brick grid is built once per volume (DeviceVolume owns it); the full march without the gate reads neither
     // table.
     const std::shared_ptr<const BrickGrid> grid =
@@ -100,7 +106,6 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
     const cl::Buffer codes = adaptive || gate_candidate
                                  ? brick_class_codes(runtime, scalar_program, *grid, class_buffer, in)
                                  : input_buffer(runtime, nullptr, 0, "brick class codes");
-    const std::size_t code_rows = in.alpha_prefix.size() / static_cast<std::size_t>(in.launch.entries + 1);
     const bool gate = gate_candidate &&
                       uses_packet_gate(config, packet_gate_needs_share(config)
                                                    ? clear_share(runtime, codes, grid->brick_total() * code_rows)

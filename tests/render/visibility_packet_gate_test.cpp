@@ -73,12 +73,14 @@ TfTable ct_tf(int entries, double air) {
     return tf;
 }
 
-// Opacity > 0 everywhere, never close to 1: no brick is clear and T stays far from 0 (the gate never fires).
+// Opacity > 0 but for the lowest entry (so the host makes the class codes and runs the gate), never close to 1: on a
+// volume whose bricks each span several entries no brick is clear and T stays far from 0 (the gate never fires).
 TfTable faint_tf(int entries) {
     TfTable tf;
     tf.entries = entries;
     tf.alpha.resize(entries);
     for (int i = 0; i < entries; ++i) tf.alpha[i] = 0.004 + 0.02 * (i + 0.5) / entries;
+    tf.alpha[0] = 0.0;
     return tf;
 }
 
@@ -246,9 +248,12 @@ TEST(PacketGate, EqualsTheFullMarchWithOpaqueVoxelsBesideBrickFaces) {
 
 TEST(PacketGate, EqualsTheFullMarchWhenItNeverFiresAndWithTfRows) {
     const Volume bytes = split_volume({45, 37, 31}, [](auto x, auto y, auto) { return x + 2 * y < 40; });
-    const GateStats faint = expect_gate_like_full(bytes, faint_tf(256), "faint");
-    EXPECT_EQ(faint.gated_sampled, faint.samples);  // no clear brick, no final sums: every sample read
+    // Noise everywhere (no clear region): no brick is clear, no sums become final, every sample is read.
+    const Volume noise = split_volume({45, 37, 31}, [](auto, auto, auto) { return false; });
+    const GateStats faint = expect_gate_like_full(noise, faint_tf(256), "faint");
+    EXPECT_EQ(faint.gated_sampled, faint.samples);
     EXPECT_EQ(faint.gated_composited, faint.scalar_composited);
+    expect_gate_like_full(bytes, faint_tf(256), "faint, clear region");
     // Per slice: clear below 0.3 in every row (the union row), the opacity growing with depth; per view: one row
     // clear nearly everywhere, one never clear, one opaque.
     const ViewGeometry g = make_view_geometry(bytes, {0, 0}, 1.0, 1.0);
