@@ -5,7 +5,8 @@
    bitwise equal to that kernel's (tests/render/visibility_packet_test.cpp, visibility_packet_axis_test.cpp). Double
    accumulation only. What keeps a step cheap, each bitwise neutral: axis packets (views along x, y or z compute the
    across-axis part once), software pipelining of the gathers, the run log (closed runs stored, added to the histogram
-   in batches) and, for byte voxels, the fused value table. */
+   in batches), for byte voxels the fused value table and, where the host asks for it (VH_GATE, below), the gate:
+   steps in clear bricks or with final sums take no TF pair, and those in clear bricks of one bin read no voxel. */
 #include "vh_types.h"
 
 #include "vh_rays.h"
