@@ -6,7 +6,8 @@
    accumulation only. What keeps a step cheap, each bitwise neutral: axis packets (views along x, y or z compute the
    across-axis part once), software pipelining of the gathers, the run log (closed runs stored, added to the histogram
    in batches), for byte voxels the fused value table and, where the host asks for it (VH_GATE, below), the gate:
-   steps in clear bricks or with final sums take no TF pair, and those in clear bricks of one bin read no voxel. */
+   steps where each lane is in a clear brick or has final sums take no TF pair, and those where each is also in a
+   brick of one bin read no voxel. */
 #include "vh_types.h"
 
 #include "vh_rays.h"
