@@ -209,9 +209,9 @@ KernelConfig default_kernel_config(const std::string& device_type) {
         // at 0 % (docs/performance.md, "Adaptive marching").
         config.sums_only_min_clear = 0.4;
         // The packet full march's gate (a first TF) against the march without it (bench_adaptive BM_AdaptiveVsFull,
-        // bench_cref variants 6 and 7): 1.0-1.4x at 64-90 % of the bricks clear (CT volumes, bone TF), 0.8-1.0x where
-        // it never fires (cref.c's TF, no brick clear: the class codes' read per step) (docs/performance.md,
-        // "Adaptive marching and the count cache").
+        // bench_cref variants 6 and 7): 0.9-1.9x, median 1.3x, at 64-90 % of the bricks clear (CT volumes, bone TF),
+        // 0.82-1.08x forced on where it never fires (cref.c's TF, no brick clear); shares between not measured
+        // (docs/performance.md, "A first TF: the gate of the packet full march").
         config.packet_gate_min_clear = 0.6;
     }
     return config;
