@@ -5,7 +5,9 @@
    bitwise equal to that kernel's (tests/render/visibility_packet_test.cpp, visibility_packet_axis_test.cpp). Double
    accumulation only. What keeps a step cheap, each bitwise neutral: axis packets (views along x, y or z compute the
    across-axis part once), software pipelining of the gathers, the run log (closed runs stored, added to the histogram
-   in batches) and, for byte voxels, the fused value table. */
+   in batches), for byte voxels the fused value table and, where the host asks for it (VH_GATE, below), the gate:
+   steps where each lane is in a clear brick or has final sums take no TF pair, and those where each is also in a
+   brick of one bin read no voxel. */
 #include "vh_types.h"
 
 #include "vh_rays.h"
@@ -15,6 +17,23 @@
 #error "visibility_packet.cl needs double accumulation (the host selects it only then)"
 #endif
 
+/* The gate (docs/performance.md, "Adaptive marching and the count cache"): a step where no lane can change the sums
+   takes no TF pair and composites nothing; the sampling, the bins and the runs (the counts) go on. A lane cannot
+   change them where its sample lies in a brick clear for the TF (class code of brick_class_codes, visibility.cl: every
+   entry the brick's value range meets has opacity 0, so the pair is (0, 1) and compositing it changes no bit) or
+   where its sums are final (`done`: T < ert, stopped before its next sample; or, with ert = 0, the stop rule of
+   visibility_packet_sums.cl, proven there and in docs/semantics.md: T * fixed_scale < 1/4 and the open run's
+   fixed-point value the same at s and s + 5 T, so whichever of the later samples are composited, no bit of the
+   histogram changes). The brick of a sample is that of its cell (trilinear) or voxel (nearest): brick j holds the
+   range of voxels 8j .. 8j + 8, every voxel such a sample reads. VH_GATE 0: the march without the brick grid. */
+#ifndef VH_GATE
+#define VH_GATE 0
+#endif
+#if VH_GATE && !defined(VH_BRICK)
+#define VH_BRICK 8 /* cells per brick edge of the brick grid (kernels/brick_grid.cl) */
+#endif
+
+#include "vh_brick_codes.h"
 #include "vh_packet_lanes.h"
 
 /* Fused value table (byte voxels with the value table, one TF row per view): the TF pair of every voxel value,
@@ -148,13 +167,13 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
    termination and compositing follow in VH_STEP_END, exactly as in visibility.cl's march_ray. */
 #if VH_CLASS_LUT
 #define VH_CLASSIFY_STEP(VALUE_CLASS)                                                                              \
-    const lane_int entry = (VALUE_CLASS) & 0xffff, bin = ((VALUE_CLASS) >> 16) & 0xffff;
+    entry = (VALUE_CLASS) & 0xffff;                                                                                \
+    bin = ((VALUE_CLASS) >> 16) & 0xffff;
 #else
 #define VH_CLASSIFY_STEP(F)                                                                                        \
     const lane_float rel = (F) - lo;                                                                               \
-    const lane_int entry = classify_lanes(rel, entry_factor, span, entries - 1);                                   \
-    const lane_int bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift                                       \
-                                                : classify_lanes(rel, bin_factor, span, bins - 1);
+    entry = classify_lanes(rel, entry_factor, span, entries - 1);                                                  \
+    bin = launch->bin_shift >= 0 ? entry >> launch->bin_shift : classify_lanes(rel, bin_factor, span, bins - 1);
 #endif
 /* Software pipelining: iteration k samples step k and looks up its TF pair (the gathers' chain: voxel, value class,
    TF pair), then composites step k - 1 from the values held since the iteration before, so the chain of step k
@@ -167,16 +186,87 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
         held_bin = next_bin;                                                                                       \
         held_alpha = next_alpha;                                                                                   \
         held_keep = next_keep;                                                                                     \
+        held_quiet = next_quiet;                                                                                   \
     }
 #define VH_PIPELINE_STATE                                                                                          \
     lane_int held_bin = (lane_int)(0), next_bin = (lane_int)(0);                                                   \
     lane_real held_alpha = (lane_real)(0.0), held_keep = (lane_real)(0.0), next_alpha = held_alpha,               \
-              next_keep = held_keep;
+              next_keep = held_keep;                                                                               \
+    bool held_quiet = false, next_quiet = false; /* the gate: step takes no TF pair, composites nothing */
+
+#if VH_GATE
+/* Step k is quiet when no lane that samples it needs its TF pair (gate_quiet: lanes whose sample lies in a clear
+   brick, set by VH_GATE_AXIS / VH_GATE_CELLS for step k, or whose sums are final). */
+#define VH_GATE_STEP next_quiet = !lane_bits((first <= k) & (k <= last) & ~gate_quiet);
+/* After a composite, every 8th step (a lane found final later only composites a little longer): the lanes whose sums
+   are now final (T < ert; with ert = 0 the stop rule above). */
+#define VH_GATE_DONE                                                                                               \
+    if ((kc & 7) == 0) {                                                                                           \
+        done |= convert_int16(transmittance < ert);                                                                \
+        if (ert <= 0.0) {                                                                                          \
+            const lane_int tiny = composite & ~done & convert_int16(transmittance * fixed_scale < 0.25);           \
+            if (lane_bits(tiny)) {                                                                                 \
+                const lane_real run_end = run_sum + 5.0 * transmittance;                                           \
+                done |= tiny & convert_int16(convert_ulong16(run_sum * fixed_scale + 0.5) ==                       \
+                                             convert_ulong16(run_end * fixed_scale + 0.5));                        \
+            }                                                                                                      \
+        }                                                                                                          \
+        VH_GATE_MASKS                                                                                              \
+    }
+/* The lanes that need no TF pair at the current step, and those whose bin is also known (their brick's). */
+#define VH_GATE_MASKS                                                                                              \
+    gate_quiet = gate_clear | done;                                                                                \
+    gate_countable = gate_quiet & (gate_bin >= 0);
+/* Axis packets: the class codes of the lanes' bricks at along-axis cell (or voxel) index I, read when the brick
+   along the axis changes (the bricks across the axis are fixed per packet). */
+#define VH_GATE_AXIS(I)                                                                                            \
+    {                                                                                                              \
+        const int gate_j = min((I) / VH_BRICK, gate_axis_bricks - 1);                                              \
+        if (gate_j != gate_brick_j) {                                                                              \
+            gate_brick_j = gate_j;                                                                                 \
+            VH_GATE_CODES(gather_words(codes, (gate_cell + gate_axis_stride * gate_j) << 2))                       \
+        }                                                                                                          \
+    }
+/* Oblique packets: the class codes of the bricks of the lanes' cells (or voxels) IX, IY, IZ, each step. */
+#define VH_GATE_CELLS(IX, IY, IZ)                                                                                  \
+    VH_GATE_CODES(gather_words(codes, (min((IX) / VH_BRICK, nb.x - 1) +                                            \
+                                       nb.x * (min((IY) / VH_BRICK, nb.y - 1) + nb.y * min((IZ) / VH_BRICK, nb.z - 1)))  \
+                                          << 2))
+#define VH_GATE_CODES(CODE)                                                                                        \
+    {                                                                                                              \
+        const lane_int gate_code = (CODE);                                                                         \
+        gate_clear = (gate_code & VH_BRICK_CLEAR) != 0;                                                            \
+        gate_bin = (gate_code & VH_BRICK_BIN_MASK) - 1;                                                            \
+        VH_GATE_MASKS                                                                                              \
+    }
+/* Counting without sampling (VH_GATE_COUNT): step k needs no sample when every lane that samples it lies in a brick
+   of one bin (its samples' bin, gate_bin: the brick's range classifies to one bin) and needs no TF pair there (a
+   clear brick or final sums): its bin is the brick's, the TF pair is not needed, so the voxels are not read. The
+   caches of the axis packets are keyed by their voxel, cell or plane index, so a step that reads nothing leaves
+   them right. */
+#ifndef VH_GATE_COUNT
+#define VH_GATE_COUNT 1
+#endif
+#define VH_COUNT_ONLY                                                                                              \
+    (VH_GATE_COUNT && !lane_bits((first <= k) & (k <= last) & ~gate_countable))
+#define VH_COUNT_STEP                                                                                              \
+    entry = (lane_int)(0);                                                                                         \
+    bin = gate_bin;                                                                                                \
+    sampled -= popcount(lane_bits((first <= k) & (k <= last))); /* not read from the volume */
+#else
+#define VH_GATE_STEP
+#define VH_GATE_DONE
+#define VH_GATE_AXIS(I)
+#define VH_GATE_CELLS(IX, IY, IZ)
+#define VH_COUNT_ONLY 0
+#define VH_COUNT_STEP
+#endif
 
 /* The start of iteration k of the sample loop (for (k = k_lo; k <= k_hi + 1; ++k)): sampling of step k follows. */
 #define VH_STEP_BEGIN                                                                                              \
     if (k <= k_hi) {                                                                                               \
-        const double kk = (double)k + 0.5;
+        const double kk = (double)k + 0.5;                                                                         \
+        lane_int entry, bin;
 
 /* The end of iteration k: the TF pair of step k's entry (from its TF row), then step k - 1 composited. */
 #define VH_STEP_END                                                                                                \
@@ -186,7 +276,9 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
                     ? (__global const double*)(tf + (size_t)min(k, launch->tf_rows - 1) * entries)                \
                     : tf_row_ptr;                                                                                  \
             next_bin = bin;                                                                                        \
-            if (VH_FUSED_TF && fused_tf) {                                                                         \
+            VH_GATE_STEP                                                                                           \
+            if (next_quiet) {                                                                                      \
+            } else if (VH_FUSED_TF && fused_tf) {                                                                  \
                 next_alpha = gather_local_doubles(fused_tf, fused_pair);                                           \
                 next_keep = gather_local_doubles(fused_tf, fused_pair + 1);                                        \
             } else {                                                                                               \
@@ -218,10 +310,13 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
         live &= ~stopping;                                                                                         \
         terminated |= stopping;                                                                                    \
         composite &= ~stopping;                                                                                    \
-        const long16 composite_wide = convert_long16(composite);                                                   \
-        composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));      \
-        run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                                \
-        transmittance = select(transmittance, transmittance * keep, composite_wide);                               \
+        if (!held_quiet) {                                                                                         \
+            const long16 composite_wide = convert_long16(composite);                                               \
+            composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));  \
+            run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                            \
+            transmittance = select(transmittance, transmittance * keep, composite_wide);                           \
+            VH_GATE_DONE                                                                                           \
+        }                                                                                                          \
     }                                                                                                              \
     VH_HOLD_IF(VH_PIPELINE)
 
@@ -230,7 +325,7 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
 inline void march_packet(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
                          __global const VhView* v, const VhLaunch* launch, int a0, int b0, __local ulong* local_sum,
                          __local uint* local_count, __local ulong* local_extra, __local const double* fused_tf,
-                         double fixed_scale) {
+                         double fixed_scale, __global const int* brick_codes) {
     const int3 dims = (int3)(launch->dims[0], launch->dims[1], launch->dims[2]);
     const real3 upper = convert_real3(dims) - (real)0.5;
     const real3 step = view_vector(v->step, v->step_lo);
@@ -239,8 +334,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     int k_lo, k_hi;
     packet_rays(v, launch, a0, b0, step, upper, start_x, start_y, start_z, first_k, last_k, &k_lo, &k_hi);
     if (k_lo > k_hi) return;
-    /* Statistics as visibility.cl keeps them: samples classified from the volume (all of them: the packet kernel
-       is the full march) and samples that changed the sums (opacity > 0 on a live ray with T > 0). */
+    /* Statistics as visibility.cl keeps them: samples read from the volume (all of them, less those the gate counts
+       without sampling) and samples that changed the sums (opacity > 0 on a live ray with T > 0; with the gate, less
+       those of rays whose sums were final). */
     ulong sampled = 0, composited = 0;
     for (int l = 0; l < 16; ++l)
         if (first_k[l] <= last_k[l]) sampled += (ulong)(last_k[l] - first_k[l] + 1);
@@ -281,6 +377,23 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     RunLog run_log;
     run_log.size = 0;
 #endif
+#if VH_GATE
+    const int3 nb = brick_counts(dims);
+    __global const int* codes = brick_codes + (size_t)tf_row * ((size_t)nb.x * nb.y * nb.z); /* per-slice: union */
+    lane_int done = convert_int16(transmittance < ert), gate_clear = (lane_int)(0), gate_bin = (lane_int)(-1);
+    lane_int gate_quiet = done, gate_countable = (lane_int)(0);
+    /* axis packets: the lanes' brick across the axis (gate_cell), the bricks along it and their index stride */
+    lane_int gate_cell = (lane_int)(0);
+    int gate_brick_j = INT_MIN;
+    const int gate_axis_bricks = axis == VH_AXIS_X ? nb.x : axis == VH_AXIS_Y ? nb.y : nb.z;
+    const int gate_axis_stride = axis == VH_AXIS_X ? 1 : axis == VH_AXIS_Y ? nb.x : nb.x * nb.y;
+#define VH_GATE_ACROSS(IX, IY, IZ)                                                                                 \
+    gate_cell = (axis == VH_AXIS_X ? (lane_int)(0) : min((IX) / VH_BRICK, nb.x - 1)) +                             \
+                nb.x * ((axis == VH_AXIS_Y ? (lane_int)(0) : min((IY) / VH_BRICK, nb.y - 1)) +                     \
+                        nb.y * (axis == VH_AXIS_Z ? (lane_int)(0) : min((IZ) / VH_BRICK, nb.z - 1)));
+#else
+#define VH_GATE_ACROSS(IX, IY, IZ)
+#endif
 
 #if VH_NEAREST
     /* nearest_index: c >= -0.5 inside the box, so truncation is floor */
@@ -293,6 +406,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int cell = (axis == VH_AXIS_X ? (lane_int)(0) : ix) +
                               dims.x * ((axis == VH_AXIS_Y ? (lane_int)(0) : iy) +
                                         dims.y * (axis == VH_AXIS_Z ? (lane_int)(0) : iz));
+        VH_GATE_ACROSS(ix, iy, iz)
         int voxel_i = -1;
 #if VH_CLASS_LUT
         lane_int value_class = (lane_int)(0), fused_pair = (lane_int)(0);
@@ -302,6 +416,10 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            VH_GATE_AXIS(i)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             if (i != voxel_i) {
                 voxel_i = i;
                 const lane_int index = cell + axis_stride * i;
@@ -322,6 +440,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 fused_pair = voxel << 1;
             }
             VH_CLASSIFY_STEP(value_class)
+            }
             VH_STEP_END
         }
 #else
@@ -329,6 +448,10 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            VH_GATE_AXIS(i)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             if (i != voxel_i) {
                 voxel_i = i;
                 const lane_int index = cell + axis_stride * i;
@@ -339,6 +462,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 voxel_pair(volume, index, 0, count, &f, &unused);
             }
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
 #endif
@@ -350,11 +474,21 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_int iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);
             const lane_int iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);
             const lane_int index = ix + dims.x * (iy + dims.y * iz);
+            VH_GATE_CELLS(ix, iy, iz)
+#if VH_FUSED_TF
+            lane_int fused_pair = (lane_int)(0);
+#endif
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
 #if VH_PREFETCH
             prefetch_rows(volume, index + ahead, dims.x, count);
 #endif
 #if VH_CLASS_LUT
-            const lane_int voxel = voxel_int(volume, index, count), fused_pair = voxel << 1;
+            const lane_int voxel = voxel_int(volume, index, count);
+#if VH_FUSED_TF
+            fused_pair = voxel << 1;
+#endif
             const lane_int value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
             VH_CLASSIFY_STEP(value_class)
 #else
@@ -362,6 +496,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             voxel_pair(volume, index, 0, count, &f, &unused);
             VH_CLASSIFY_STEP(f)
 #endif
+            }
             VH_STEP_END
         }
     }
@@ -375,6 +510,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
     const lane_float wx_lo = convert_float16(ccx_lo - convert_double16(ix_lo)),
                      wy_lo = convert_float16(ccy_lo - convert_double16(iy_lo)),
                      wz_lo = convert_float16(ccz_lo - convert_double16(iz_lo));
+    VH_GATE_ACROSS(ix_lo, iy_lo, iz_lo)
     if (axis == VH_AXIS_Z) {
         /* The x-then-y interpolated values of the cell's two z planes are kept: a step that stays in the cell
            gathers nothing, a step into the next cell (either way) gathers the one new plane. */
@@ -386,6 +522,10 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const double ccz = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.z - 1));
             const int iz = min((int)ccz, top_cell.z);
             const float wz = (float)(ccz - (double)iz);
+            VH_GATE_AXIS(iz)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             if (iz != plane_iz) {
                 const lane_int base = cell + dims.x * dims.y * iz;
 #if VH_PREFETCH
@@ -408,6 +548,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             const lane_float f = mad((lane_float)(wz), plane1 - plane0, plane0);
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
     } else if (axis == VH_AXIS_Y) {
@@ -421,6 +562,10 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const double ccy = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.y - 1));
             const int iy = min((int)ccy, top_cell.y);
             const float wy = (float)(ccy - (double)iy);
+            VH_GATE_AXIS(iy)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             if (iy != line_iy) {
                 const lane_int base = cell + dims.x * iy;
 #if VH_PREFETCH
@@ -446,6 +591,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_float c0 = mad((lane_float)(wy), c10 - c00, c00), c1 = mad((lane_float)(wy), c11 - c01, c01);
             const lane_float f = mad(wz_lo, c1 - c0, c0);
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
     } else if (axis == VH_AXIS_X) {
@@ -461,6 +607,10 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const double ccx = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.x - 1));
             const int ix = min((int)ccx, top_cell.x);
             const lane_float wx = (lane_float)((float)(ccx - (double)ix));
+            VH_GATE_AXIS(ix)
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             const lane_int base = cell + ix;
             lane_float c000, c100, c010, c110, c001, c101, c011, c111;
 #if !defined(VH_VOXEL_FLOAT)
@@ -496,14 +646,25 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_float c0 = mad(wy_lo, c10 - c00, c00), c1 = mad(wy_lo, c11 - c01, c01);
             const lane_float f = mad(wz_lo, c1 - c0, c0);
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
     } else {
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
+#if VH_GATE
+            /* the cell trilinear_lanes samples (the same operations: one computation once inlined) */
+            VH_GATE_CELLS(min(convert_int16(clamp(cx, 0.0, (double)(dims.x - 1))), top_cell.x),
+                          min(convert_int16(clamp(cy, 0.0, (double)(dims.y - 1))), top_cell.y),
+                          min(convert_int16(clamp(cz, 0.0, (double)(dims.z - 1))), top_cell.z))
+#endif
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
             const lane_float f = trilinear_lanes(volume, cx, cy, cz, dims, top_cell, sx, sy, sz, count, ahead);
             VH_CLASSIFY_STEP(f)
+            }
             VH_STEP_END
         }
     }
@@ -523,11 +684,16 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
 
 /* Global size (W', H', V) in work-items of one item per group, each marching a VH_TILE_W x VH_TILE_H tile of rays in
    packets of VH_PACKET_W x VH_PACKET_H (the tile a whole number of packets); local histograms hold `bins` entries.
-   Arguments and outputs as visibility.cl's visibility_histogram. */
+   Arguments and outputs as visibility.cl's visibility_histogram; brick_codes (VH_GATE only) as there: a class code
+   per brick and TF row, one union row for per-slice tables. */
 __kernel void visibility_histogram_packet(__global const VOXEL_T* volume, __global const real2* tf,
                                           __global const ushort2* class_lut, __global const VhView* views,
                                           const VhLaunch launch, __global ulong* out_sum, __global ulong* out_count,
-                                          __global ulong* out_extra, __local ulong* local_sum,
+                                          __global ulong* out_extra,
+#if VH_GATE
+                                          __global const int* brick_codes,
+#endif
+                                          __local ulong* local_sum,
                                           __local uint* local_count, __local ulong* local_extra) {
     const int view = get_global_id(2);
     const int bins = launch.bins;
@@ -554,12 +720,15 @@ __kernel void visibility_histogram_packet(__global const VOXEL_T* volume, __glob
 #else
     __local const double* fused_tf = 0;
 #endif
+#if !VH_GATE
+    __global const int* brick_codes = 0;
+#endif
     const int a_tile = (int)get_global_id(0) * VH_TILE_W, b_tile = (int)get_global_id(1) * VH_TILE_H;
     for (int pb = 0; pb < VH_TILE_H; pb += VH_PACKET_H)
         for (int pa = 0; pa < VH_TILE_W; pa += VH_PACKET_W)
             if (a_tile + pa < launch.width && b_tile + pb < launch.height)
                 march_packet(volume, tf, class_lut, v, &launch, a_tile + pa, b_tile + pb, local_sum, local_count,
-                             local_extra, fused_tf, fixed_scale);
+                             local_extra, fused_tf, fixed_scale, brick_codes);
     __global ulong* view_sum = out_sum + (size_t)view * bins;
     __global ulong* view_count = out_count + (size_t)view * bins;
     for (int i = 0; i < bins; ++i) {

@@ -208,6 +208,11 @@ KernelConfig default_kernel_config(const std::string& device_type) {
         // (bench_adaptive BM_SumsOnlyRule): 1.15-1.16x at 43 % of the bricks clear, 1.2-3.3x at 55-90 %, 0.64-0.91x
         // at 0 % (docs/performance.md, "Adaptive marching").
         config.sums_only_min_clear = 0.4;
+        // The packet full march's gate (a first TF) against the march without it (bench_adaptive BM_AdaptiveVsFull,
+        // bench_cref variants 6 and 7): 0.9-1.9x, median 1.3x, at 64-90 % of the bricks clear (CT volumes, bone TF),
+        // 0.82-1.08x forced on where it never fires (cref.c's TF, no brick clear); shares between not measured
+        // (docs/performance.md, "A first TF: the gate of the packet full march").
+        config.packet_gate_min_clear = 0.6;
     }
     return config;
 }
