@@ -12,6 +12,7 @@
 #include "cl/kernel_config.hpp"
 #include "cl/program_build_child.hpp"
 #include "render/histogram_engine.hpp"
+#include "support/histogram_expect.hpp"
 #include "support/test_support.hpp"
 #include "tf/transfer_function.hpp"
 
@@ -39,12 +40,7 @@ BuildRun histograms_with(const ProgramBuildPolicy& policy) {
 }
 
 void expect_same(const std::vector<ViewHistogram>& a, const std::vector<ViewHistogram>& b) {
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t v = 0; v < a.size(); ++v) {
-        EXPECT_EQ(a[v].count, b[v].count) << "view " << v;
-        EXPECT_EQ(a[v].visibility_sum, b[v].visibility_sum) << "view " << v;
-        EXPECT_EQ(a[v].ray_opacity_sum, b[v].ray_opacity_sum) << "view " << v;
-    }
+    test::expect_same_histograms(a, b, "");
 }
 
 const std::vector<ViewHistogram>& reference() {

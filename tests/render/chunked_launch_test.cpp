@@ -12,6 +12,7 @@
 #include "render/view_geometry.hpp"
 #include "render/volume_renderer.hpp"
 #include "support/cl_fixture.hpp"
+#include "support/histogram_expect.hpp"
 #include "support/test_support.hpp"
 
 namespace vh {
@@ -35,14 +36,9 @@ TfTable varied_tf(int entries, int rows = 1, TfRows kind = TfRows::Single) {
     return t;
 }
 
-void expect_same(const std::vector<ViewHistogram>& a, const std::vector<ViewHistogram>& b, const std::string& what) {
-    ASSERT_EQ(a.size(), b.size()) << what;
-    for (std::size_t v = 0; v < a.size(); ++v) {
-        EXPECT_EQ(a[v].visibility_sum, b[v].visibility_sum) << what << ", view " << v;
-        EXPECT_EQ(a[v].count, b[v].count) << what << ", view " << v;
-        EXPECT_EQ(a[v].ray_opacity_sum, b[v].ray_opacity_sum) << what << ", view " << v;
-        EXPECT_EQ(a[v].terminated_rays, b[v].terminated_rays) << what << ", view " << v;
-    }
+void expect_same(const std::vector<ViewHistogram>& a, const std::vector<ViewHistogram>& b,
+                 const std::string& what) {
+    test::expect_same_histograms(a, b, what);
 }
 
 // Records what a computation reports.

@@ -10,6 +10,7 @@
 #include "render/visibility.hpp"
 #include "render/visibility_packet_sums.hpp"
 #include "support/cl_fixture.hpp"
+#include "support/histogram_expect.hpp"
 #include "support/test_support.hpp"
 
 namespace vh {
@@ -29,14 +30,9 @@ TfTable bump_tf(int entries, double cut) {
     return tf;
 }
 
-void expect_same(const std::vector<ViewHistogram>& a, const std::vector<ViewHistogram>& b, const std::string& what) {
-    ASSERT_EQ(a.size(), b.size()) << what;
-    for (std::size_t v = 0; v < a.size(); ++v) {
-        EXPECT_EQ(a[v].count, b[v].count) << what << " view " << v;
-        EXPECT_EQ(a[v].visibility_sum, b[v].visibility_sum) << what << " view " << v;
-        EXPECT_EQ(a[v].ray_opacity_sum, b[v].ray_opacity_sum) << what << " view " << v;
-        EXPECT_EQ(a[v].terminated_rays, b[v].terminated_rays) << what << " view " << v;
-    }
+void expect_same(const std::vector<ViewHistogram>& a, const std::vector<ViewHistogram>& b,
+                 const std::string& what) {
+    test::expect_same_histograms(a, b, what);
 }
 
 TEST(CountCache, ASecondTfReusesTheCountsAndEqualsTheCountingMarchBitForBit) {

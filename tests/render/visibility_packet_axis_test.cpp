@@ -15,6 +15,7 @@
 
 #include "render/histogram_engine.hpp"
 #include "support/cl_fixture.hpp"
+#include "support/histogram_expect.hpp"
 #include "support/test_support.hpp"
 
 namespace vh {
@@ -84,16 +85,8 @@ KernelConfig packet_config(int width = 0, int tile_width = 0, int tile_height = 
 
 void expect_same(const std::vector<ViewHistogram>& scalar, const std::vector<ViewHistogram>& packet,
                  const std::string& what) {
-    ASSERT_EQ(scalar.size(), packet.size()) << what;
-    for (std::size_t v = 0; v < scalar.size(); ++v) {
-        std::uint64_t samples = 0;
-        for (std::uint64_t c : scalar[v].count) samples += c;
-        ASSERT_GT(samples, 0u) << what << " view " << v;
-        EXPECT_EQ(scalar[v].count, packet[v].count) << what << " view " << v;
-        EXPECT_EQ(scalar[v].visibility_sum, packet[v].visibility_sum) << what << " view " << v;
-        EXPECT_EQ(scalar[v].ray_opacity_sum, packet[v].ray_opacity_sum) << what << " view " << v;
-        EXPECT_EQ(scalar[v].terminated_rays, packet[v].terminated_rays) << what << " view " << v;
-    }
+    test::expect_every_view_sampled(scalar, what);
+    test::expect_same_histograms(scalar, packet, what);
 }
 
 struct March {

@@ -17,6 +17,7 @@
 
 #include "render/histogram_engine.hpp"
 #include "support/cl_fixture.hpp"
+#include "support/histogram_expect.hpp"
 #include "support/test_support.hpp"
 
 namespace vh {
@@ -47,16 +48,8 @@ KernelConfig packet_config(bool gate, int width = 4) {
 
 void expect_same(const std::vector<ViewHistogram>& expected, const std::vector<ViewHistogram>& actual,
                  const std::string& what) {
-    ASSERT_EQ(expected.size(), actual.size()) << what;
-    for (std::size_t v = 0; v < expected.size(); ++v) {
-        std::uint64_t samples = 0;
-        for (std::uint64_t c : expected[v].count) samples += c;
-        ASSERT_GT(samples, 0u) << what << " view " << v;
-        EXPECT_EQ(expected[v].count, actual[v].count) << what << " view " << v;
-        EXPECT_EQ(expected[v].visibility_sum, actual[v].visibility_sum) << what << " view " << v;
-        EXPECT_EQ(expected[v].ray_opacity_sum, actual[v].ray_opacity_sum) << what << " view " << v;
-        EXPECT_EQ(expected[v].terminated_rays, actual[v].terminated_rays) << what << " view " << v;
-    }
+    test::expect_every_view_sampled(expected, what);
+    test::expect_same_histograms(expected, actual, what);
 }
 
 // Bone/soft tissue as bench_adaptive's: 0 below `air`, a soft bump, an opaque-ish bone ramp (the gate fires in air).
