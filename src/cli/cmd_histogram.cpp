@@ -16,6 +16,7 @@
 #include "render/histogram_run.hpp"
 #include "render/view_geometry.hpp"
 #include "render/slab_visibility.hpp"
+#include "tf/tf_table_file.hpp"
 
 namespace vh::cli {
 
@@ -86,7 +87,7 @@ void run_histogram_slab_split(const HistogramOptions& o, const dist::World& worl
     const auto t_compute = Clock::now();
     dist::SlabSplitStats stats;
     std::vector<ViewHistogram> histograms = dist::compute_slabs_across_ranks(
-        world, runtime, std::move(volume), config, sample_table(tf, settings.tf_entries, range.first, range.second),
+        world, runtime, std::move(volume), config, tf_table_for_run(o.tf, tf, settings.tf_entries, range.first, range.second),
         settings, range, views, slabs, &stats);
     const double compute_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_compute).count();
     if (!world.is_root()) return;  // rank 0 alone writes
@@ -125,8 +126,9 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
         const auto t_compute = std::chrono::steady_clock::now();
         HistogramRun run = make_histogram_run(
             volume, settings, range, runtime.description(), tf.source,
-            slab_histograms(world, runtime, volume, config, sample_table(tf, settings.tf_entries, range.first, range.second),
-                            settings, views, slabs, progress.get()));
+            slab_histograms(world, runtime, volume, config,
+                            tf_table_for_run(o.tf, tf, settings.tf_entries, range.first, range.second), settings, views,
+                            slabs, progress.get()));
         const double compute_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compute).count();
         if (progress) progress->finish();
@@ -143,7 +145,7 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     }
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(settings);
-    const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
+    const TfTable table = tf_table_for_run(o.tf, tf, settings.tf_entries, lo, hi);
     const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
     const ViewGeometry g = make_view_geometry(volume, views.front(), settings.step, settings.ray_spacing);
     // Under mpirun rank 0 alone shows progress (of its own block of views).

@@ -102,15 +102,27 @@ std::optional<TfTable> read_tf_table_if_present(const std::string& path) {
     return doc ? tf_table_from_json(*doc, path) : std::nullopt;
 }
 
+namespace {
+
+TfTable with_entries(TfTable table, const std::string& path, int entries) {
+    if (table.entries != entries)
+        throw UsageError(path + ": its table has " + std::to_string(table.entries) + " entries but --tf-entries is " +
+                         std::to_string(entries));
+    return table;
+}
+
+}  // namespace
+
 TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi, double reference_step) {
-    if (auto table = read_tf_table_if_present(path)) {
-        if (table->entries != entries)
-            throw UsageError(path + ": its table has " + std::to_string(table->entries) +
-                             " entries but --tf-entries is " + std::to_string(entries));
-        return *table;
-    }
+    if (auto table = read_tf_table_if_present(path)) return with_entries(std::move(*table), path, entries);
     TransferFunction tf = read_transfer_function(path);
     tf.reference_step = reference_step;
+    return sample_table(tf, entries, lo, hi);
+}
+
+TfTable tf_table_for_run(const std::string& path, const TransferFunction& tf, int entries, double lo, double hi) {
+    if (!path.empty())
+        if (auto table = read_tf_table_if_present(path)) return with_entries(std::move(*table), path, entries);
     return sample_table(tf, entries, lo, hi);
 }
 

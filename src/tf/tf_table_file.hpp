@@ -20,6 +20,9 @@ void write_tf_table_file(const TfTable& table, const TransferFunction& colors, c
 // sampled at `entries` entries over [lo, hi] (`reference_step`: the volume's min spacing, for a TF whose opacities
 // are per a unit distance; 0 = none known). Throws InputError / UsageError naming the file.
 TfTable read_tf_table_file(const std::string& path, int entries, double lo, double hi, double reference_step = 0.0);
+// The table a run uses for the TF file `path` (empty: none) already read as `tf`: the file's exact "table" when it
+// has one (entries must equal `entries`), else `tf` sampled at `entries` entries over [lo, hi].
+TfTable tf_table_for_run(const std::string& path, const TransferFunction& tf, int entries, double lo, double hi);
 // The same from parsed JSON (nullopt when it has no "table").
 std::optional<TfTable> tf_table_from_json(const nlohmann::json& doc, const std::string& what);
 // The exact "table" of a JSON TF file, or nullopt when `path` is not such a file (another TF format, FILE#NAME,

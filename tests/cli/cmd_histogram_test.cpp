@@ -116,6 +116,28 @@ TEST(HistogramCli, BadInputFailsCleanly) {
     expect_clean_failure("histogram data/neghip.nhdr --device no-such-device", "no-such-device", "");
 }
 
+// The result TF of `optimize` carries its exact table (a per-slice table for the depth heuristic): `histogram --tf`
+// on it computes from that table, so it reproduces the result histogram optimize reported, to the last bit. It read
+// the TF's control points before (a difference of up to 0.031 in a bin's visibility).
+TEST(HistogramCli, AnOptimizedTfReproducesTheResultHistogram) {
+    const auto dir = test::temp_dir("hist-optimized");
+    const std::string tf = (dir / "o.json").string(), prefix = (dir / "h").string();
+    const Result opt = run("optimize data/neghip.nhdr --method heuristic --interval 0.4 0.6 --scale 2 -o " + tf +
+                               " --histograms " + prefix, dir);
+    ASSERT_EQ(opt.status, 0) << opt.err;
+    ASSERT_TRUE(nlohmann::json::parse(test::read_file(tf)).contains("table"));
+    const Result hist = run("histogram data/neghip.nhdr --tf " + tf + " --json " + (dir / "again.json").string(), dir);
+    ASSERT_EQ(hist.status, 0) << hist.err;
+    const auto result = nlohmann::json::parse(test::read_file(prefix + ".result.json"));
+    const auto again = nlohmann::json::parse(test::read_file(dir / "again.json"));
+    ASSERT_EQ(result["views"].size(), 1u);
+    ASSERT_EQ(again["views"].size(), 1u);
+    ASSERT_EQ(result["views"][0]["visibility"].size(), 32u);  // optimize's histograms carry the means alone
+    EXPECT_EQ(result["views"][0]["visibility"], again["views"][0]["visibility"]);
+    // A table of other entries than --tf-entries is refused, naming the file.
+    expect_clean_failure("histogram data/neghip.nhdr --tf " + tf + " --tf-entries 128", "o.json", "entries");
+}
+
 // 65536 bins need more local memory per work-group than a CPU device has (PoCL: 512 KiB): PoCL aborts the process
 // inside clEnqueueNDRangeKernel, so the launch must refuse first, with one line naming the kernel and the bins.
 TEST(HistogramCli, BinsBeyondTheDevicesLocalMemoryFailCleanly) {
