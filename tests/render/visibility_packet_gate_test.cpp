@@ -143,34 +143,13 @@ Volume split_volume(std::array<std::int64_t, 3> dims, Clear clear, int clear_val
     return v;
 }
 
-Volume widened(const Volume& bytes, VoxelType type) {
-    Volume out = bytes;
-    out.type = type;
-    out.data.assign(static_cast<std::size_t>(bytes.voxel_count()) * voxel_size(type), std::byte{0});
-    for (std::int64_t i = 0; i < bytes.voxel_count(); ++i) {
-        const int v = std::to_integer<int>(bytes.data[static_cast<std::size_t>(i)]);
-        std::byte* at = out.data.data() + i * static_cast<std::int64_t>(voxel_size(type));
-        if (type == VoxelType::UInt16) {
-            const auto x = static_cast<std::uint16_t>(v * 257);
-            std::memcpy(at, &x, 2);
-        } else if (type == VoxelType::Int16) {
-            const auto x = static_cast<std::int16_t>(v * 100 - 9000);
-            std::memcpy(at, &x, 2);
-        } else {
-            const float x = static_cast<float>(v) / 7.0f;
-            std::memcpy(at, &x, 4);
-        }
-    }
-    return out;
-}
-
 TEST(PacketGate, EqualsTheFullMarchWhereAPacketStraddlesClearAndOpaqueBricks) {
     // Clear where x + 2y < 40 (an oblique boundary: the packets along it have lanes in clear bricks and lanes in
     // bricks that are not), noise elsewhere; the TF is 0 below 0.3 (the clear value 12 is 0.05).
     const Volume bytes = split_volume({45, 37, 31}, [](auto x, auto y, auto) { return x + 2 * y < 40; });
     const TfTable tf = step_tf(256, 0.3, 0.7, 0.15);
     for (VoxelType type : {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32}) {
-        const GateStats s = expect_gate_like_full(type == VoxelType::UInt8 ? bytes : widened(bytes, type), tf,
+        const GateStats s = expect_gate_like_full(type == VoxelType::UInt8 ? bytes : test::widened(bytes, type), tf,
                                                   "straddle type " + std::to_string(static_cast<int>(type)));
         // The packets wholly inside the clear part (one bin there) were counted without reading their samples.
         EXPECT_LT(s.gated_sampled, s.samples) << static_cast<int>(type);  // measured 94 %
@@ -234,7 +213,7 @@ TEST(PacketGate, EqualsTheFullMarchWithOpaqueVoxelsBesideBrickFaces) {
     // opacity > 0.
     const TfTable tf = step_tf(256, 0.06, 0.2, 0.8);
     for (VoxelType type : {VoxelType::UInt8, VoxelType::Int16})
-        expect_gate_like_full(type == VoxelType::UInt8 ? bytes : widened(bytes, type), tf,
+        expect_gate_like_full(type == VoxelType::UInt8 ? bytes : test::widened(bytes, type), tf,
                               "face voxels type " + std::to_string(static_cast<int>(type)));
     expect_gate_like_full(bytes, tf, "face voxels 16x1", 0.05, kViews, 1.0, 16);
 }

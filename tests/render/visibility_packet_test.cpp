@@ -22,28 +22,6 @@ namespace {
 
 const Volume& dataset(const std::string& relative) { return test::cached_volume(relative); }
 
-// The voxels of a uint8 volume stored as `type` (v * 257 for uint16, v * 100 - 9000 for int16, v / 7 for float).
-Volume widened(const Volume& bytes, VoxelType type) {
-    Volume out = bytes;
-    out.type = type;
-    out.data.assign(static_cast<std::size_t>(bytes.voxel_count()) * voxel_size(type), std::byte{0});
-    for (std::int64_t i = 0; i < bytes.voxel_count(); ++i) {
-        const int v = std::to_integer<int>(bytes.data[static_cast<std::size_t>(i)]);
-        std::byte* at = out.data.data() + i * static_cast<std::int64_t>(voxel_size(type));
-        if (type == VoxelType::UInt16) {
-            const std::uint16_t x = static_cast<std::uint16_t>(v * 257);
-            std::memcpy(at, &x, 2);
-        } else if (type == VoxelType::Int16) {
-            const std::int16_t x = static_cast<std::int16_t>(v * 100 - 9000);
-            std::memcpy(at, &x, 2);
-        } else {
-            const float x = static_cast<float>(v) / 7.0f;
-            std::memcpy(at, &x, 4);
-        }
-    }
-    return out;
-}
-
 TfTable structured_tf(int entries) {
     TfTable tf;
     tf.entries = entries;
@@ -106,7 +84,7 @@ TEST(PacketKernel, EqualsTheScalarKernelOnTheShippedVolumes) {
 TEST(PacketKernel, EqualsTheScalarKernelOnEveryVoxelType) {
     const Volume& bytes = dataset("data/neghip.nhdr");
     for (VoxelType type : {VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32})
-        expect_packet_like_scalar(widened(bytes, type), "neghip as " + std::to_string(static_cast<int>(type)), 1.3,
+        expect_packet_like_scalar(test::widened(bytes, type), "neghip as " + std::to_string(static_cast<int>(type)), 1.3,
                                   kViews);
 }
 
@@ -125,7 +103,7 @@ TEST(PacketKernel, EqualsTheScalarKernelOnThinAndTinyVolumes) {
         for (std::size_t i = 0; i < volume.data.size(); ++i) volume.data[i] = std::byte(static_cast<unsigned char>(i * 37 % 251));
         const std::string name = std::to_string(dims[0]) + "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]);
         expect_packet_like_scalar(volume, name, 0.3, {{0, 0}, {37, 23}, {90, 0}});
-        expect_packet_like_scalar(widened(volume, VoxelType::UInt16), name + " u16", 0.3, {{37, 23}});
+        expect_packet_like_scalar(test::widened(volume, VoxelType::UInt16), name + " u16", 0.3, {{37, 23}});
     }
 }
 

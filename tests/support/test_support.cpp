@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -94,6 +95,27 @@ Volume constant_volume(std::array<std::int64_t, 3> dims, double value, std::arra
     v.type = VoxelType::UInt8;
     v.data.assign(static_cast<std::size_t>(dims[0] * dims[1] * dims[2]), std::byte{static_cast<unsigned char>(value)});
     return v;
+}
+
+Volume widened(const Volume& bytes, VoxelType type) {
+    Volume out = bytes;
+    out.type = type;
+    out.data.assign(static_cast<std::size_t>(bytes.voxel_count()) * voxel_size(type), std::byte{0});
+    for (std::int64_t i = 0; i < bytes.voxel_count(); ++i) {
+        const int v = std::to_integer<int>(bytes.data[static_cast<std::size_t>(i)]);
+        std::byte* at = out.data.data() + i * static_cast<std::int64_t>(voxel_size(type));
+        if (type == VoxelType::UInt16) {
+            const std::uint16_t x = static_cast<std::uint16_t>(v * 257);
+            std::memcpy(at, &x, 2);
+        } else if (type == VoxelType::Int16) {
+            const std::int16_t x = static_cast<std::int16_t>(v * 100 - 9000);
+            std::memcpy(at, &x, 2);
+        } else {
+            const float x = static_cast<float>(v) / 7.0f;
+            std::memcpy(at, &x, 4);
+        }
+    }
+    return out;
 }
 
 }  // namespace vh::test

@@ -43,6 +43,10 @@ pid_t spawn_vishist(const std::vector<std::string>& args, const std::filesystem:
 // A uint8 volume of dims n with every voxel = value (spacing s).
 Volume constant_volume(std::array<std::int64_t, 3> dims, double value, std::array<double, 3> spacing = {1, 1, 1});
 
+// The voxels of a uint8 volume stored as `type` (v * 257 for uint16, v * 100 - 9000 for int16, v / 7 for float):
+// the same scene in every voxel type, for the tests that run a march on each.
+Volume widened(const Volume& bytes, VoxelType type);
+
 }  // namespace vh::test
 
 #define VISHIST_REQUIRE_DATASETS()                                                                          \
