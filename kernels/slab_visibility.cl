@@ -9,12 +9,6 @@
 
 #include "vh_rays.h"
 #include "vh_sampling.h"
-#ifndef VH_CLASS_LUT
-#define VH_CLASS_LUT 0
-#endif
-#ifndef VH_LUT_OFFSET
-#define VH_LUT_OFFSET 0
-#endif
 
 /* Per ray: reals T, opacity (1 - T tracked while small, float kernels), opacity compensation, run compensation, run
    sum, incoming opacity (restart mode, double); ints run bin, run count, live, terminated. */

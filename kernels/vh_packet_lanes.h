@@ -4,13 +4,8 @@
 #ifndef VH_PACKET_LANES_H
 #define VH_PACKET_LANES_H
 
-/* The packet kernels' build options (kernel_config.cpp, visibility_packet_build_options), with their defaults. */
-#ifndef VH_CLASS_LUT
-#define VH_CLASS_LUT 0 /* 1: nearest sampling of integer voxels; (entry, bin) of every voxel value from a table */
-#endif
-#ifndef VH_LUT_OFFSET
-#define VH_LUT_OFFSET 0 /* added to a voxel value to index the table (32768 for short) */
-#endif
+/* The packet kernels' own build options (kernel_config.cpp, visibility_packet_build_options), with their defaults
+   (the value-table ones are in vh_sampling.h). */
 #ifndef VH_PACKET_W
 #define VH_PACKET_W 16 /* lanes of a packet along a; VH_PACKET_W * VH_PACKET_H == 16 */
 #endif

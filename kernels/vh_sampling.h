@@ -3,6 +3,14 @@
 #ifndef VH_SAMPLING_H
 #define VH_SAMPLING_H
 
+/* The value-table build options of every march (kernel_config.cpp), with their defaults, once. */
+#ifndef VH_CLASS_LUT
+#define VH_CLASS_LUT 0 /* 1: nearest sampling of integer voxels; (entry, bin) of every voxel value from a table */
+#endif
+#ifndef VH_LUT_OFFSET
+#define VH_LUT_OFFSET 0 /* added to a voxel value to index the table (32768 for short) */
+#endif
+
 #pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
 /* Every a*b + c below is two roundings, never a fused multiply-add, on every device: sample positions and
    classification follow one documented rule (docs/semantics.md, "Exact rounding"; render/sample_rule.hpp), which

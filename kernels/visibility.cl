@@ -5,12 +5,6 @@
 #include "vh_brick_codes.h"
 #include "vh_rays.h"
 #include "vh_sampling.h"
-#ifndef VH_CLASS_LUT
-#define VH_CLASS_LUT 0 /* 1: nearest sampling of integer voxels; (entry, bin) of every voxel value from a table */
-#endif
-#ifndef VH_LUT_OFFSET
-#define VH_LUT_OFFSET 0 /* added to a voxel value to index the table (32768 for short) */
-#endif
 #ifndef VH_SHARED_LOCAL
 #define VH_SHARED_LOCAL 1 /* 1: work-items of a group share the local histogram (atomics); 0: one item per group */
 #endif
