@@ -1,6 +1,8 @@
 // Device selection, context/queue creation and program building for vishist's OpenCL kernels.
 #include "cl/cl_runtime.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
@@ -136,6 +138,32 @@ std::string inline_kernel_includes(const std::string& source,
     return out;
 }
 
+namespace {
+
+// The build log on one line (the CLI prints one line per error): runs of white space, newlines included, become one
+// space.
+std::string one_line(const std::string& text) {
+    std::string out;
+    for (const char c : text) {
+        const bool space = std::isspace(static_cast<unsigned char>(c)) != 0;
+        if (space && (out.empty() || out.back() == ' ')) continue;
+        out += space ? ' ' : c;
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    return out.empty() ? "(empty)" : out;
+}
+
+// Why a build fails under `ulimit -f`: PoCL writes every program it compiles (the kernel library it links) to files,
+// so a file-size limit below those files fails the build itself, with a log that does not say so.
+std::string file_size_limit_note() {
+    rlimit limit{};
+    if (::getrlimit(RLIMIT_FSIZE, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return "";
+    return " under a file-size limit of " + std::to_string(limit.rlim_cur / 1024) +
+           " KiB (ulimit -f; the OpenCL compiler writes the programs it builds to files: raise the limit)";
+}
+
+}  // namespace
+
 cl::Program build_program_source(const ClRuntime& runtime, const std::string& source, const std::string& options,
                                  const std::string& what) {
     cl::Program program;
@@ -149,8 +177,9 @@ cl::Program build_program_source(const ClRuntime& runtime, const std::string& so
         } catch (const cl::Error&) {
             log = "(no build log)";
         }
-        throw ClError("clBuildProgram(" + what + ", \"" + options + "\"): build log:\n" + log + "\n", e.err(),
-                      runtime.description());
+        throw ClError("clBuildProgram(" + what + ", \"" + options + "\")" + file_size_limit_note() +
+                          ": build log: " + one_line(log),
+                      e.err(), runtime.description());
     }
     return program;
 }

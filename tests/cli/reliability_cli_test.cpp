@@ -92,6 +92,20 @@ TEST(ReliabilityCli, FullFileSystemFailsCleanlyAndKeepsTheOldFile) {
     EXPECT_EQ(names_in(dir), (std::vector<std::string>{"goal.json", "h.json", "stderr.txt", "stdout.txt"}));
 }
 
+TEST(ReliabilityCli, ADeviceCommandUnderAFileSizeLimitSaysTheLimitInOneLine) {
+    const auto dir = test::temp_dir("rel-fsize-build");
+    // A fresh PoCL cache and no program cache, so the kernels must be compiled, and PoCL cannot write what it compiles
+    // under 16 KiB: the build fails, and the user must learn why in one line.
+    const std::string env = "POCL_CACHE_DIR='" + (dir / "pocl").string() + "' VISHIST_PROGRAM_CACHE=off";
+    const Result r = run(kSmall + " --json " + (dir / "h.json").string(), dir, "ulimit -f 16 && " + env);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_EQ(error_lines(r.err), 1) << r.err;
+    const std::string error = r.err.substr(std::min(r.err.find("vishist: error:"), r.err.size()));
+    EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 1) << r.err;  // the build log too is on that line
+    EXPECT_NE(r.err.find("under a file-size limit of 16 KiB (ulimit -f"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "h.json"));
+}
+
 TEST(ReliabilityCli, UnwritableFolderFailsCleanly) {
     const auto dir = test::temp_dir("rel-ro");
     fs::create_directories(dir / "ro");
