@@ -178,9 +178,10 @@ BENCHMARK(BM_AdaptiveVsFull)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(5);
-// The 72-view sweep (one TF over all views in one compute): the first sweep on an engine with the CPU default
-// configuration counts (the packet kernel's full march: the time before), the same sweep again finds the counts
-// cached and runs the sums-only march (after; bitwise checked). One round each (a sweep of ct512 takes minutes).
+// The 72-view sweep (one TF over all views in one compute), three times, bitwise checked: visibility.cl's full march
+// (the full march when issue 11 was filed: the time before), the first sweep on an engine with the CPU default
+// configuration (the packet full march with the gate; it counts: a first TF), the same sweep again (the counts
+// cached: the sums-only march, a second TF). One round each (a sweep of ct512 takes minutes).
 void BM_SweepCountCache(benchmark::State& state) {
     const std::vector<Dataset> all = datasets();
     if (state.range(0) >= static_cast<long>(all.size())) {
@@ -192,12 +193,20 @@ void BM_SweepCountCache(benchmark::State& state) {
     const std::vector<View> views = view_sweep(static_cast<int>(state.range(1)), 20.0);
     KernelConfig config = default_kernel_config(runtime().info().type);
     config.sums_only_min_clear = 0.0;
-    HistogramEngine engine(upload_volume(runtime(), volume_of(d)), config);
+    const auto device = upload_volume(runtime(), volume_of(d));
+    HistogramEngine engine(device, config);
+    KernelConfig scalar_config = config;
+    scalar_config.packet_kernel = false;
+    scalar_config.count_cache = false;
+    HistogramEngine scalar_engine(device, scalar_config);
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
     engine.compute(tf, settings, {{37, 23}});  // program builds and the brick grid, outside the timings
-    double first_s = 0, second_s = 0;
+    scalar_engine.compute(tf, settings, {{37, 23}});
+    double scalar_s = 0, first_s = 0, second_s = 0;
     bool equal = true, cached = false;
     for (auto _ : state) {
+        const auto ts = Clock::now();
+        const auto scalar = scalar_engine.compute(tf, settings, views);
         const auto t0 = Clock::now();
         const auto first = engine.compute(tf, settings, views);
         const auto t1 = Clock::now();
@@ -205,11 +214,16 @@ void BM_SweepCountCache(benchmark::State& state) {
         const auto t2 = Clock::now();
         cached = engine.last_timing().counts_cached;
         for (std::size_t v = 0; v < views.size(); ++v)
-            equal = equal && first[v].visibility_sum == second[v].visibility_sum && first[v].count == second[v].count;
+            equal = equal && first[v].visibility_sum == second[v].visibility_sum && first[v].count == second[v].count &&
+                    scalar[v].visibility_sum == first[v].visibility_sum && scalar[v].count == first[v].count;
+        scalar_s = std::chrono::duration<double>(t0 - ts).count();
         first_s = std::chrono::duration<double>(t1 - t0).count();
         second_s = std::chrono::duration<double>(t2 - t1).count();
     }
+    state.counters["scalar_full_s"] = scalar_s;
     state.counters["counting_s"] = first_s;
+    state.counters["first/scalar"] = scalar_s / first_s;
+    state.counters["cached/scalar"] = scalar_s / second_s;
     state.counters["cached_s"] = second_s;
     state.counters["speedup"] = first_s / second_s;
     state.counters["bitwise_equal"] = equal && cached ? 1 : 0;
