@@ -2,7 +2,8 @@
    local fixed-point histograms and flush them into per-view global bins with integer atomics (order-independent). */
 #include "vh_types.h"
 
-#include "vh_brick_codes.h"
+#include "vh_brick_march.h"
+#include "vh_ray_march.h"
 #include "vh_rays.h"
 #include "vh_sampling.h"
 #ifndef VH_SHARED_LOCAL
@@ -25,93 +26,23 @@ inline void flush_run(__local ulong* local_sum, __local uint* local_count, int b
     LOCAL_ADD_U32(&local_count[bin], count);
 }
 
-#ifndef VH_ADAPTIVE
-#define VH_ADAPTIVE 0 /* 1: the brick grid decides where to sample and composite (docs/semantics.md, Adaptive marching) */
-#endif
-#ifndef VH_BRICK
-#define VH_BRICK 8 /* cells per brick edge of the brick grid (kernels/brick_grid.cl) */
-#endif
 #ifndef VH_SUMS_ONLY
 #define VH_SUMS_ONLY 0 /* 1 (with VH_ADAPTIVE): the counts come from a count cache; only the sums are made */
 #endif
-
-/* What one ray carries from sample to sample. */
-typedef struct RayState {
-    real transmittance;
-#if !VH_DOUBLE
-    real opacity; /* 1 - T tracked directly while small, where T itself would lose the tiny decrements */
-    real opacity_carry, run_carry; /* Kahan compensation: long runs of tiny visibilities stay exact */
-#endif
-    real run_sum;
-    uint run_count;
-    int run_bin;
-    bool live, terminated;
-    uint sampled, composited; /* samples classified from the volume, samples that changed the sums (statistics) */
-} RayState;
 
 /* n samples of bin `bin` join the current run, or end it and start the next. */
 inline void add_to_run(RayState* s, int bin, uint n, __local ulong* local_sum, __local uint* local_count,
                        real fixed_scale) {
     if (bin != s->run_bin) {
         if (s->run_bin >= 0) flush_run(local_sum, local_count, s->run_bin, s->run_sum, s->run_count, fixed_scale);
-        s->run_bin = bin;
-        s->run_sum = 0.0;
-        s->run_count = 0;
-#if !VH_DOUBLE
-        s->run_carry = 0.0f;
-#endif
+        restart_run(s, bin);
     }
     s->run_count += n;
-}
-
-/* Front-to-back compositing of one sample whose corrected opacity is alpha.x > 0 (1 - it in alpha.y). */
-inline void composite(RayState* s, real2 alpha) {
-    const real visibility = s->transmittance * alpha.x;
-    ++s->composited;
-#if VH_DOUBLE
-    s->run_sum += visibility;
-    s->transmittance *= alpha.y;
-#else
-    {
-        const real y = visibility - s->run_carry, t = s->run_sum + y;
-        s->run_carry = (t - s->run_sum) - y;
-        s->run_sum = t;
-    }
-    if (s->opacity < 0.5f) {
-        const real y = visibility - s->opacity_carry, t = s->opacity + y;
-        s->opacity_carry = (t - s->opacity) - y;
-        s->opacity = t;
-        s->transmittance = 1.0f - s->opacity;
-    } else {
-        s->transmittance *= alpha.y;
-    }
-#endif
-}
-
-/* (entry, bin) of a sample value relative to lo. */
-inline int2 value_classes(float rel, const VhLaunch* launch, float inverse_span) {
-    const int entry = classify(rel, (float)launch->entries, launch->value_span, inverse_span, launch->entries - 1);
-    /* floor(x N) >> log2(N/B) == floor(x B) exactly when N/B is a power of two */
-    const int bin = launch->bin_shift >= 0
-                        ? entry >> launch->bin_shift
-                        : classify(rel, (float)launch->bins, launch->value_span, inverse_span, launch->bins - 1);
-    return (int2)(entry, bin);
 }
 
 /* Sample k of the ray at `position`: classified and counted, composited while the ray is live (early termination
    before the sample), unless its opacity is 0 or the ray is opaque (T == 0): such samples never touch the sums
    (docs/semantics.md, Accumulation), and `transparent` says the brick holds only such samples. */
-/* (entry, bin) of the sample at `position`. */
-inline int2 sample_classes(__global const VOXEL_T* volume, __global const ushort2* class_lut, const VhLaunch* launch,
-                           float inverse_span, int3 dims, real3 position) {
-#if VH_CLASS_LUT
-    const ushort2 value_class = class_lut[(int)volume[nearest_index(position, dims)] + VH_LUT_OFFSET];
-    return (int2)(value_class.x, value_class.y);
-#else
-    return value_classes(sample_field(volume, position, dims) - launch->value_lo, launch, inverse_span);
-#endif
-}
-
 inline void march_sample(__global const VOXEL_T* volume, __global const real2* tf_row_ptr,
                          __global const ushort2* class_lut, const VhLaunch* launch, float inverse_span, int3 dims,
                          int k, real3 position, bool transparent, RayState* s, __local ulong* local_sum,
@@ -132,68 +63,6 @@ inline void march_sample(__global const VOXEL_T* volume, __global const real2* t
     if (alpha.x != (real)0) composite(s, alpha);
 }
 
-#if VH_ADAPTIVE
-/* Bricks per axis (render/brick_grid.hpp, brick_counts). */
-inline int3 brick_counts(int3 dims) { return (max(dims - 1, (int3)(1)) + VH_BRICK - 1) / VH_BRICK; }
-
-/* The (entry, bin) classes a brick's samples can take: lowest in .xy, highest in .zw. Trilinear values are convex
-   combinations of the footprint's voxels, computed in float: the range is widened by 2^-19 of its magnitude, more
-   than the rounding of the three lerps (a uniform brick interpolates exactly). */
-inline int4 brick_classes(float2 range, __global const ushort2* class_lut, const VhLaunch* launch,
-                          float inverse_span) {
-#if VH_CLASS_LUT
-    const ushort2 low = class_lut[(int)range.x + VH_LUT_OFFSET], high = class_lut[(int)range.y + VH_LUT_OFFSET];
-    return (int4)(low.x, low.y, high.x, high.y);
-#else
-#if !VH_NEAREST
-    if (range.x != range.y) {
-        const float margin = fmax(fabs(range.x), fabs(range.y)) * 0x1.0p-19f;
-        range = (float2)(range.x - margin, range.y + margin);
-    }
-#endif
-    return (int4)(value_classes(range.x - launch->value_lo, launch, inverse_span),
-                  value_classes(range.y - launch->value_lo, launch, inverse_span));
-#endif
-}
-
-/* A brick's class code (kernel brick_class_codes, one per brick and TF row): VH_BRICK_CLEAR when every TF entry its
-   range meets has opacity 0; in the bits below it, 1 + the bin of all its samples, or 0 when they can fall in
-   several bins. */
-inline int brick_code_bin(int code) { return (code & VH_BRICK_BIN_MASK) - 1; }
-
-/* Component `o + (k + 0.5) * st` of sample k's position: the loop's own arithmetic (vector operations act per
-   component, no contraction), so a comparison here decides exactly as one on the sample's position. */
-inline real axis_position(real o, real st, int k) { return o + ((real)k + (real)0.5) * st; }
-
-/* 3D-DDA over the brick grid in sample indices: the first sample index in [from, last + 1] whose position along one
-   axis lies beyond the brick j of that axis in the ray's direction (last + 1 when none; never for the end bricks,
-   which extend to the box faces). Positions are monotone in k, so an estimate checked at both ends is exact. */
-inline int next_crossing(real o, real st, real inverse_st, int j, int nb, int from, int last) {
-    real estimate;
-    real boundary;
-    if (st > 0 && j < nb - 1) {
-        boundary = (real)((j + 1) * VH_BRICK);
-        estimate = ceil((boundary - o) * inverse_st - (real)0.5);
-    } else if (st < 0 && j > 0) {
-        boundary = (real)(j * VH_BRICK);
-        estimate = floor((boundary - o) * inverse_st - (real)0.5) + 1;
-    } else {
-        return last + 1;
-    }
-    int k = (int)clamp(estimate, (real)from, (real)(last + 1));
-    if (st > 0) {
-        while (k > from && axis_position(o, st, k - 1) >= boundary) --k;
-        while (k <= last && axis_position(o, st, k) < boundary) ++k;
-    } else {
-        while (k > from && axis_position(o, st, k - 1) < boundary) --k;
-        while (k <= last && axis_position(o, st, k) >= boundary) ++k;
-    }
-    return k;
-}
-
-/* Brick of sample position c along one axis: clamp(floor(c / VH_BRICK), 0, nb - 1) (VH_BRICK a power of two). */
-inline int axis_brick(real c, int nb) { return clamp((int)floor(c * (real)(1.0 / VH_BRICK)), 0, nb - 1); }
-#endif
 
 /* Marches one ray and adds its runs to the local histogram. With VH_ADAPTIVE the ray goes brick by brick
    (kernels/brick_grid.cl; class codes of brick_class_codes): a brick whose samples all fall in one bin is counted without sampling when none of them
@@ -398,21 +267,3 @@ __kernel void sample_only(__global const VOXEL_T* volume, __global const VhView*
     }
     out[get_global_id(0) + get_global_size(0) * (get_global_id(1) + get_global_size(1) * get_global_id(2))] = total;
 }
-
-#if VH_ADAPTIVE
-/* The class code of every brick (global size: bricks x TF rows of alpha_prefix), from its (min, max) in `bricks` and
-   per row entries + 1 counts of the entries below each with opacity > 0 in `alpha_prefix` (one union row for
-   per-slice tables): VH_BRICK_CLEAR when no entry its range meets has opacity > 0, and 1 + its bin when its samples
-   all fall in one bin (0 otherwise). Once per launch, so the march reads one int per brick. */
-__kernel void brick_class_codes(__global const float2* bricks, __global const ushort2* class_lut, const VhLaunch launch,
-                                __global const int* alpha_prefix, const int brick_total, __global int* codes) {
-    const int i = get_global_id(0), row = get_global_id(1);
-    if (i >= brick_total) return;
-    const float span = launch.value_span;
-    const float inverse_span = span > 0.0f ? 1.0f / span : 0.0f;
-    const int4 classes = brick_classes(bricks[i], class_lut, &launch, inverse_span);
-    __global const int* prefix = alpha_prefix + (size_t)row * (launch.entries + 1);
-    const bool clear = prefix[classes.z + 1] == prefix[classes.x];
-    codes[(size_t)row * brick_total + i] = (clear ? VH_BRICK_CLEAR : 0) | (classes.y == classes.w ? classes.y + 1 : 0);
-}
-#endif

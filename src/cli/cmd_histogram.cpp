@@ -37,19 +37,21 @@ struct HistogramOptions {
 };
 
 // The views' histograms over depth slabs uploaded in turn (render/slab_visibility.hpp); with MPI each rank takes a
-// block of the views. The same histograms as the single-volume engine, bit for bit.
+// block of the views. The same histograms as the single-volume engine, bit for bit. `stats` gets this rank's
+// sample statistics.
 std::vector<ViewHistogram> slab_histograms(const dist::World& world, ClRuntime& runtime, const Volume& volume,
                                            const KernelConfig& config, const TfTable& table,
                                            const HistogramSettings& settings, const std::vector<View>& views,
-                                           int slabs, ProgressSink* progress) {
+                                           int slabs, ProgressSink* progress, SlabRun& stats) {
     const auto [first, last] = dist::block(views.size(), world.size(), world.rank());
     const std::vector<View> mine(views.begin() + static_cast<std::ptrdiff_t>(first),
                                  views.begin() + static_cast<std::ptrdiff_t>(last));
     std::vector<ViewHistogram> part;
-    if (!mine.empty())
-        part = compute_in_slabs(runtime, volume, config, dist::rows_for_views(table, first, last), settings, mine, slabs,
-                                SlabMode::Carry, progress)
-                   .views;
+    if (!mine.empty()) {
+        stats = compute_in_slabs(runtime, volume, config, dist::rows_for_views(table, first, last), settings, mine,
+                                 slabs, SlabMode::Carry, progress);
+        part = std::move(stats.views);
+    }
     // After the work, so that a refused --slabs gives its error line alone.
     std::fprintf(stderr, "vishist: %s in %d depth slabs of at most %lld layers (out of core)\n", volume.path.c_str(),
                  slabs, static_cast<long long>((volume.dims[2] + slabs - 1) / slabs));
@@ -124,17 +126,25 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
         const std::unique_ptr<ProgressReporter> progress =
             !world.is_root() ? nullptr : make_progress(o.progress, "histogram", "slab launches");
         const auto t_compute = std::chrono::steady_clock::now();
+        SlabRun stats;
         HistogramRun run = make_histogram_run(
             volume, settings, range, runtime.description(), tf.source,
             slab_histograms(world, runtime, volume, config,
                             tf_table_for_run(o.tf, tf, settings.tf_entries, range.first, range.second), settings, views,
-                            slabs, progress.get()));
+                            slabs, progress.get(), stats));
         const double compute_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compute).count();
         if (progress) progress->finish();
         if (!world.is_root()) return;
         run.timing_ms = {{"compute", compute_ms},
                          {"total", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count()}};
+        if (world.size() == 1)  // the samples read and composited (--march adaptive counts some by brick)
+            for (const auto& [name, value] : {std::pair{"kernel", stats.kernel_ms},
+                                              std::pair{"samples", static_cast<double>(stats.samples)},
+                                              std::pair{"samples_sampled", static_cast<double>(stats.samples_sampled)},
+                                              std::pair{"samples_composited",
+                                                        static_cast<double>(stats.samples_composited)}})
+                run.timing_ms[name] = value;
         if (!o.json.empty()) write_histogram_json(run, o.json);
         if (!o.csv.empty()) write_histogram_csv(run, o.csv);
         if (o.json.empty() && o.csv.empty()) std::cout << to_json(run).dump(1) << "\n";

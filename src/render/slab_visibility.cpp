@@ -10,6 +10,7 @@
 #include "cl/device_memory.hpp"
 #include "cl/kernel_launch.hpp"
 #include "core/error.hpp"
+#include "render/brick_class_codes.hpp"
 #include "render/cpu_reference.hpp"
 #include "render/kernel_view.hpp"
 #include "render/view_geometry.hpp"
@@ -63,6 +64,7 @@ struct SlabSetup {
     VhLaunch launch{};
     std::vector<double> pairs;
     std::vector<std::uint16_t> classes;
+    std::vector<std::int32_t> alpha_prefix;  // alpha_prefix_table (the adaptive march's class codes)
     double fixed_scale = 1.0;
     std::size_t bins = 0, rays_per_view = 0;
     bool dbl = true;
@@ -84,6 +86,8 @@ SlabSetup make_setup(const ClRuntime& runtime, const Volume& volume, KernelConfi
     s.launch.tf_row_kind = tf_row_kind(tf.row_kind);
     s.pairs = corrected_tf_pairs(tf, settings.step);
     s.classes = value_class_table(volume, settings, range, config);
+    s.alpha_prefix = alpha_prefix_table(s.pairs, tf.entries, tf.rows, tf.row_kind == TfRows::PerSlice,
+                                        config.double_accumulation);
     s.bins = static_cast<std::size_t>(settings.bins);
     s.rays_per_view = static_cast<std::size_t>(s.launch.width) * static_cast<std::size_t>(s.launch.height);
     s.dbl = config.double_accumulation;
@@ -115,7 +119,8 @@ Outputs zeroed_outputs(ClRuntime& runtime, std::size_t views, std::size_t bins) 
 struct SlabJob {
     SlabJob(ClRuntime& rt, const KernelConfig& cfg, Interpolation interp, const SlabSetup& setup,
             const std::vector<std::size_t>& members, const std::vector<std::int64_t>& slab_bounds)
-        : runtime(rt), config(cfg), interpolation(interp), launch(setup.launch), bounds(slab_bounds) {
+        : runtime(rt), config(cfg), interpolation(interp), launch(setup.launch), bounds(slab_bounds),
+          alpha_prefix(setup.alpha_prefix) {
         for (std::size_t i : members) views.push_back(setup.views[i]);
         view_buffer = input_buffer(runtime, views, "views");
         if (setup.dbl) tf = input_buffer(runtime, setup.pairs, "tf pairs");
@@ -129,12 +134,16 @@ struct SlabJob {
     VhLaunch launch;
     std::vector<VhView> views;
     std::vector<std::int64_t> bounds;
+    std::vector<std::int32_t> alpha_prefix;
     cl::Buffer view_buffer, tf, class_table;
     double kernel_ms = 0.0;
 
-    // One launch over `slab` with the state and output buffers given.
+    // One launch over `slab` with the state and output buffers given. With the adaptive march (KernelConfig::
+    // adaptive_march) the rays cross the slab brick by brick over the slab buffer's own brick grid (built on the
+    // device once per uploaded slab) and its class codes for the TF; `depth_only` (pass 1 of the two passes, whose
+    // counts and sums are not read) then makes the outgoing T alone.
     void run(const UploadedSlab& uploaded, const cl::Buffer& state_real, const cl::Buffer& state_int, bool carry_runs,
-             const Outputs& out) {
+             const Outputs& out, bool depth_only = false) {
         const int s = uploaded.index(), slabs = static_cast<int>(bounds.size()) - 1;
         const Volume& part = uploaded.part();
         VhSlabLaunch slab{};
@@ -147,9 +156,15 @@ struct SlabJob {
         slab.last = s == slabs - 1;
         slab.carry_runs = carry_runs ? 1 : 0;
         const auto t0 = Clock::now();
-        KernelLaunch(runtime, program(part), "slab_histogram")
+        const cl::Program slab_program = program(part);
+        const cl::Buffer codes =
+            config.adaptive_march
+                ? brick_class_codes(runtime, slab_program, *uploaded.device().brick_grid(config.brick_size),
+                                    class_table, launch, alpha_prefix)
+                : input_buffer(runtime, nullptr, 0, "brick class codes");
+        KernelLaunch(runtime, slab_program, "slab_histogram")
             .args(uploaded.device().buffer(), tf, class_table, view_buffer, slab, state_real, state_int, out.sums,
-                  out.counts, out.extras)
+                  out.counts, out.extras, codes, static_cast<cl_int>(depth_only && config.adaptive_march ? 1 : 0))
             .run(visibility_range(config, launch.width, launch.height, views.size()));
         kernel_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     }
@@ -232,6 +247,16 @@ void add_outputs(ClRuntime& runtime, const Outputs& out, const std::vector<std::
             t[bins + b] += counts[j * bins + b];
         }
         for (std::size_t e = 0; e < VH_EXTRA_COUNT; ++e) t[2 * bins + e] += extras[j * VH_EXTRA_COUNT + e];
+    }
+}
+
+// The sample statistics of the totals (layout of TwoPassSlabs::totals) into `run`.
+void add_sample_stats(const std::vector<std::uint64_t>& totals, std::size_t bins, SlabRun& run) {
+    const std::size_t per_view = 2 * bins + VH_EXTRA_COUNT;
+    for (std::size_t v = 0; v + per_view <= totals.size(); v += per_view) {
+        for (std::size_t b = 0; b < bins; ++b) run.samples += totals[v + bins + b];
+        run.samples_sampled += totals[v + 2 * bins + VH_EXTRA_SAMPLED];
+        run.samples_composited += totals[v + 2 * bins + VH_EXTRA_COMPOSITED];
     }
 }
 
@@ -334,7 +359,7 @@ DepthImage TwoPassSlabs::depth(int g, const UploadedSlab& slab) {
     const Volume& part = slab.part();
     group.job.state_kernel(part, "slab_state_init", group.depth, group.state_real, group.state_int, group.rays, true,
                            false);
-    group.job.run(slab, group.state_real, group.state_int, false, group.scratch);
+    group.job.run(slab, group.state_real, group.state_int, false, group.scratch, true);
     group.job.state_kernel(part, "slab_state_depth", group.state_real, group.depth, group.depth, group.rays, false,
                            false);
     return read_buffer<std::uint64_t>(runtime, group.depth, group.rays, "slab depth image");
@@ -410,7 +435,9 @@ SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig 
                 advance();
             }
         }
-        result.views = passes.histograms(passes.totals());
+        const std::vector<std::uint64_t> totals = passes.totals();
+        result.views = passes.histograms(totals);
+        add_sample_stats(totals, static_cast<std::size_t>(settings.bins), result);
         result.boundary_bytes = passes.rays_per_view() * sizeof(std::uint64_t);
         result.kernel_ms = passes.kernel_ms();
         return result;
@@ -434,6 +461,7 @@ SlabRun compute_in_slabs(ClRuntime& runtime, const Volume& volume, KernelConfig 
         result.kernel_ms += job.kernel_ms;
     }
     result.views = histograms_of(totals, views, settings, setup.bins, setup.fixed_scale);
+    add_sample_stats(totals, setup.bins, result);
     return result;
 }
 

@@ -41,6 +41,9 @@ struct SlabRun {
     std::uint64_t largest_slab_bytes = 0;
     std::uint64_t boundary_bytes = 0;    // per view and slab boundary: the incoming depth image (TwoPass)
     double kernel_ms = 0.0;
+    // Over every view (TwoPass: of pass 2): the samples counted, those read from the volume (the adaptive march
+    // counts the rest by brick, docs/semantics.md "Adaptive marching") and those composited.
+    std::uint64_t samples = 0, samples_sampled = 0, samples_composited = 0;
 };
 
 // The histograms of engine.compute(tf, settings, views) on `volume`, computed over `slabs` slabs. `progress`, when

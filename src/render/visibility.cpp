@@ -7,10 +7,10 @@
 
 #include "cl/device_memory.hpp"
 #include "cl/kernel_launch.hpp"
+#include "render/brick_class_codes.hpp"
 #include "render/sample_rule.hpp"
 #include "render/visibility_packet.hpp"
 #include "render/visibility_packet_sums.hpp"
-#include "vh_brick_codes.h"
 
 namespace vh {
 
@@ -18,34 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-// The class code of every brick for every row of the alpha prefix table (kernel brick_class_codes), so the
-// adaptive march reads one int per brick visit instead of classifying the brick's range.
-cl::Buffer brick_class_codes(ClRuntime& runtime, const cl::Program& program, const BrickGrid& grid,
-                             const cl::Buffer& class_buffer, const VisibilityInputs& in) {
-    const std::uint64_t bricks = grid.brick_total();
-    const std::size_t rows = in.alpha_prefix.size() / static_cast<std::size_t>(in.launch.entries + 1);
-    const cl::Buffer prefix = input_buffer(runtime, in.alpha_prefix, "alpha prefix");
-    const cl::Buffer codes = zeroed_buffer(runtime, bricks * rows * sizeof(cl_int), "brick class codes");
-    LaunchRange range;
-    range.dimensions = 2;
-    constexpr std::size_t group = 64;  // bricks per work-group (the kernel skips the padding)
-    range.global = {(static_cast<std::size_t>(bricks) + group - 1) / group * group, rows, 1};
-    range.local = {group, 1, 1};
-    KernelLaunch(runtime, program, "brick_class_codes")
-        .args(grid.min_max, class_buffer, in.launch, prefix, static_cast<cl_int>(bricks), codes)
-        .run(range);
-    return codes;
-}
-
-// The share of the class codes (bricks x rows) that are clear for the TF.
-double clear_share(ClRuntime& runtime, const cl::Buffer& codes, std::uint64_t count) {
-    const std::vector<std::int32_t> values = read_buffer<std::int32_t>(runtime, codes, count, "brick class codes");
-    const auto clear =
-        std::count_if(values.begin(), values.end(), [](std::int32_t c) { return (c & VH_BRICK_CLEAR) != 0; });
-    return values.empty() ? 0.0 : static_cast<double>(clear) / static_cast<double>(values.size());
-}
-
 
 }  // namespace
 
@@ -104,7 +76,8 @@ VisibilitySums run_visibility_histogram(const DeviceVolume& volume, const Kernel
                          : cl::Program();
     const auto t_kernel = Clock::now();
     const cl::Buffer codes = adaptive || gate_candidate
-                                 ? brick_class_codes(runtime, scalar_program, *grid, class_buffer, in)
+                                 ? brick_class_codes(runtime, scalar_program, *grid, class_buffer, in.launch,
+                                                     in.alpha_prefix)
                                  : input_buffer(runtime, nullptr, 0, "brick class codes");
     const bool gate = gate_candidate &&
                       uses_packet_gate(config, packet_gate_needs_share(config)
@@ -166,7 +139,8 @@ double clear_brick_share(const DeviceVolume& volume, const KernelConfig& config,
         runtime.program("visibility.cl", visibility_build_options(volume.volume(), interpolation, adaptive));
     const cl::Buffer class_buffer = input_buffer(runtime, in.class_table, "class table");
     const std::size_t rows = in.alpha_prefix.size() / static_cast<std::size_t>(in.launch.entries + 1);
-    return clear_share(runtime, brick_class_codes(runtime, program, *grid, class_buffer, in), grid->brick_total() * rows);
+    return clear_share(runtime, brick_class_codes(runtime, program, *grid, class_buffer, in.launch, in.alpha_prefix),
+                       grid->brick_total() * rows);
 }
 
 double run_sample_only(const DeviceVolume& volume, const KernelConfig& config, Interpolation interpolation,
