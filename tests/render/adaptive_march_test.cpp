@@ -14,45 +14,16 @@
 #include "render/view_geometry.hpp"
 #include "support/cl_fixture.hpp"
 #include "support/test_support.hpp"
+#include "support/tf_cases.hpp"
 
 namespace vh {
 namespace {
 
 const Volume& dataset(const std::string& relative) { return test::cached_volume(relative); }
 
-// Transparent below `cut` (air), a ramp and a bump above: the CT-like case the brick grid is for.
-TfTable air_clear_tf(int entries, double cut, double scale = 1.0) {
-    TfTable tf;
-    tf.entries = entries;
-    tf.alpha.resize(entries);
-    for (int i = 0; i < entries; ++i) {
-        const double x = (i + 0.5) / entries;
-        tf.alpha[i] = x < cut ? 0.0
-                              : std::clamp(scale * (0.03 * x + 0.3 * std::exp(-std::pow((x - 0.6) / 0.08, 2))), 0.0, 1.0);
-    }
-    return tf;
-}
-
-TfTable per_slice_tf(const TfTable& base, int rows) {
-    TfTable tf;
-    tf.entries = base.entries;
-    tf.rows = rows;
-    tf.row_kind = TfRows::PerSlice;
-    for (int r = 0; r < rows; ++r)
-        for (int i = 0; i < base.entries; ++i)
-            tf.alpha.push_back(r % 3 == 1 ? 0.0 : base.alpha[i] * (0.3 + 0.7 * r / rows));  // some rows all clear
-    return tf;
-}
-
-TfTable per_view_tf(const TfTable& base, int rows) {
-    TfTable tf;
-    tf.entries = base.entries;
-    tf.rows = rows;
-    tf.row_kind = TfRows::PerView;
-    for (int r = 0; r < rows; ++r)
-        for (int i = 0; i < base.entries; ++i) tf.alpha.push_back(std::min(1.0, base.alpha[i] * (1 + 4 * r)));
-    return tf;
-}
+using test::air_clear_tf;
+using test::per_slice_tf;
+using test::per_view_tf;
 
 struct Case {
     Interpolation interpolation = Interpolation::Trilinear;
