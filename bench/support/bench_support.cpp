@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <string>
@@ -43,6 +44,40 @@ TfTable bench_tf(int entries) {
         tf.alpha[i] = x < 0.1 ? 0.0 : std::min(1.0, 0.01 + 0.3 * std::exp(-std::pow((x - 0.7) / 0.1, 2)));
     }
     return tf;
+}
+
+std::vector<Dataset> datasets() {
+    const std::string root = VISHIST_SHARED_DATA;
+    std::vector<Dataset> out = {{"cthead", root + "/cthead/CThead.nhdr", 0.25},
+                                {"lidc2_chest_ct", root + "/lidc2_chest_ct/LIDC2.nhdr", 0.35},
+                                {"engine", root + "/engine/engine.nhdr", 0.2}};
+    if (const char* ct = std::getenv("VISHIST_CT512")) out.push_back({"ct512", ct, 0.3});
+    return out;
+}
+
+const Volume& volume_of(const Dataset& d) {
+    static std::map<std::string, Volume> cache;
+    auto it = cache.find(d.path);
+    if (it == cache.end()) it = cache.emplace(d.path, read_volume(d.path)).first;
+    return it->second;
+}
+
+TfTable ct_tf(int entries, double air) {
+    TfTable tf;
+    tf.entries = entries;
+    tf.alpha.resize(entries);
+    for (int i = 0; i < entries; ++i) {
+        const double x = (i + 0.5) / entries;
+        const double soft = 0.05 * std::exp(-std::pow((x - (air + 0.08)) / 0.04, 2));
+        const double bone = x > air + 0.2 ? std::min(0.6, (x - air - 0.2) * 3.0) : 0.0;
+        tf.alpha[i] = x < air ? 0.0 : std::min(1.0, soft + bone);
+    }
+    return tf;
+}
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
 }
 
 }  // namespace vh::bench

@@ -1,5 +1,7 @@
 // Fixtures shared by the bench programs: one OpenCL runtime per program, the engine volume, the bench TF.
 #pragma once
+#include <string>
+#include <vector>
 
 #include "cl/cl_runtime.hpp"
 #include "core/tf_table.hpp"
@@ -14,5 +16,20 @@ ClRuntime& runtime();
 const Volume& engine_volume(VoxelType type = VoxelType::UInt8);
 // The bench TF of `entries` entries: air (x < 0.1) clear, then a faint ramp with a Gaussian bump at x = 0.7.
 TfTable bench_tf(int entries);
+
+// The CT volumes of the adaptive-march benchmarks (bench_adaptive, bench_slab_adaptive): cthead, lidc2_chest_ct and
+// engine from the shared data, and the 512 x 512 x 400 CT of scripts/make_ct512.py from $VISHIST_CT512 (an .nhdr)
+// when set.
+struct Dataset {
+    std::string name, path;
+    double air_below;  // normalised value below which the TF is transparent (air, lung)
+};
+std::vector<Dataset> datasets();
+// The dataset's volume, read once per program.
+const Volume& volume_of(const Dataset& d);
+// Bone/soft tissue: 0 below `air` (air, lung, fat), a soft-tissue bump and an opaque-ish bone ramp above.
+TfTable ct_tf(int entries, double air);
+// The median (upper middle) of the timings.
+double median(std::vector<double> v);
 
 }  // namespace vh::bench
