@@ -52,6 +52,13 @@ void BM_SlabAdaptiveVsFull(benchmark::State& state) {
     const SlabRun a = compute_in_slabs(runtime(), volume, adaptive, tf, settings, views, slabs, mode);
     const std::vector<ViewHistogram> whole = single.compute(tf, settings, views);
     const bool equal = same(a.views, f.views) && (mode == SlabMode::TwoPass || same(a.views, whole));
+    // What the adaptive march adds per uploaded slab: its brick grid (kernels/brick_grid.cl), here for every slab once.
+    double grids_ms = 0.0;
+    for (int s = 0; s < slabs; ++s)
+        grids_ms += UploadedSlab(runtime(), volume, slab_bounds(volume.dims[2], slabs), s)
+                        .device()
+                        .brick_grid(adaptive.brick_size)
+                        ->build_ms;
     std::vector<double> full_ms, adaptive_ms, single_ms, full_kernel_ms, adaptive_kernel_ms;
     int round = 0;
     for (auto _ : state) {
@@ -72,6 +79,7 @@ void BM_SlabAdaptiveVsFull(benchmark::State& state) {
     state.counters["adaptive_slab_ms"] = bench::median(adaptive_ms);
     state.counters["full_kernel_ms"] = bench::median(full_kernel_ms);  // the slab launches (and class codes)
     state.counters["adaptive_kernel_ms"] = bench::median(adaptive_kernel_ms);
+    state.counters["slab_grids_ms"] = grids_ms;  // inside adaptive_kernel_ms (per direction group and pass)
     state.counters["single_default_ms"] = bench::median(single_ms);
     state.counters["adaptive/full"] = bench::median(full_ms) / bench::median(adaptive_ms);
     const double samples = static_cast<double>(a.samples);

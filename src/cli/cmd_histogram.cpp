@@ -126,11 +126,13 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
         const std::unique_ptr<ProgressReporter> progress =
             !world.is_root() ? nullptr : make_progress(o.progress, "histogram", "slab launches");
         const auto t_compute = std::chrono::steady_clock::now();
+        HistogramSettings ranged = settings;  // the range scanned once, above
+        ranged.range = range;
         SlabRun stats;
         HistogramRun run = make_histogram_run(
             volume, settings, range, runtime.description(), tf.source,
             slab_histograms(world, runtime, volume, config,
-                            tf_table_for_run(o.tf, tf, settings.tf_entries, range.first, range.second), settings, views,
+                            tf_table_for_run(o.tf, tf, settings.tf_entries, range.first, range.second), ranged, views,
                             slabs, progress.get(), stats));
         const double compute_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compute).count();

@@ -56,15 +56,36 @@ double Volume::value_at(std::int64_t n) const {
     return 0.0;
 }
 
-std::pair<double, double> Volume::min_max() const {
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    const std::int64_t n = voxel_count();
+namespace {
+
+// min and max of n voxels of type T, in T (exact: every T converts to double exactly and in order), one typed pass
+// the compiler vectorises (value_at per voxel took about 3 ns: a third of an out-of-core run's host time).
+template <typename T>
+std::pair<double, double> typed_min_max(const std::byte* bytes, std::int64_t n) {
+    if (n <= 0) return {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+    using limits = std::numeric_limits<T>;  // a NaN voxel is skipped, as std::min / std::max on doubles did
+    T lo = limits::has_infinity ? limits::infinity() : limits::max();
+    T hi = limits::has_infinity ? -limits::infinity() : limits::lowest();
     for (std::int64_t i = 0; i < n; ++i) {
-        const double v = value_at(i);
+        T v;
+        std::memcpy(&v, bytes + i * static_cast<std::int64_t>(sizeof(T)), sizeof(T));
         lo = std::min(lo, v);
         hi = std::max(hi, v);
     }
-    return {lo, hi};
+    return {static_cast<double>(lo), static_cast<double>(hi)};
+}
+
+}  // namespace
+
+std::pair<double, double> Volume::min_max() const {
+    const std::int64_t n = voxel_count();
+    switch (type) {
+        case VoxelType::UInt8: return typed_min_max<std::uint8_t>(data.data(), n);
+        case VoxelType::UInt16: return typed_min_max<std::uint16_t>(data.data(), n);
+        case VoxelType::Int16: return typed_min_max<std::int16_t>(data.data(), n);
+        case VoxelType::Float32: return typed_min_max<float>(data.data(), n);
+    }
+    return {0.0, 0.0};
 }
 
 void validate(const Volume& volume) {
