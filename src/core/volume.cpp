@@ -59,7 +59,7 @@ double Volume::value_at(std::int64_t n) const {
 namespace {
 
 // min and max of n voxels of type T, in T (exact: every T converts to double exactly and in order), one typed pass
-// the compiler vectorises (value_at per voxel took about 3 ns: a third of an out-of-core run's host time).
+// the compiler vectorises (value_at per voxel took about 3 ns: a quarter of an out-of-core run's time in perf).
 template <typename T>
 std::pair<double, double> typed_min_max(const std::byte* bytes, std::int64_t n) {
     if (n <= 0) return {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
