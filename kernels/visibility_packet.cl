@@ -35,6 +35,15 @@
 
 #include "vh_brick_codes.h"
 #include "vh_packet_lanes.h"
+#include "vh_packet_trilinear.h"
+
+/* Fetch ahead in the oblique trilinear march (vh_packet_trilinear.h): integer voxels, without the gate (whose steps
+   that only count must not read the volume). */
+#if !VH_NEAREST && !VH_GATE && !defined(VH_VOXEL_FLOAT) && !defined(VH_NO_FETCH_AHEAD)
+#define VH_FETCH_AHEAD 1
+#else
+#define VH_FETCH_AHEAD 0
+#endif
 
 /* Fused value table (byte voxels with the value table, one TF row per view): the TF pair of every voxel value,
    fused_tf[2 v] and [2 v + 1] = the pair of v's entry, built in local memory once per work-item. A step then gathers
@@ -557,6 +566,15 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int cell = ix_lo + dims.x * dims.y * iz_lo;
         int line_iy = -2;
         lane_float c00 = (lane_float)(0.0f), c10 = c00, c01 = c00, c11 = c00;
+#if VH_ROW_LOADS
+        /* the rows' words from plain loads where the packet's groups of lanes allow (vh_packet_trilinear.h) */
+        const RowLoads rows = row_loads_setup(cell, dims.x * top_cell.y + sy + sz, count);
+#define VH_ROW_Y(D)                                                                                                \
+    (rows.usable ? word_lerp(row_loads_words(volume, &rows, dims.x * iy + (D)), sx, wx_lo)                         \
+                 : row_lerp(volume, base + (D), sx, count, wx_lo))
+#else
+#define VH_ROW_Y(D) row_lerp(volume, base + (D), sx, count, wx_lo)
+#endif
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const double ccy = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.y - 1));
@@ -579,12 +597,12 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                         c10 = c00;
                         c11 = c01;
                     }
-                    c00 = row_lerp(volume, base, sx, count, wx_lo);
-                    c01 = row_lerp(volume, base + sz, sx, count, wx_lo);
+                    c00 = VH_ROW_Y(0);
+                    c01 = VH_ROW_Y(sz);
                 }
                 if (iy != line_iy - 1) {
-                    c10 = row_lerp(volume, base + sy, sx, count, wx_lo);
-                    c11 = row_lerp(volume, base + sy + sz, sx, count, wx_lo);
+                    c10 = VH_ROW_Y(sy);
+                    c11 = VH_ROW_Y(sy + sz);
                 }
                 line_iy = iy;
             }
@@ -594,6 +612,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#undef VH_ROW_Y
     } else if (axis == VH_AXIS_X) {
         /* The x weight and cell are one scalar per step; integer voxels come from a cache of each row's word
            (voxels word_x .. word_x + VH_WORD_VOXELS - 1, see lane_word). */
@@ -650,6 +669,29 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             VH_STEP_END
         }
     } else {
+#if VH_FETCH_AHEAD
+        /* Fetch ahead (vh_packet_trilinear.h): iteration k interpolates the words gathered in iteration k - 1 and
+           gathers step k + 1's, so the voxel gathers of one step overlap the classification and TF gathers of the
+           step before. */
+        CellWords next;
+        {
+            const double kk = (double)k_lo + 0.5;
+            trilinear_fetch(volume, sx0 + kk * step.x, sy0 + kk * step.y, sz0 + kk * step.z, dims, top_cell, sy, sz,
+                            count, ahead, &next);
+        }
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const CellWords cell = next;
+            if (k < k_hi) {
+                const double kn = (double)(k + 1) + 0.5;
+                trilinear_fetch(volume, sx0 + kn * step.x, sy0 + kn * step.y, sz0 + kn * step.z, dims, top_cell, sy,
+                                sz, count, ahead, &next);
+            }
+            const lane_float f = trilinear_finish(&cell, sx);
+            VH_CLASSIFY_STEP(f)
+            VH_STEP_END
+        }
+#else
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
@@ -667,6 +709,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#endif
     }
 #endif
     VH_FLUSH_RUNS(lane_bits(run_bin >= 0));
