@@ -526,6 +526,15 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int cell = ix_lo + dims.x * iy_lo;
         int plane_iz = -2;
         lane_float plane0 = (lane_float)(0.0f), plane1 = (lane_float)(0.0f);
+#if VH_ROW_LOADS
+        /* the rows' words from plain loads where the packet's groups of lanes allow (vh_packet_trilinear.h) */
+        const RowLoads rows = row_loads_setup(cell, dims.x * dims.y * top_cell.z + sy + sz, count);
+#define VH_ROW_Z(D)                                                                                                \
+    (rows.usable ? word_lerp(row_loads_words(volume, &rows, dims.x * dims.y * iz + (D)), sx, wx_lo)                \
+                 : row_lerp(volume, base + (D), sx, count, wx_lo))
+#else
+#define VH_ROW_Z(D) row_lerp(volume, base + (D), sx, count, wx_lo)
+#endif
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const double ccz = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.z - 1));
@@ -543,14 +552,12 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 if (iz == plane_iz + 1) {
                     plane0 = plane1;
                 } else {
-                    const lane_float c00 = row_lerp(volume, base, sx, count, wx_lo),
-                                     c10 = row_lerp(volume, base + sy, sx, count, wx_lo);
+                    const lane_float c00 = VH_ROW_Z(0), c10 = VH_ROW_Z(sy);
                     if (iz == plane_iz - 1) plane1 = plane0;
                     plane0 = mad(wy_lo, c10 - c00, c00);
                 }
                 if (iz != plane_iz - 1) {
-                    const lane_float c01 = row_lerp(volume, base + sz, sx, count, wx_lo),
-                                     c11 = row_lerp(volume, base + sy + sz, sx, count, wx_lo);
+                    const lane_float c01 = VH_ROW_Z(sz), c11 = VH_ROW_Z(sy + sz);
                     plane1 = mad(wy_lo, c11 - c01, c01);
                 }
                 plane_iz = iz;
@@ -560,6 +567,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#undef VH_ROW_Z
     } else if (axis == VH_AXIS_Y) {
         /* The x-interpolated values of the cell's four rows (y0, y1 at z0 and z1) are kept: a step into the next
            cell along y (either way) moves two of them and gathers the two new rows. */
