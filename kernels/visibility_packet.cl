@@ -678,26 +678,72 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         }
     } else {
 #if VH_FETCH_AHEAD
-        /* Fetch ahead (vh_packet_trilinear.h): iteration k interpolates the words gathered in iteration k - 1 and
-           gathers step k + 1's, so the voxel gathers of one step overlap the classification and TF gathers of the
-           step before. */
+        /* Fetch ahead (vh_packet_trilinear.h), in a pipeline two steps deep: iteration k gathers step k + 1's voxels,
+           then step k - 1's TF pair (its entry is known since the iteration before), interpolates and classifies
+           step k from the words gathered in the iteration before, and composites step k - 2 (as VH_STEP_END
+           composites; no gate here). Every gather's inputs are ready when it issues and its result is used an
+           iteration later, so the gathers of neighbouring steps overlap. Same operations per step, so the
+           histograms do not change. */
         CellWords next;
         {
             const double kk = (double)k_lo + 0.5;
             trilinear_fetch(volume, sx0 + kk * step.x, sy0 + kk * step.y, sz0 + kk * step.z, dims, top_cell, sy, sz,
                             count, ahead, &next);
         }
-        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
-            VH_STEP_BEGIN
-            const CellWords cell = next;
-            if (k < k_hi) {
-                const double kn = (double)(k + 1) + 0.5;
-                trilinear_fetch(volume, sx0 + kn * step.x, sy0 + kn * step.y, sz0 + kn * step.z, dims, top_cell, sy,
-                                sz, count, ahead, &next);
+        lane_int entry1 = (lane_int)(0), bin1 = (lane_int)(0), bin2 = (lane_int)(0); /* steps k - 1, k - 2 */
+        lane_real alpha2 = (lane_real)(0.0), keep2 = (lane_real)(0.0);
+        for (int k = k_lo; k <= k_hi + 2; ++k) {
+            CellWords cell;
+            if (k <= k_hi) {
+                cell = next;
+                if (k < k_hi) {
+                    const double kn = (double)(k + 1) + 0.5;
+                    trilinear_fetch(volume, sx0 + kn * step.x, sy0 + kn * step.y, sz0 + kn * step.z, dims, top_cell,
+                                    sy, sz, count, ahead, &next);
+                }
             }
-            const lane_float f = trilinear_finish(&cell, sx);
-            VH_CLASSIFY_STEP(f)
-            VH_STEP_END
+            lane_real alpha1 = (lane_real)(0.0), keep1 = (lane_real)(0.0);
+            if (k - 1 >= k_lo && k - 1 <= k_hi) {
+                __global const double* row =
+                    launch->tf_row_kind == VH_TF_PER_SLICE
+                        ? (__global const double*)(tf + (size_t)min(k - 1, launch->tf_rows - 1) * entries)
+                        : tf_row_ptr;
+                const lane_int pair = entry1 << 1;
+                alpha1 = gather_doubles(row, pair);
+                keep1 = gather_doubles(row, pair + 1);
+            }
+            lane_int entry = (lane_int)(0), bin = (lane_int)(0);
+            if (k <= k_hi) {
+                const lane_float f = trilinear_finish(&cell, sx);
+                VH_CLASSIFY_STEP(f)
+            }
+            if (k - 2 >= k_lo) { /* VH_STEP_END's compositing of step kc */
+                const int kc = k - 2;
+                const lane_int active = (first <= kc) & (kc <= last);
+                const lane_int change = active & (bin2 != run_bin);
+                if (lane_bits(change)) {
+                    const uint flush = lane_bits(change & (run_bin >= 0));
+                    if (flush) VH_FLUSH_RUNS(flush);
+                    run_bin = select(run_bin, bin2, change);
+                    run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));
+                    run_count = select(run_count, (lane_int)(0), change);
+                }
+                run_count -= active;
+                lane_int composite = active & live;
+                const lane_int stopping = composite & convert_int16(transmittance < ert);
+                live &= ~stopping;
+                terminated |= stopping;
+                composite &= ~stopping;
+                const long16 composite_wide = convert_long16(composite);
+                composited += popcount(lane_bits(composite & convert_int16((alpha2 > 0.0) & (transmittance > 0.0))));
+                run_sum = select(run_sum, run_sum + transmittance * alpha2, composite_wide);
+                transmittance = select(transmittance, transmittance * keep2, composite_wide);
+            }
+            alpha2 = alpha1;
+            keep2 = keep1;
+            bin2 = bin1;
+            entry1 = entry;
+            bin1 = bin;
         }
 #else
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
