@@ -152,19 +152,30 @@ inline int prefetch_ahead(real3 step, int3 dims) {
            dims.x * ((int)rint(VH_PREFETCH * step.y) + dims.y * (int)rint(VH_PREFETCH * step.z));
 }
 
+/* sample_field's clamped cell (ix, iy, iz) and weights (wx, wy, wz) of 16 lanes at positions (cx, cy, cz): one copy
+   for trilinear_lanes, the axis packets' across-axis cell and the fetch-ahead march (vh_packet_trilinear.h). */
+inline __attribute__((always_inline)) void trilinear_cell(lane_real cx, lane_real cy, lane_real cz, int3 dims,
+                                                          int3 top_cell, lane_int* ix, lane_int* iy, lane_int* iz,
+                                                          lane_float* wx, lane_float* wy, lane_float* wz) {
+    const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
+                    ccz = clamp(cz, 0.0, (double)(dims.z - 1));
+    *ix = min(convert_int16(ccx), top_cell.x);
+    *iy = min(convert_int16(ccy), top_cell.y);
+    *iz = min(convert_int16(ccz), top_cell.z);
+    *wx = convert_float16(ccx - convert_double16(*ix));
+    *wy = convert_float16(ccy - convert_double16(*iy));
+    *wz = convert_float16(ccz - convert_double16(*iz));
+}
+
 /* sample_field, trilinear, for 16 lanes at positions (cx, cy, cz): the clamped cell, its weights and its 8 voxels
    (index strides sx, sy, sz of the +1 neighbours; the rows `ahead` voxels on prefetched when VH_PREFETCH). */
 /* always_inline: without it PoCL's code for the oblique march ran ~12 % slower (bench_cref, u8 trilinear oblique). */
 inline __attribute__((always_inline)) lane_float trilinear_lanes(__global const VOXEL_T* volume, lane_real cx,
                                                                  lane_real cy, lane_real cz, int3 dims, int3 top_cell,
                                                                  int sx, int sy, int sz, int count, int ahead) {
-    const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
-                    ccz = clamp(cz, 0.0, (double)(dims.z - 1));
-    const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y),
-                   iz = min(convert_int16(ccz), top_cell.z);
-    const lane_float wx = convert_float16(ccx - convert_double16(ix)),
-                     wy = convert_float16(ccy - convert_double16(iy)),
-                     wz = convert_float16(ccz - convert_double16(iz));
+    lane_int ix, iy, iz;
+    lane_float wx, wy, wz;
+    trilinear_cell(cx, cy, cz, dims, top_cell, &ix, &iy, &iz, &wx, &wy, &wz);
     const lane_int base = ix + dims.x * (iy + dims.y * iz);
 #if VH_PREFETCH
     prefetch_rows(volume, base + ahead, sy + sz, count);

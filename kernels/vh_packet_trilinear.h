@@ -26,13 +26,8 @@ inline lane_int row_word_clamped(__global const VOXEL_T* volume, lane_int r, int
 inline __attribute__((always_inline)) void trilinear_fetch(__global const VOXEL_T* volume, lane_real cx, lane_real cy,
                                                            lane_real cz, int3 dims, int3 top_cell, int sy, int sz,
                                                            int count, int ahead, CellWords* out) {
-    const lane_real ccx = clamp(cx, 0.0, (double)(dims.x - 1)), ccy = clamp(cy, 0.0, (double)(dims.y - 1)),
-                    ccz = clamp(cz, 0.0, (double)(dims.z - 1));
-    const lane_int ix = min(convert_int16(ccx), top_cell.x), iy = min(convert_int16(ccy), top_cell.y),
-                   iz = min(convert_int16(ccz), top_cell.z);
-    out->wx = convert_float16(ccx - convert_double16(ix));
-    out->wy = convert_float16(ccy - convert_double16(iy));
-    out->wz = convert_float16(ccz - convert_double16(iz));
+    lane_int ix, iy, iz;
+    trilinear_cell(cx, cy, cz, dims, top_cell, &ix, &iy, &iz, &out->wx, &out->wy, &out->wz);
     const lane_int base = ix + dims.x * (iy + dims.y * iz);
 #if VH_PREFETCH
     prefetch_rows(volume, base + ahead, sy + sz, count);

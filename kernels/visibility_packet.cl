@@ -512,13 +512,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
 #else /* trilinear: sample_field */
     const int3 top_cell = max(dims - 2, (int3)(0));
     /* the lanes' clamped coordinates, cells and weights across the axis (fixed along an axis packet) */
-    const lane_real ccx_lo = clamp(cx_lo, 0.0, (double)(dims.x - 1)), ccy_lo = clamp(cy_lo, 0.0, (double)(dims.y - 1)),
-                    ccz_lo = clamp(cz_lo, 0.0, (double)(dims.z - 1));
-    const lane_int ix_lo = min(convert_int16(ccx_lo), top_cell.x), iy_lo = min(convert_int16(ccy_lo), top_cell.y),
-                   iz_lo = min(convert_int16(ccz_lo), top_cell.z);
-    const lane_float wx_lo = convert_float16(ccx_lo - convert_double16(ix_lo)),
-                     wy_lo = convert_float16(ccy_lo - convert_double16(iy_lo)),
-                     wz_lo = convert_float16(ccz_lo - convert_double16(iz_lo));
+    lane_int ix_lo, iy_lo, iz_lo;
+    lane_float wx_lo, wy_lo, wz_lo;
+    trilinear_cell(cx_lo, cy_lo, cz_lo, dims, top_cell, &ix_lo, &iy_lo, &iz_lo, &wx_lo, &wy_lo, &wz_lo);
     VH_GATE_ACROSS(ix_lo, iy_lo, iz_lo)
     if (axis == VH_AXIS_Z) {
         /* The x-then-y interpolated values of the cell's two z planes are kept: a step that stays in the cell
