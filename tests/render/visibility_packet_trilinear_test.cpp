@@ -53,9 +53,15 @@ TfTable ramp_tf(int entries) {
     return tf;
 }
 
-KernelConfig config(bool packet) {
+// visibility.cl's kernel, or the packet kernel in the CPU configuration's shape (4 x 4) or another (width x 16 / width).
+KernelConfig config(bool packet, int packet_width = 0) {
     KernelConfig c = default_kernel_config(test::runtime().info().type);
     c.packet_kernel = packet;
+    if (packet_width) {
+        c.packet_width = packet_width;
+        c.packet_tile_width = 16;
+        c.packet_tile_height = 4;
+    }
     return c;
 }
 
@@ -64,8 +70,10 @@ struct March {
 };
 
 void expect_like_scalar(const Volume& volume, const std::vector<View>& views, const std::vector<March>& marches,
-                        const std::string& name, const TfTable& tf = ramp_tf(256), double ert = 0.0) {
-    HistogramEngine scalar(test::runtime(), volume, config(false)), packet(test::runtime(), volume, config(true));
+                        const std::string& name, const TfTable& tf = ramp_tf(256), double ert = 0.0,
+                        int packet_width = 0) {
+    HistogramEngine scalar(test::runtime(), volume, config(false)),
+        packet(test::runtime(), volume, config(true, packet_width));
     for (const March& m : marches) {
         HistogramSettings settings;
         settings.interpolation = Interpolation::Trilinear;
@@ -94,6 +102,14 @@ TEST(PacketTrilinear, RowLoadsAlongZAndYEqualTheScalarKernel) {
         for (VoxelType type : kTypes)
             expect_like_scalar(test::widened(noisy_bytes(dims), type), kAxisViews, marches,
                                type_name(type) + " " + std::to_string(dims[0]));
+}
+
+TEST(PacketTrilinear, RowLoadsEqualTheScalarKernelForOtherPacketShapes) {
+    // 16 x 1 and 8 x 2 packets: a group of four lanes is a quarter or a half of a packet row.
+    for (int width : {16, 8})
+        for (VoxelType type : {VoxelType::UInt8, VoxelType::UInt16})
+            expect_like_scalar(test::widened(noisy_bytes({70, 41, 37}), type), kAxisViews, {{1.0, 1.0}, {0.6, 2.9}},
+                               type_name(type) + " packet " + std::to_string(width), ramp_tf(256), 0.0, width);
 }
 
 TEST(PacketTrilinear, RowLoadsNearTheVolumesEndEqualTheScalarKernel) {
@@ -125,6 +141,12 @@ TEST(PacketTrilinear, FetchAheadWithEarlyTerminationAndPerSliceTfsEqualsTheScala
     TfTable strong = ramp_tf(256);
     for (double& a : strong.alpha) a = std::min(1.0, a * 6.0);
     expect_like_scalar(volume, kObliqueViews, {{1.0, 1.0}}, "ert", strong, 0.25);
+    {
+        HistogramSettings settings;
+        settings.ert = 0.25;
+        HistogramEngine packet(test::runtime(), volume, config(true));
+        ASSERT_GT(packet.compute(strong, settings, kObliqueViews)[0].terminated_rays, 0u);  // the lanes do stop
+    }
     TfTable depth;
     depth.entries = 256;
     depth.rows = 24;
