@@ -1,9 +1,9 @@
-/* Fetch-ahead trilinear sampling of the packet kernel's oblique march (visibility_packet.cl; docs/performance.md,
-   "Trilinear speed"): trilinear_lanes split in two, so a step's voxel gathers are issued one iteration before the
-   lerps that read them and the gathers of step k + 1 are in flight while step k classifies and gathers its TF pair.
-   Same operations on the same values as trilinear_lanes (vh_packet_lanes.h), so the histograms do not change.
-   Integer voxels (u8, u16, i16): each row's voxel and its +x neighbour come from one 32-bit word. Needs
-   vh_packet_lanes.h. */
+/* Trilinear sampling of the packet kernel's fast paths (visibility_packet.cl; docs/performance.md, "Trilinear speed"):
+   the oblique march's fetch ahead (trilinear_lanes split in two, trilinear_fetch / trilinear_finish, so a step's voxel
+   gathers are issued an iteration before the lerps that read them) and the axis packets' row loads (RowLoads: row
+   words from plain loads and word permutes instead of gathers). Same operations on the same values as trilinear_lanes
+   and row_lerp (vh_packet_lanes.h, visibility_packet.cl), so the histograms do not change. Integer voxels (u8, u16,
+   i16): each row's voxel and its +x neighbour come from one 32-bit word. Needs vh_packet_lanes.h. */
 #ifndef VH_PACKET_TRILINEAR_H
 #define VH_PACKET_TRILINEAR_H
 
