@@ -35,6 +35,15 @@
 
 #include "vh_brick_codes.h"
 #include "vh_packet_lanes.h"
+#include "vh_packet_trilinear.h"
+
+/* Fetch ahead in the oblique trilinear march (vh_packet_trilinear.h): integer voxels, without the gate (whose steps
+   that only count must not read the volume). */
+#if !VH_NEAREST && !VH_GATE && !defined(VH_VOXEL_FLOAT) && !defined(VH_NO_FETCH_AHEAD)
+#define VH_FETCH_AHEAD 1
+#else
+#define VH_FETCH_AHEAD 0
+#endif
 
 /* Fused value table (byte voxels with the value table, one TF row per view): the TF pair of every voxel value,
    fused_tf[2 v] and [2 v + 1] = the pair of v's entry, built in local memory once per work-item. A step then gathers
@@ -503,13 +512,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
 #else /* trilinear: sample_field */
     const int3 top_cell = max(dims - 2, (int3)(0));
     /* the lanes' clamped coordinates, cells and weights across the axis (fixed along an axis packet) */
-    const lane_real ccx_lo = clamp(cx_lo, 0.0, (double)(dims.x - 1)), ccy_lo = clamp(cy_lo, 0.0, (double)(dims.y - 1)),
-                    ccz_lo = clamp(cz_lo, 0.0, (double)(dims.z - 1));
-    const lane_int ix_lo = min(convert_int16(ccx_lo), top_cell.x), iy_lo = min(convert_int16(ccy_lo), top_cell.y),
-                   iz_lo = min(convert_int16(ccz_lo), top_cell.z);
-    const lane_float wx_lo = convert_float16(ccx_lo - convert_double16(ix_lo)),
-                     wy_lo = convert_float16(ccy_lo - convert_double16(iy_lo)),
-                     wz_lo = convert_float16(ccz_lo - convert_double16(iz_lo));
+    lane_int ix_lo, iy_lo, iz_lo;
+    lane_float wx_lo, wy_lo, wz_lo;
+    trilinear_cell(cx_lo, cy_lo, cz_lo, dims, top_cell, &ix_lo, &iy_lo, &iz_lo, &wx_lo, &wy_lo, &wz_lo);
     VH_GATE_ACROSS(ix_lo, iy_lo, iz_lo)
     if (axis == VH_AXIS_Z) {
         /* The x-then-y interpolated values of the cell's two z planes are kept: a step that stays in the cell
@@ -517,6 +522,15 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         const lane_int cell = ix_lo + dims.x * iy_lo;
         int plane_iz = -2;
         lane_float plane0 = (lane_float)(0.0f), plane1 = (lane_float)(0.0f);
+#if VH_ROW_LOADS
+        /* the rows' words from plain loads where the packet's groups of lanes allow (vh_packet_trilinear.h) */
+        const RowLoads rows = row_loads_setup(cell, dims.x * dims.y * top_cell.z + sy + sz, count);
+#define VH_ROW_Z(D)                                                                                                \
+    (rows.usable ? word_lerp(row_loads_words(volume, &rows, dims.x * dims.y * iz + (D)), sx, wx_lo)                \
+                 : row_lerp(volume, base + (D), sx, count, wx_lo))
+#else
+#define VH_ROW_Z(D) row_lerp(volume, base + (D), sx, count, wx_lo)
+#endif
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const double ccz = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.z - 1));
@@ -534,14 +548,12 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 if (iz == plane_iz + 1) {
                     plane0 = plane1;
                 } else {
-                    const lane_float c00 = row_lerp(volume, base, sx, count, wx_lo),
-                                     c10 = row_lerp(volume, base + sy, sx, count, wx_lo);
+                    const lane_float c00 = VH_ROW_Z(0), c10 = VH_ROW_Z(sy);
                     if (iz == plane_iz - 1) plane1 = plane0;
                     plane0 = mad(wy_lo, c10 - c00, c00);
                 }
                 if (iz != plane_iz - 1) {
-                    const lane_float c01 = row_lerp(volume, base + sz, sx, count, wx_lo),
-                                     c11 = row_lerp(volume, base + sy + sz, sx, count, wx_lo);
+                    const lane_float c01 = VH_ROW_Z(sz), c11 = VH_ROW_Z(sy + sz);
                     plane1 = mad(wy_lo, c11 - c01, c01);
                 }
                 plane_iz = iz;
@@ -551,12 +563,22 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#undef VH_ROW_Z
     } else if (axis == VH_AXIS_Y) {
         /* The x-interpolated values of the cell's four rows (y0, y1 at z0 and z1) are kept: a step into the next
            cell along y (either way) moves two of them and gathers the two new rows. */
         const lane_int cell = ix_lo + dims.x * dims.y * iz_lo;
         int line_iy = -2;
         lane_float c00 = (lane_float)(0.0f), c10 = c00, c01 = c00, c11 = c00;
+#if VH_ROW_LOADS
+        /* the rows' words from plain loads where the packet's groups of lanes allow (vh_packet_trilinear.h) */
+        const RowLoads rows = row_loads_setup(cell, dims.x * top_cell.y + sy + sz, count);
+#define VH_ROW_Y(D)                                                                                                \
+    (rows.usable ? word_lerp(row_loads_words(volume, &rows, dims.x * iy + (D)), sx, wx_lo)                         \
+                 : row_lerp(volume, base + (D), sx, count, wx_lo))
+#else
+#define VH_ROW_Y(D) row_lerp(volume, base + (D), sx, count, wx_lo)
+#endif
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const double ccy = clamp(axis_start + kk * axis_step, 0.0, (double)(dims.y - 1));
@@ -579,12 +601,12 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                         c10 = c00;
                         c11 = c01;
                     }
-                    c00 = row_lerp(volume, base, sx, count, wx_lo);
-                    c01 = row_lerp(volume, base + sz, sx, count, wx_lo);
+                    c00 = VH_ROW_Y(0);
+                    c01 = VH_ROW_Y(sz);
                 }
                 if (iy != line_iy - 1) {
-                    c10 = row_lerp(volume, base + sy, sx, count, wx_lo);
-                    c11 = row_lerp(volume, base + sy + sz, sx, count, wx_lo);
+                    c10 = VH_ROW_Y(sy);
+                    c11 = VH_ROW_Y(sy + sz);
                 }
                 line_iy = iy;
             }
@@ -594,6 +616,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#undef VH_ROW_Y
     } else if (axis == VH_AXIS_X) {
         /* The x weight and cell are one scalar per step; integer voxels come from a cache of each row's word
            (voxels word_x .. word_x + VH_WORD_VOXELS - 1, see lane_word). */
@@ -650,6 +673,75 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             VH_STEP_END
         }
     } else {
+#if VH_FETCH_AHEAD
+        /* Fetch ahead (vh_packet_trilinear.h), in a pipeline two steps deep: iteration k gathers step k + 1's voxels,
+           then step k - 1's TF pair (its entry is known since the iteration before), interpolates and classifies
+           step k from the words gathered in the iteration before, and composites step k - 2 (as VH_STEP_END
+           composites; no gate here). Every gather's inputs are ready when it issues and its result is used an
+           iteration later, so the gathers of neighbouring steps overlap. Same operations per step, so the
+           histograms do not change. */
+        CellWords next;
+        {
+            const double kk = (double)k_lo + 0.5;
+            trilinear_fetch(volume, sx0 + kk * step.x, sy0 + kk * step.y, sz0 + kk * step.z, dims, top_cell, sy, sz,
+                            count, ahead, &next);
+        }
+        lane_int entry1 = (lane_int)(0), bin1 = (lane_int)(0), bin2 = (lane_int)(0); /* steps k - 1, k - 2 */
+        lane_real alpha2 = (lane_real)(0.0), keep2 = (lane_real)(0.0);
+        for (int k = k_lo; k <= k_hi + 2; ++k) {
+            CellWords cell;
+            if (k <= k_hi) {
+                cell = next;
+                if (k < k_hi) {
+                    const double kn = (double)(k + 1) + 0.5;
+                    trilinear_fetch(volume, sx0 + kn * step.x, sy0 + kn * step.y, sz0 + kn * step.z, dims, top_cell,
+                                    sy, sz, count, ahead, &next);
+                }
+            }
+            lane_real alpha1 = (lane_real)(0.0), keep1 = (lane_real)(0.0);
+            if (k - 1 >= k_lo && k - 1 <= k_hi) {
+                __global const double* row =
+                    launch->tf_row_kind == VH_TF_PER_SLICE
+                        ? (__global const double*)(tf + (size_t)min(k - 1, launch->tf_rows - 1) * entries)
+                        : tf_row_ptr;
+                const lane_int pair = entry1 << 1;
+                alpha1 = gather_doubles(row, pair);
+                keep1 = gather_doubles(row, pair + 1);
+            }
+            lane_int entry = (lane_int)(0), bin = (lane_int)(0);
+            if (k <= k_hi) {
+                const lane_float f = trilinear_finish(&cell, sx);
+                VH_CLASSIFY_STEP(f)
+            }
+            if (k - 2 >= k_lo) { /* VH_STEP_END's compositing of step kc */
+                const int kc = k - 2;
+                const lane_int active = (first <= kc) & (kc <= last);
+                const lane_int change = active & (bin2 != run_bin);
+                if (lane_bits(change)) {
+                    const uint flush = lane_bits(change & (run_bin >= 0));
+                    if (flush) VH_FLUSH_RUNS(flush);
+                    run_bin = select(run_bin, bin2, change);
+                    run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));
+                    run_count = select(run_count, (lane_int)(0), change);
+                }
+                run_count -= active;
+                lane_int composite = active & live;
+                const lane_int stopping = composite & convert_int16(transmittance < ert);
+                live &= ~stopping;
+                terminated |= stopping;
+                composite &= ~stopping;
+                const long16 composite_wide = convert_long16(composite);
+                composited += popcount(lane_bits(composite & convert_int16((alpha2 > 0.0) & (transmittance > 0.0))));
+                run_sum = select(run_sum, run_sum + transmittance * alpha2, composite_wide);
+                transmittance = select(transmittance, transmittance * keep2, composite_wide);
+            }
+            alpha2 = alpha1;
+            keep2 = keep1;
+            bin2 = bin1;
+            entry1 = entry;
+            bin1 = bin;
+        }
+#else
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
@@ -667,6 +759,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#endif
     }
 #endif
     VH_FLUSH_RUNS(lane_bits(run_bin >= 0));
