@@ -163,6 +163,29 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
     return mad(wx, c1 - c0, c0);
 }
 
+/* Nearest, axis packets along y or z (VH_NEAREST_ROWS): where the packet is 4 x 4 rays one voxel apart along x
+   (each packet row's four lanes read four consecutive voxels; decided once per packet from the lanes' fixed
+   across-axis index), a step reads each packet row's voxels with one plain 4-voxel load instead of a 16-lane gather:
+   the same voxels, so the same values. row0..row3: the voxel index of lanes 0, 4, 8 and 12 at along-axis index 0. */
+#ifndef VH_NEAREST_ROWS
+#define VH_NEAREST_ROWS 1
+#endif
+#if VH_NEAREST_ROWS && VH_PACKET_W == 4 && !defined(VH_VOXEL_FLOAT)
+inline bool rows_contiguous(lane_int cell) {
+    const lane_int row_start = (lane_int)(cell.s0, cell.s0, cell.s0, cell.s0, cell.s4, cell.s4, cell.s4, cell.s4,
+                                          cell.s8, cell.s8, cell.s8, cell.s8, cell.sC, cell.sC, cell.sC, cell.sC);
+    return !lane_bits(cell != row_start + (lane_int)(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3));
+}
+/* The voxels of the four packet rows starting at voxel indices r0 .. r3, as voxel_int gives them. */
+inline lane_int row_voxels(__global const VOXEL_T* volume, int r0, int r1, int r2, int r3) {
+    return (lane_int)(convert_int4(vload4(0, volume + r0)), convert_int4(vload4(0, volume + r1)),
+                      convert_int4(vload4(0, volume + r2)), convert_int4(vload4(0, volume + r3)));
+}
+#define VH_ROW_VOXELS 1
+#else
+#define VH_ROW_VOXELS 0
+#endif
+
 /* The entry and bin of a step's sample (from its value class, or by visibility.cl's classification); the run, early
    termination and compositing follow in VH_STEP_END, exactly as in visibility.cl's march_ray. */
 #if VH_CLASS_LUT
@@ -320,6 +343,21 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
     }                                                                                                              \
     VH_HOLD_IF(VH_PIPELINE)
 
+/* Nearest, oblique packets (VH_PREFETCH_LANES): prefetch every lane's voxel VH_PREFETCH steps ahead (an oblique
+   packet's lanes lie in different rows and slices, so the rows of lanes 0, 4, 8 and 12 miss most of them). */
+#ifndef VH_PREFETCH_LANES
+#define VH_PREFETCH_LANES 1
+#endif
+inline void prefetch_lanes(__global const VOXEL_T* volume, lane_int ahead, int count) {
+    const lane_int at = clamp(ahead, 0, count - 1);
+#define VH_PREFETCH_LANE(s) __builtin_prefetch(volume + at.s);
+    VH_PREFETCH_LANE(s0) VH_PREFETCH_LANE(s1) VH_PREFETCH_LANE(s2) VH_PREFETCH_LANE(s3)
+    VH_PREFETCH_LANE(s4) VH_PREFETCH_LANE(s5) VH_PREFETCH_LANE(s6) VH_PREFETCH_LANE(s7)
+    VH_PREFETCH_LANE(s8) VH_PREFETCH_LANE(s9) VH_PREFETCH_LANE(sA) VH_PREFETCH_LANE(sB)
+    VH_PREFETCH_LANE(sC) VH_PREFETCH_LANE(sD) VH_PREFETCH_LANE(sE) VH_PREFETCH_LANE(sF)
+#undef VH_PREFETCH_LANE
+}
+
 /* Marches the 16 rays of the packet whose lane 0 is ray (a0, b0) (lane l: a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)
    and adds their runs to the work-item's histogram. */
 inline void march_packet(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
@@ -410,6 +448,10 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         int voxel_i = -1;
 #if VH_CLASS_LUT
         lane_int value_class = (lane_int)(0), fused_pair = (lane_int)(0);
+#if VH_ROW_VOXELS
+        const bool row_loads = axis != VH_AXIS_X && rows_contiguous(cell);
+        const int row0 = cell.s0, row1 = cell.s4, row2 = cell.s8, row3 = cell.sC;
+#endif
         /* x axis: the word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
         lane_word word = (lane_word)(0);
         int word_x = INT_MIN / 2;
@@ -433,7 +475,14 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                     word = gather_row_words(volume, index * (int)sizeof(VOXEL_T));
                     word_x = i;
                     voxel = word_voxel_int(word, 0);
-                } else {
+                }
+#if VH_ROW_VOXELS
+                else if (row_loads) {
+                    const int along = axis_stride * i;
+                    voxel = row_voxels(volume, row0 + along, row1 + along, row2 + along, row3 + along);
+                }
+#endif
+                else {
                     voxel = voxel_int(volume, index, count);
                 }
                 value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
@@ -481,7 +530,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             if (VH_COUNT_ONLY) {
                 VH_COUNT_STEP
             } else {
-#if VH_PREFETCH
+#if VH_PREFETCH && VH_PREFETCH_LANES
+            prefetch_lanes(volume, index + ahead, count);
+#elif VH_PREFETCH
             prefetch_rows(volume, index + ahead, dims.x, count);
 #endif
 #if VH_CLASS_LUT
