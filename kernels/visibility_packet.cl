@@ -348,6 +348,10 @@ inline lane_int row_voxels(__global const VOXEL_T* volume, int r0, int r1, int r
 #ifndef VH_PREFETCH_LANES
 #define VH_PREFETCH_LANES 1
 #endif
+/* Nearest, oblique packets (VH_NEAREST_AHEAD): the voxels of the next step gathered one iteration early. */
+#ifndef VH_NEAREST_AHEAD
+#define VH_NEAREST_AHEAD 1
+#endif
 inline void prefetch_lanes(__global const VOXEL_T* volume, lane_int ahead, int count) {
     const lane_int at = clamp(ahead, 0, count - 1);
 #define VH_PREFETCH_LANE(s) __builtin_prefetch(volume + at.s);
@@ -516,6 +520,77 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         }
 #endif
     } else {
+#if VH_NEAREST_AHEAD
+        /* The voxel of step k + 1 is gathered in iteration k, before the value class and TF pair of step k, so two
+           steps' chains of dependent gathers are in flight (same positions and voxels, so the same values). */
+        lane_int ahead_ix, ahead_iy, ahead_iz, ahead_index;
+#if VH_CLASS_LUT
+        lane_int ahead_voxel = (lane_int)(0);
+#else
+        lane_float ahead_voxel = (lane_float)(0.0f);
+#endif
+        bool ahead_read = false; /* ahead_voxel holds the voxel of the step ahead_index is of */
+#define VH_NEAREST_POSITION(K)                                                                                     \
+    {                                                                                                              \
+        const double kn = (double)(K) + 0.5;                                                                       \
+        const lane_real cx = sx0 + kn * step.x, cy = sy0 + kn * step.y, cz = sz0 + kn * step.z;                   \
+        ahead_ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);                                       \
+        ahead_iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);                                       \
+        ahead_iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);                                       \
+        ahead_index = ahead_ix + dims.x * (ahead_iy + dims.y * ahead_iz);                                          \
+    }
+        VH_NEAREST_POSITION(k_lo)
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const lane_int ix = ahead_ix, iy = ahead_iy, iz = ahead_iz, index = ahead_index;
+            const bool have_voxel = ahead_read;
+#if VH_CLASS_LUT
+            const lane_int voxel_held = ahead_voxel;
+#else
+            const lane_float voxel_held = ahead_voxel;
+#endif
+            ahead_read = false;
+            if (k < k_hi) VH_NEAREST_POSITION(k + 1)
+            VH_GATE_CELLS(ix, iy, iz)
+#if VH_FUSED_TF
+            lane_int fused_pair = (lane_int)(0);
+#endif
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
+#if VH_CLASS_LUT
+            const lane_int voxel = have_voxel ? voxel_held : voxel_int(volume, index, count);
+#else
+            lane_float unused, voxel = voxel_held;
+            if (!have_voxel) voxel_pair(volume, index, 0, count, &voxel, &unused);
+#endif
+            if (k < k_hi) {
+#if VH_PREFETCH && VH_PREFETCH_LANES
+                prefetch_lanes(volume, ahead_index + ahead, count);
+#elif VH_PREFETCH
+                prefetch_rows(volume, ahead_index + ahead, dims.x, count);
+#endif
+#if VH_CLASS_LUT
+                ahead_voxel = voxel_int(volume, ahead_index, count);
+#else
+                voxel_pair(volume, ahead_index, 0, count, &ahead_voxel, &unused);
+#endif
+                ahead_read = true;
+            }
+#if VH_CLASS_LUT
+#if VH_FUSED_TF
+            fused_pair = voxel << 1;
+#endif
+            const lane_int value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
+            VH_CLASSIFY_STEP(value_class)
+#else
+            VH_CLASSIFY_STEP(voxel)
+#endif
+            }
+            VH_STEP_END
+        }
+#undef VH_NEAREST_POSITION
+#else
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
@@ -550,6 +625,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#endif
     }
 #else /* trilinear: sample_field */
     const int3 top_cell = max(dims - 2, (int3)(0));
