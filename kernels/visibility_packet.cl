@@ -350,7 +350,7 @@ inline lane_int row_voxels(__global const VOXEL_T* volume, int r0, int r1, int r
 #endif
 /* Nearest, oblique packets (VH_NEAREST_AHEAD): the voxels of the next step gathered one iteration early. */
 #ifndef VH_NEAREST_AHEAD
-#define VH_NEAREST_AHEAD 1
+#define VH_NEAREST_AHEAD 2 /* 1: one step ahead (the gated march, whose count-only steps read no voxel, always uses 1); 0: none */
 #endif
 inline void prefetch_lanes(__global const VOXEL_T* volume, lane_int ahead, int count) {
     const lane_int at = clamp(ahead, 0, count - 1);
@@ -520,7 +520,48 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         }
 #endif
     } else {
-#if VH_NEAREST_AHEAD
+#if VH_NEAREST_AHEAD >= 2 && !VH_GATE && VH_CLASS_LUT
+        /* Two steps ahead: iteration k gathers the voxels of step k + 2 and the value classes of step k + 1 (its
+           voxels gathered one iteration before), and takes the TF pair of step k from the value classes gathered one
+           iteration before, so no gather of an iteration waits on another of the same iteration. Positions past the
+           last step are clamped into the volume like every other, so reading them is safe; their values are not
+           used. */
+        lane_int ahead_index;
+#define VH_NEAREST_POSITION(K)                                                                                     \
+    {                                                                                                              \
+        const double kn = (double)(K) + 0.5;                                                                       \
+        const lane_real cx = sx0 + kn * step.x, cy = sy0 + kn * step.y, cz = sz0 + kn * step.z;                   \
+        const lane_int ax = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);                              \
+        const lane_int ay = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);                              \
+        const lane_int az = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);                              \
+        ahead_index = ax + dims.x * (ay + dims.y * az);                                                            \
+    }
+        VH_NEAREST_POSITION(k_lo)
+        lane_int voxel0 = voxel_int(volume, ahead_index, count); /* step k */
+        lane_int class0 = gather_words(class_lut, (voxel0 + VH_LUT_OFFSET) << 2);
+        VH_NEAREST_POSITION(k_lo + 1)
+        lane_int voxel1 = voxel_int(volume, ahead_index, count); /* step k + 1 */
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            VH_NEAREST_POSITION(k + 2)
+#if VH_PREFETCH && VH_PREFETCH_LANES
+            prefetch_lanes(volume, ahead_index + ahead, count);
+#elif VH_PREFETCH
+            prefetch_rows(volume, ahead_index + ahead, dims.x, count);
+#endif
+            const lane_int voxel2 = voxel_int(volume, ahead_index, count);
+            const lane_int class1 = gather_words(class_lut, (voxel1 + VH_LUT_OFFSET) << 2);
+#if VH_FUSED_TF
+            const lane_int fused_pair = voxel0 << 1;
+#endif
+            VH_CLASSIFY_STEP(class0)
+            voxel0 = voxel1;
+            voxel1 = voxel2;
+            class0 = class1;
+            VH_STEP_END
+        }
+#undef VH_NEAREST_POSITION
+#elif VH_NEAREST_AHEAD
         /* The voxel of step k + 1 is gathered in iteration k, before the value class and TF pair of step k, so two
            steps' chains of dependent gathers are in flight (same positions and voxels, so the same values). */
         lane_int ahead_ix, ahead_iy, ahead_iz, ahead_index;
