@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/resource.h>
+
 #include "bench_support.hpp"
 #include "cl/cl_runtime.hpp"
 #include "io/volume_reader.hpp"
@@ -178,6 +180,81 @@ BENCHMARK(BM_AdaptiveVsFull)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(5);
+// A first TF with nearest sampling, end to end (compute()), per dataset and view: visibility.cl's full march (the full
+// march when issue 11 was filed), the CPU default (the packet march with the gate) and the packet march without the
+// gate, 11 interleaved rounds, medians of the per-round ratios in wall-clock and in CPU time of the process (all
+// threads: on a machine shared with other jobs the CPU time counts each contender's own work; docs/performance.md,
+// "Nearest sampling: reads ahead").
+double process_cpu_ms() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return 1e3 * static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           1e-3 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+void BM_FirstTfNearest(benchmark::State& state) {
+    const std::vector<Dataset> all = datasets();
+    if (state.range(0) >= static_cast<long>(all.size())) {
+        state.SkipWithError("dataset not available (set VISHIST_CT512)");
+        return;
+    }
+    const Dataset& d = all[state.range(0)];
+    HistogramSettings settings;
+    settings.interpolation = Interpolation::Nearest;
+    const std::vector<View> views = state.range(1) ? std::vector<View>{{0, 0}} : std::vector<View>{{37, 23}};
+    const auto device = upload_volume(runtime(), volume_of(d));
+    KernelConfig base = default_kernel_config(runtime().info().type);
+    base.count_cache = false;
+    std::vector<KernelConfig> configs(3, base);  // scalar full, the CPU default (gate), no gate
+    configs[0].packet_kernel = false;
+    configs[2].packet_gate_min_clear = 2.0;
+    std::vector<std::unique_ptr<HistogramEngine>> engines;
+    for (const KernelConfig& c : configs) engines.push_back(std::make_unique<HistogramEngine>(device, c));
+    const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
+    std::vector<std::vector<ViewHistogram>> results;
+    for (auto& e : engines) results.push_back(e->compute(tf, settings, views));  // warm-up: program builds
+    bool equal = true;
+    for (int c = 1; c < 3; ++c)
+        equal = equal && results[c][0].visibility_sum == results[0][0].visibility_sum &&
+                results[c][0].count == results[0][0].count &&
+                results[c][0].ray_opacity_sum == results[0][0].ray_opacity_sum;
+    std::vector<std::vector<double>> wall(3), cpu(3);
+    int round = 0;
+    for (auto _ : state) {
+        for (int i = 0; i < 3; ++i) {
+            const int c = (i + round) % 3;
+            const double cpu0 = process_cpu_ms();
+            const auto t0 = Clock::now();
+            benchmark::DoNotOptimize(engines[c]->compute(tf, settings, views));
+            wall[c].push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+            cpu[c].push_back(process_cpu_ms() - cpu0);
+        }
+        ++round;
+    }
+    auto ratio = [](const std::vector<double>& num, const std::vector<double>& den) {
+        std::vector<double> r;
+        for (std::size_t i = 0; i < num.size(); ++i) r.push_back(num[i] / den[i]);
+        return median(r);
+    };
+    state.counters["scalar_ms"] = median(wall[0]);
+    state.counters["gate_ms"] = median(wall[1]);
+    state.counters["nogate_ms"] = median(wall[2]);
+    state.counters["gate_kernel_ms"] = engines[1]->last_timing().kernel_ms;
+    state.counters["gate/scalar"] = ratio(wall[0], wall[1]);
+    state.counters["nogate/scalar"] = ratio(wall[0], wall[2]);
+    state.counters["gate/scalar_cpu"] = ratio(cpu[0], cpu[1]);
+    state.counters["nogate/scalar_cpu"] = ratio(cpu[0], cpu[2]);
+    state.counters["gate_sampled_%"] = 100.0 * static_cast<double>(engines[1]->last_timing().samples_sampled) /
+                                       static_cast<double>(engines[1]->last_timing().samples);
+    state.counters["bitwise_equal"] = equal ? 1 : 0;
+    state.SetLabel(d.name + (state.range(1) ? " axis " : " oblique ") + runtime().info().name);
+}
+BENCHMARK(BM_FirstTfNearest)
+    ->ArgNames({"dataset", "axis"})
+    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(11);
+
 // The 72-view sweep (one TF over all views in one compute): the first sweep on an engine with the CPU default
 // configuration counts (the packet kernel's full march: the time before), the same sweep again finds the counts
 // cached and runs the sums-only march (after; bitwise checked). One round each (a sweep of ct512 takes minutes).
