@@ -352,10 +352,6 @@ inline lane_int row_voxels(__global const VOXEL_T* volume, int r0, int r1, int r
 #ifndef VH_NEAREST_AHEAD
 #define VH_NEAREST_AHEAD 2 /* 1: one step ahead (the gated march, whose count-only steps read no voxel, always uses 1); 0: none */
 #endif
-/* With VH_NEAREST_AHEAD 1 (the gated march): the value classes of the next step are gathered with its voxels. */
-#ifndef VH_AHEAD_CLASS
-#define VH_AHEAD_CLASS VH_CLASS_LUT
-#endif
 inline void prefetch_lanes(__global const VOXEL_T* volume, lane_int ahead, int count) {
     const lane_int at = clamp(ahead, 0, count - 1);
 #define VH_PREFETCH_LANE(s) __builtin_prefetch(volume + at.s);
@@ -570,7 +566,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
            steps' chains of dependent gathers are in flight (same positions and voxels, so the same values). */
         lane_int ahead_ix, ahead_iy, ahead_iz, ahead_index;
 #if VH_CLASS_LUT
-        lane_int ahead_voxel = (lane_int)(0), ahead_class = (lane_int)(0);
+        lane_int ahead_voxel = (lane_int)(0);
 #else
         lane_float ahead_voxel = (lane_float)(0.0f);
 #endif
@@ -590,7 +586,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             const lane_int ix = ahead_ix, iy = ahead_iy, iz = ahead_iz, index = ahead_index;
             const bool have_voxel = ahead_read;
 #if VH_CLASS_LUT
-            const lane_int voxel_held = ahead_voxel, class_held = ahead_class;
+            const lane_int voxel_held = ahead_voxel;
 #else
             const lane_float voxel_held = ahead_voxel;
 #endif
@@ -605,10 +601,6 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             } else {
 #if VH_CLASS_LUT
             const lane_int voxel = have_voxel ? voxel_held : voxel_int(volume, index, count);
-#if VH_AHEAD_CLASS
-            const lane_int value_class =
-                have_voxel ? class_held : gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
-#endif
 #else
             lane_float unused, voxel = voxel_held;
             if (!have_voxel) voxel_pair(volume, index, 0, count, &voxel, &unused);
@@ -621,9 +613,6 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
 #endif
 #if VH_CLASS_LUT
                 ahead_voxel = voxel_int(volume, ahead_index, count);
-#if VH_AHEAD_CLASS
-                ahead_class = gather_words(class_lut, (ahead_voxel + VH_LUT_OFFSET) << 2);
-#endif
 #else
                 voxel_pair(volume, ahead_index, 0, count, &ahead_voxel, &unused);
 #endif
@@ -633,9 +622,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
 #if VH_FUSED_TF
             fused_pair = voxel << 1;
 #endif
-#if !VH_AHEAD_CLASS
             const lane_int value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
-#endif
             VH_CLASSIFY_STEP(value_class)
 #else
             VH_CLASSIFY_STEP(voxel)
