@@ -362,6 +362,35 @@ inline void prefetch_lanes(__global const VOXEL_T* volume, lane_int ahead, int c
 #undef VH_PREFETCH_LANE
 }
 
+#if VH_NEAREST && VH_CLASS_LUT
+/* The voxels of an axis packet's lanes at along-axis index i (nearest, integer voxels): from the x axis's row word
+   (read when i leaves it), the packet rows' loads (VH_ROW_VOXELS) or a gather, prefetching VH_PREFETCH steps ahead. */
+inline __attribute__((always_inline)) lane_int axis_nearest_voxel(__global const VOXEL_T* volume, lane_int cell,
+                                                                  int axis, int axis_stride, int i, int count,
+                                                                  int ahead, int row_step, lane_word* word,
+                                                                  int* word_x, bool row_loads, int row0, int row1,
+                                                                  int row2, int row3) {
+    const lane_int index = cell + axis_stride * i;
+#if VH_PREFETCH
+    if (axis != VH_AXIS_X) prefetch_rows(volume, index + ahead, row_step, count);
+#endif
+    if (axis == VH_AXIS_X && i >= *word_x && i < *word_x + VH_WORD_VOXELS)
+        return word_voxel_int(*word, (i - *word_x) * (int)(8 * sizeof(VOXEL_T)));
+    if (axis == VH_AXIS_X && !lane_bits(index > (lane_int)(count - VH_WORD_VOXELS))) {
+        *word = gather_row_words(volume, index * (int)sizeof(VOXEL_T));
+        *word_x = i;
+        return word_voxel_int(*word, 0);
+    }
+#if VH_ROW_VOXELS
+    if (row_loads) {
+        const int along = axis_stride * i;
+        return row_voxels(volume, row0 + along, row1 + along, row2 + along, row3 + along);
+    }
+#endif
+    return voxel_int(volume, index, count);
+}
+#endif
+
 /* Marches the 16 rays of the packet whose lane 0 is ray (a0, b0) (lane l: a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)
    and adds their runs to the work-item's histogram. */
 inline void march_packet(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
@@ -455,10 +484,38 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
 #if VH_ROW_VOXELS
         const bool row_loads = axis != VH_AXIS_X && rows_contiguous(cell);
         const int row0 = cell.s0, row1 = cell.s4, row2 = cell.s8, row3 = cell.sC;
+#define VH_ROW_ARGS row_loads, row0, row1, row2, row3
+#else
+#define VH_ROW_ARGS false, 0, 0, 0, 0
 #endif
         /* x axis: the word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
         lane_word word = (lane_word)(0);
         int word_x = INT_MIN / 2;
+#if VH_NEAREST_AHEAD && !VH_GATE
+        /* The value class of the next step's voxels is read one iteration early (iteration k reads step k + 1's
+           where it enters another voxel), so its gathers overlap step k's TF pair. Past the last step the index is
+           clamped into the volume like every other: reading it is safe, its value is not used. */
+        lane_int ahead_class = (lane_int)(0), ahead_fused = (lane_int)(0);
+        for (int k = k_lo - 1; k <= k_hi + VH_PIPELINE; ++k) {
+            if (k >= k_lo) {
+                value_class = ahead_class;
+                fused_pair = ahead_fused;
+            }
+            const double kn = (double)(k + 1) + 0.5;
+            const int i_next = clamp((int)fmax(axis_start + kn * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            if (k < k_hi && i_next != voxel_i) {
+                voxel_i = i_next;
+                const lane_int voxel = axis_nearest_voxel(volume, cell, axis, axis_stride, i_next, count, ahead,
+                                                          dims.x, &word, &word_x, VH_ROW_ARGS);
+                ahead_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
+                ahead_fused = voxel << 1;
+            }
+            if (k < k_lo) continue;
+            VH_STEP_BEGIN
+            VH_CLASSIFY_STEP(value_class)
+            VH_STEP_END
+        }
+#else
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
@@ -468,27 +525,8 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             } else {
             if (i != voxel_i) {
                 voxel_i = i;
-                const lane_int index = cell + axis_stride * i;
-#if VH_PREFETCH
-                if (axis != VH_AXIS_X) prefetch_rows(volume, index + ahead, dims.x, count);
-#endif
-                lane_int voxel;
-                if (axis == VH_AXIS_X && i >= word_x && i < word_x + VH_WORD_VOXELS) {
-                    voxel = word_voxel_int(word, (i - word_x) * (int)(8 * sizeof(VOXEL_T)));
-                } else if (axis == VH_AXIS_X && !lane_bits(index > (lane_int)(count - VH_WORD_VOXELS))) {
-                    word = gather_row_words(volume, index * (int)sizeof(VOXEL_T));
-                    word_x = i;
-                    voxel = word_voxel_int(word, 0);
-                }
-#if VH_ROW_VOXELS
-                else if (row_loads) {
-                    const int along = axis_stride * i;
-                    voxel = row_voxels(volume, row0 + along, row1 + along, row2 + along, row3 + along);
-                }
-#endif
-                else {
-                    voxel = voxel_int(volume, index, count);
-                }
+                const lane_int voxel = axis_nearest_voxel(volume, cell, axis, axis_stride, i, count, ahead, dims.x,
+                                                          &word, &word_x, VH_ROW_ARGS);
                 value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
                 fused_pair = voxel << 1;
             }
@@ -496,6 +534,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#endif
 #else
         lane_float f = (lane_float)(0.0f);
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
