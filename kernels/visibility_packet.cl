@@ -348,9 +348,12 @@ inline lane_int row_voxels(__global const VOXEL_T* volume, int r0, int r1, int r
 #ifndef VH_PREFETCH_LANES
 #define VH_PREFETCH_LANES 1
 #endif
-/* Nearest, oblique packets (VH_NEAREST_AHEAD): the voxels of the next step gathered one iteration early. */
+/* Nearest, reads ahead (VH_NEAREST_AHEAD, docs/performance.md, "Nearest sampling: row loads and reads ahead").
+   Oblique packets: 2, without the gate, the voxels two steps and the value classes one step ahead; 1 (and always
+   with the gate, whose steps counted without sampling read no voxel) the voxels one step ahead. Axis packets without
+   the gate: 1 or 2, the next step's voxels and value class one iteration early. 0: no reads ahead. */
 #ifndef VH_NEAREST_AHEAD
-#define VH_NEAREST_AHEAD 2 /* 1: one step ahead (the gated march, whose count-only steps read no voxel, always uses 1); 0: none */
+#define VH_NEAREST_AHEAD 2
 #endif
 inline void prefetch_lanes(__global const VOXEL_T* volume, lane_int ahead, int count) {
     const lane_int at = clamp(ahead, 0, count - 1);

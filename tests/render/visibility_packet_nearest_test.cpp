@@ -144,7 +144,8 @@ TEST(PacketNearest, RowLoadsEqualTheScalarKernelAtAxisViews) {
     // consecutive voxels, so the gather); ray spacing 1 (rows of four consecutive voxels), 0.5 (two lanes per
     // voxel) and 1.5 (gaps): the two last read by gathers.
     for (VoxelType type : kTypes)
-        for (Case c : {Case{1.0, 1.0}, Case{0.7, 1.0, 0.0, 48, 100}, Case{1.0, 0.5}, Case{2.2, 1.5}, Case{1.0, 1.0, 0.4}})
+        for (Case c :
+             {Case{1.0, 1.0}, Case{0.7, 1.0, 0.0, 48, 100}, Case{1.0, 0.5}, Case{2.2, 1.5}, Case{1.0, 1.0, 0.4}})
             expect_nearest_like_scalar(hashed_volume({37, 26, 30}, type), kAxisViews, c, type_name(type) + " axis");
 }
 
