@@ -108,7 +108,11 @@ void BM_AdaptiveVsFull(benchmark::State& state) {
     configs[kPacketSums4].brick_size = 4;  // the same march over 4^3 bricks
     configs[kPacketNoGate].packet_gate_min_clear = 2.0;  // never
     std::vector<std::unique_ptr<HistogramEngine>> engines;
-    for (const KernelConfig& c : configs) engines.push_back(std::make_unique<HistogramEngine>(device, c));
+    // The 4^3 contender on a device volume of its own: a DeviceVolume keeps one brick grid, so sharing it would rebuild
+    // the 8^3 grid inside the timed compute of whichever contender uses it next (mostly the gate's: s7-near found it).
+    const auto device4 = upload_volume(runtime(), volume);
+    for (int c = 0; c < kContenders; ++c)
+        engines.push_back(std::make_unique<HistogramEngine>(c == kPacketSums4 ? device4 : device, configs[c]));
     const TfTable tf = ct_tf(settings.tf_entries, d.air_below);
     const double grid_ms = device->brick_grid(base.brick_size)->build_ms;
     // Warm-up (program builds); the cached engine's first TF (a softer one) leaves the counts in its cache.
