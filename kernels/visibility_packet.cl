@@ -172,6 +172,29 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
     return mad(wx, c1 - c0, c0);
 }
 
+/* Nearest, axis packets along y or z (VH_NEAREST_ROWS): where the packet is 4 x 4 rays one voxel apart along x
+   (each packet row's four lanes read four consecutive voxels; decided once per packet from the lanes' fixed
+   across-axis index), a step reads each packet row's voxels with one plain 4-voxel load instead of a 16-lane gather:
+   the same voxels, so the same values. row0..row3: the voxel index of lanes 0, 4, 8 and 12 at along-axis index 0. */
+#ifndef VH_NEAREST_ROWS
+#define VH_NEAREST_ROWS 1
+#endif
+#if VH_NEAREST_ROWS && VH_PACKET_W == 4 && !defined(VH_VOXEL_FLOAT)
+inline bool rows_contiguous(lane_int cell) {
+    const lane_int row_start = (lane_int)(cell.s0, cell.s0, cell.s0, cell.s0, cell.s4, cell.s4, cell.s4, cell.s4,
+                                          cell.s8, cell.s8, cell.s8, cell.s8, cell.sC, cell.sC, cell.sC, cell.sC);
+    return !lane_bits(cell != row_start + (lane_int)(0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3));
+}
+/* The voxels of the four packet rows starting at voxel indices r0 .. r3, as voxel_int gives them. */
+inline lane_int row_voxels(__global const VOXEL_T* volume, int r0, int r1, int r2, int r3) {
+    return (lane_int)(convert_int4(vload4(0, volume + r0)), convert_int4(vload4(0, volume + r1)),
+                      convert_int4(vload4(0, volume + r2)), convert_int4(vload4(0, volume + r3)));
+}
+#define VH_ROW_VOXELS 1
+#else
+#define VH_ROW_VOXELS 0
+#endif
+
 /* The entry and bin of a step's sample (from its value class, or by visibility.cl's classification); the run, early
    termination and compositing follow in VH_STEP_END, exactly as in visibility.cl's march_ray. */
 #if VH_CLASS_LUT
@@ -329,6 +352,57 @@ inline lane_float row_lerp(__global const VOXEL_T* volume, lane_int r, int sx, i
     }                                                                                                              \
     VH_HOLD_IF(VH_PIPELINE)
 
+/* Nearest, oblique packets (VH_PREFETCH_LANES): prefetch every lane's voxel VH_PREFETCH steps ahead (an oblique
+   packet's lanes lie in different rows and slices, so the rows of lanes 0, 4, 8 and 12 miss most of them). */
+#ifndef VH_PREFETCH_LANES
+#define VH_PREFETCH_LANES 1
+#endif
+/* Nearest, reads ahead (VH_NEAREST_AHEAD, docs/performance.md, "Nearest sampling: row loads and reads ahead").
+   Oblique packets: 2, without the gate, the voxels two steps and the value classes one step ahead; 1 (and always
+   with the gate, whose steps counted without sampling read no voxel) the voxels one step ahead. Axis packets without
+   the gate: 1 or 2, the next step's voxels and value class one iteration early. 0: no reads ahead. */
+#ifndef VH_NEAREST_AHEAD
+#define VH_NEAREST_AHEAD 2
+#endif
+inline void prefetch_lanes(__global const VOXEL_T* volume, lane_int ahead, int count) {
+    const lane_int at = clamp(ahead, 0, count - 1);
+#define VH_PREFETCH_LANE(s) __builtin_prefetch(volume + at.s);
+    VH_PREFETCH_LANE(s0) VH_PREFETCH_LANE(s1) VH_PREFETCH_LANE(s2) VH_PREFETCH_LANE(s3)
+    VH_PREFETCH_LANE(s4) VH_PREFETCH_LANE(s5) VH_PREFETCH_LANE(s6) VH_PREFETCH_LANE(s7)
+    VH_PREFETCH_LANE(s8) VH_PREFETCH_LANE(s9) VH_PREFETCH_LANE(sA) VH_PREFETCH_LANE(sB)
+    VH_PREFETCH_LANE(sC) VH_PREFETCH_LANE(sD) VH_PREFETCH_LANE(sE) VH_PREFETCH_LANE(sF)
+#undef VH_PREFETCH_LANE
+}
+
+#if VH_NEAREST && VH_CLASS_LUT
+/* The voxels of an axis packet's lanes at along-axis index i (nearest, integer voxels): from the x axis's row word
+   (read when i leaves it), the packet rows' loads (VH_ROW_VOXELS) or a gather, prefetching VH_PREFETCH steps ahead. */
+inline __attribute__((always_inline)) lane_int axis_nearest_voxel(__global const VOXEL_T* volume, lane_int cell,
+                                                                  int axis, int axis_stride, int i, int count,
+                                                                  int ahead, int row_step, lane_word* word,
+                                                                  int* word_x, bool row_loads, int row0, int row1,
+                                                                  int row2, int row3) {
+    const lane_int index = cell + axis_stride * i;
+#if VH_PREFETCH
+    if (axis != VH_AXIS_X) prefetch_rows(volume, index + ahead, row_step, count);
+#endif
+    if (axis == VH_AXIS_X && i >= *word_x && i < *word_x + VH_WORD_VOXELS)
+        return word_voxel_int(*word, (i - *word_x) * (int)(8 * sizeof(VOXEL_T)));
+    if (axis == VH_AXIS_X && !lane_bits(index > (lane_int)(count - VH_WORD_VOXELS))) {
+        *word = gather_row_words(volume, index * (int)sizeof(VOXEL_T));
+        *word_x = i;
+        return word_voxel_int(*word, 0);
+    }
+#if VH_ROW_VOXELS
+    if (row_loads) {
+        const int along = axis_stride * i;
+        return row_voxels(volume, row0 + along, row1 + along, row2 + along, row3 + along);
+    }
+#endif
+    return voxel_int(volume, index, count);
+}
+#endif
+
 /* Marches the 16 rays of the packet whose lane 0 is ray (a0, b0) (lane l: a0 + l % VH_PACKET_W, b0 + l / VH_PACKET_W)
    and adds their runs to the work-item's histogram. */
 inline void march_packet(__global const VOXEL_T* volume, __global const real2* tf, __global const ushort2* class_lut,
@@ -419,9 +493,41 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         int voxel_i = -1;
 #if VH_CLASS_LUT
         lane_int value_class = (lane_int)(0), fused_pair = (lane_int)(0);
+#if VH_ROW_VOXELS
+        const bool row_loads = axis != VH_AXIS_X && rows_contiguous(cell);
+        const int row0 = cell.s0, row1 = cell.s4, row2 = cell.s8, row3 = cell.sC;
+#define VH_ROW_ARGS row_loads, row0, row1, row2, row3
+#else
+#define VH_ROW_ARGS false, 0, 0, 0, 0
+#endif
         /* x axis: the word of each lane's row that holds voxels word_x .. word_x + VH_WORD_VOXELS - 1 */
         lane_word word = (lane_word)(0);
         int word_x = INT_MIN / 2;
+#if VH_NEAREST_AHEAD && !VH_GATE
+        /* The value class of the next step's voxels is read one iteration early (iteration k reads step k + 1's
+           where it enters another voxel), so its gathers overlap step k's TF pair. Past the last step the index is
+           clamped into the volume like every other: reading it is safe, its value is not used. */
+        lane_int ahead_class = (lane_int)(0), ahead_fused = (lane_int)(0);
+        for (int k = k_lo - 1; k <= k_hi + VH_PIPELINE; ++k) {
+            if (k >= k_lo) {
+                value_class = ahead_class;
+                fused_pair = ahead_fused;
+            }
+            const double kn = (double)(k + 1) + 0.5;
+            const int i_next = clamp((int)fmax(axis_start + kn * axis_step + 0.5, 0.0), 0, axis_dim - 1);
+            if (k < k_hi && i_next != voxel_i) {
+                voxel_i = i_next;
+                const lane_int voxel = axis_nearest_voxel(volume, cell, axis, axis_stride, i_next, count, ahead,
+                                                          dims.x, &word, &word_x, VH_ROW_ARGS);
+                ahead_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
+                ahead_fused = voxel << 1;
+            }
+            if (k < k_lo) continue;
+            VH_STEP_BEGIN
+            VH_CLASSIFY_STEP(value_class)
+            VH_STEP_END
+        }
+#else
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const int i = clamp((int)fmax(axis_start + kk * axis_step + 0.5, 0.0), 0, axis_dim - 1);
@@ -431,20 +537,8 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             } else {
             if (i != voxel_i) {
                 voxel_i = i;
-                const lane_int index = cell + axis_stride * i;
-#if VH_PREFETCH
-                if (axis != VH_AXIS_X) prefetch_rows(volume, index + ahead, dims.x, count);
-#endif
-                lane_int voxel;
-                if (axis == VH_AXIS_X && i >= word_x && i < word_x + VH_WORD_VOXELS) {
-                    voxel = word_voxel_int(word, (i - word_x) * (int)(8 * sizeof(VOXEL_T)));
-                } else if (axis == VH_AXIS_X && !lane_bits(index > (lane_int)(count - VH_WORD_VOXELS))) {
-                    word = gather_row_words(volume, index * (int)sizeof(VOXEL_T));
-                    word_x = i;
-                    voxel = word_voxel_int(word, 0);
-                } else {
-                    voxel = voxel_int(volume, index, count);
-                }
+                const lane_int voxel = axis_nearest_voxel(volume, cell, axis, axis_stride, i, count, ahead, dims.x,
+                                                          &word, &word_x, VH_ROW_ARGS);
                 value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
                 fused_pair = voxel << 1;
             }
@@ -452,6 +546,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#endif
 #else
         lane_float f = (lane_float)(0.0f);
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
@@ -476,6 +571,118 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         }
 #endif
     } else {
+#if VH_NEAREST_AHEAD >= 2 && !VH_GATE && VH_CLASS_LUT
+        /* Two steps ahead: iteration k gathers the voxels of step k + 2 and the value classes of step k + 1 (its
+           voxels gathered one iteration before), and takes the TF pair of step k from the value classes gathered one
+           iteration before, so no gather of an iteration waits on another of the same iteration. Positions past the
+           last step are clamped into the volume like every other, so reading them is safe; their values are not
+           used. */
+        lane_int ahead_index;
+#define VH_NEAREST_POSITION(K)                                                                                     \
+    {                                                                                                              \
+        const double kn = (double)(K) + 0.5;                                                                       \
+        const lane_real cx = sx0 + kn * step.x, cy = sy0 + kn * step.y, cz = sz0 + kn * step.z;                   \
+        const lane_int ax = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);                              \
+        const lane_int ay = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);                              \
+        const lane_int az = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);                              \
+        ahead_index = ax + dims.x * (ay + dims.y * az);                                                            \
+    }
+        VH_NEAREST_POSITION(k_lo)
+        lane_int voxel0 = voxel_int(volume, ahead_index, count); /* step k */
+        lane_int class0 = gather_words(class_lut, (voxel0 + VH_LUT_OFFSET) << 2);
+        VH_NEAREST_POSITION(k_lo + 1)
+        lane_int voxel1 = voxel_int(volume, ahead_index, count); /* step k + 1 */
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            VH_NEAREST_POSITION(k + 2)
+#if VH_PREFETCH && VH_PREFETCH_LANES
+            prefetch_lanes(volume, ahead_index + ahead, count);
+#elif VH_PREFETCH
+            prefetch_rows(volume, ahead_index + ahead, dims.x, count);
+#endif
+            const lane_int voxel2 = voxel_int(volume, ahead_index, count);
+            const lane_int class1 = gather_words(class_lut, (voxel1 + VH_LUT_OFFSET) << 2);
+#if VH_FUSED_TF
+            const lane_int fused_pair = voxel0 << 1;
+#endif
+            VH_CLASSIFY_STEP(class0)
+            voxel0 = voxel1;
+            voxel1 = voxel2;
+            class0 = class1;
+            VH_STEP_END
+        }
+#undef VH_NEAREST_POSITION
+#elif VH_NEAREST_AHEAD
+        /* The voxel of step k + 1 is gathered in iteration k, before the value class and TF pair of step k, so two
+           steps' chains of dependent gathers are in flight (same positions and voxels, so the same values). */
+        lane_int ahead_ix, ahead_iy, ahead_iz, ahead_index;
+#if VH_CLASS_LUT
+        lane_int ahead_voxel = (lane_int)(0);
+#else
+        lane_float ahead_voxel = (lane_float)(0.0f);
+#endif
+        bool ahead_read = false; /* ahead_voxel holds the voxel of the step ahead_index is of */
+#define VH_NEAREST_POSITION(K)                                                                                     \
+    {                                                                                                              \
+        const double kn = (double)(K) + 0.5;                                                                       \
+        const lane_real cx = sx0 + kn * step.x, cy = sy0 + kn * step.y, cz = sz0 + kn * step.z;                   \
+        ahead_ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);                                       \
+        ahead_iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);                                       \
+        ahead_iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);                                       \
+        ahead_index = ahead_ix + dims.x * (ahead_iy + dims.y * ahead_iz);                                          \
+    }
+        VH_NEAREST_POSITION(k_lo)
+        for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
+            VH_STEP_BEGIN
+            const lane_int ix = ahead_ix, iy = ahead_iy, iz = ahead_iz, index = ahead_index;
+            const bool have_voxel = ahead_read;
+#if VH_CLASS_LUT
+            const lane_int voxel_held = ahead_voxel;
+#else
+            const lane_float voxel_held = ahead_voxel;
+#endif
+            ahead_read = false;
+            if (k < k_hi) VH_NEAREST_POSITION(k + 1)
+            VH_GATE_CELLS(ix, iy, iz)
+#if VH_FUSED_TF
+            lane_int fused_pair = (lane_int)(0);
+#endif
+            if (VH_COUNT_ONLY) {
+                VH_COUNT_STEP
+            } else {
+#if VH_CLASS_LUT
+            const lane_int voxel = have_voxel ? voxel_held : voxel_int(volume, index, count);
+#else
+            lane_float unused, voxel = voxel_held;
+            if (!have_voxel) voxel_pair(volume, index, 0, count, &voxel, &unused);
+#endif
+            if (k < k_hi) {
+#if VH_PREFETCH && VH_PREFETCH_LANES
+                prefetch_lanes(volume, ahead_index + ahead, count);
+#elif VH_PREFETCH
+                prefetch_rows(volume, ahead_index + ahead, dims.x, count);
+#endif
+#if VH_CLASS_LUT
+                ahead_voxel = voxel_int(volume, ahead_index, count);
+#else
+                voxel_pair(volume, ahead_index, 0, count, &ahead_voxel, &unused);
+#endif
+                ahead_read = true;
+            }
+#if VH_CLASS_LUT
+#if VH_FUSED_TF
+            fused_pair = voxel << 1;
+#endif
+            const lane_int value_class = gather_words(class_lut, (voxel + VH_LUT_OFFSET) << 2);
+            VH_CLASSIFY_STEP(value_class)
+#else
+            VH_CLASSIFY_STEP(voxel)
+#endif
+            }
+            VH_STEP_END
+        }
+#undef VH_NEAREST_POSITION
+#else
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
             const lane_real cx = sx0 + kk * step.x, cy = sy0 + kk * step.y, cz = sz0 + kk * step.z;
@@ -490,7 +697,9 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             if (VH_COUNT_ONLY) {
                 VH_COUNT_STEP
             } else {
-#if VH_PREFETCH
+#if VH_PREFETCH && VH_PREFETCH_LANES
+            prefetch_lanes(volume, index + ahead, count);
+#elif VH_PREFETCH
             prefetch_rows(volume, index + ahead, dims.x, count);
 #endif
 #if VH_CLASS_LUT
@@ -508,6 +717,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
+#endif
     }
 #else /* trilinear: sample_field */
     const int3 top_cell = max(dims - 2, (int3)(0));
