@@ -294,6 +294,40 @@ inline lane_int row_voxels(__global const VOXEL_T* volume, int r0, int r1, int r
 #define VH_COUNT_STEP
 #endif
 
+/* Step KC's run bookkeeping and compositing, from its bin, TF pair (alpha, keep) and quiet flag (no lane composites:
+   the gate), as visibility.cl's march_ray does it; VH_STEP_END and the oblique trilinear fetch-ahead march
+   (which composites two steps behind its gathers) both end a step with it. */
+#define VH_COMPOSITE_STEP(KC, BIN, ALPHA, KEEP, QUIET)                                                             \
+    {                                                                                                              \
+        const int kc = (KC);                                                                                       \
+        const lane_int active = (first <= kc) & (kc <= last);                                                      \
+        const lane_int bin = (BIN);                                                                                \
+        const lane_real alpha = (ALPHA), keep = (KEEP);                                                            \
+        /* A lane whose bin changes closes its run (visibility.cl: flush_run) and starts a new one. */             \
+        const lane_int change = active & (bin != run_bin);                                                         \
+        if (lane_bits(change)) {                                                                                   \
+            const uint flush = lane_bits(change & (run_bin >= 0));                                                 \
+            if (flush) VH_FLUSH_RUNS(flush);                                                                       \
+            run_bin = select(run_bin, bin, change);                                                                \
+            run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));                                   \
+            run_count = select(run_count, (lane_int)(0), change);                                                  \
+        }                                                                                                          \
+        run_count -= active; /* active is -1 per counting lane */                                                  \
+        lane_int composite = active & live;                                                                        \
+        /* early termination, tested before the sample: the lane stops compositing but goes on counting */         \
+        const lane_int stopping = composite & convert_int16(transmittance < ert);                                  \
+        live &= ~stopping;                                                                                         \
+        terminated |= stopping;                                                                                    \
+        composite &= ~stopping;                                                                                    \
+        if (!(QUIET)) {                                                                                            \
+            const long16 composite_wide = convert_long16(composite);                                               \
+            composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));  \
+            run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                            \
+            transmittance = select(transmittance, transmittance * keep, composite_wide);                           \
+            VH_GATE_DONE                                                                                           \
+        }                                                                                                          \
+    }
+
 /* The start of iteration k of the sample loop (for (k = k_lo; k <= k_hi + 1; ++k)): sampling of step k follows. */
 #define VH_STEP_BEGIN                                                                                              \
     if (k <= k_hi) {                                                                                               \
@@ -321,35 +355,8 @@ inline lane_int row_voxels(__global const VOXEL_T* volume, int r0, int r1, int r
         }                                                                                                          \
     }                                                                                                              \
     VH_HOLD_IF(!VH_PIPELINE)                                                                                       \
-    if (k - VH_PIPELINE >= k_lo && k - VH_PIPELINE <= k_hi) {                                                      \
-        const int kc = k - VH_PIPELINE;                                                                            \
-        const lane_int active = (first <= kc) & (kc <= last);                                                      \
-        const lane_int bin = held_bin;                                                                             \
-        const lane_real alpha = held_alpha, keep = held_keep;                                                      \
-        /* A lane whose bin changes closes its run (visibility.cl: flush_run) and starts a new one. */             \
-        const lane_int change = active & (bin != run_bin);                                                         \
-        if (lane_bits(change)) {                                                                                   \
-            const uint flush = lane_bits(change & (run_bin >= 0));                                                 \
-            if (flush) VH_FLUSH_RUNS(flush);       \
-            run_bin = select(run_bin, bin, change);                                                                \
-            run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));                                   \
-            run_count = select(run_count, (lane_int)(0), change);                                                  \
-        }                                                                                                          \
-        run_count -= active; /* active is -1 per counting lane */                                                  \
-        lane_int composite = active & live;                                                                        \
-        /* early termination, tested before the sample: the lane stops compositing but goes on counting */         \
-        const lane_int stopping = composite & convert_int16(transmittance < ert);                                  \
-        live &= ~stopping;                                                                                         \
-        terminated |= stopping;                                                                                    \
-        composite &= ~stopping;                                                                                    \
-        if (!held_quiet) {                                                                                         \
-            const long16 composite_wide = convert_long16(composite);                                               \
-            composited += popcount(lane_bits(composite & convert_int16((alpha > 0.0) & (transmittance > 0.0))));  \
-            run_sum = select(run_sum, run_sum + transmittance * alpha, composite_wide);                            \
-            transmittance = select(transmittance, transmittance * keep, composite_wide);                           \
-            VH_GATE_DONE                                                                                           \
-        }                                                                                                          \
-    }                                                                                                              \
+    if (k - VH_PIPELINE >= k_lo && k - VH_PIPELINE <= k_hi)                                                        \
+        VH_COMPOSITE_STEP(k - VH_PIPELINE, held_bin, held_alpha, held_keep, held_quiet)                            \
     VH_HOLD_IF(VH_PIPELINE)
 
 /* Nearest, oblique packets (VH_PREFETCH_LANES): prefetch every lane's voxel VH_PREFETCH steps ahead (an oblique
@@ -923,28 +930,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
                 const lane_float f = trilinear_finish(&cell, sx);
                 VH_CLASSIFY_STEP(f)
             }
-            if (k - 2 >= k_lo) { /* VH_STEP_END's compositing of step kc */
-                const int kc = k - 2;
-                const lane_int active = (first <= kc) & (kc <= last);
-                const lane_int change = active & (bin2 != run_bin);
-                if (lane_bits(change)) {
-                    const uint flush = lane_bits(change & (run_bin >= 0));
-                    if (flush) VH_FLUSH_RUNS(flush);
-                    run_bin = select(run_bin, bin2, change);
-                    run_sum = select(run_sum, (lane_real)(0.0), convert_long16(change));
-                    run_count = select(run_count, (lane_int)(0), change);
-                }
-                run_count -= active;
-                lane_int composite = active & live;
-                const lane_int stopping = composite & convert_int16(transmittance < ert);
-                live &= ~stopping;
-                terminated |= stopping;
-                composite &= ~stopping;
-                const long16 composite_wide = convert_long16(composite);
-                composited += popcount(lane_bits(composite & convert_int16((alpha2 > 0.0) & (transmittance > 0.0))));
-                run_sum = select(run_sum, run_sum + transmittance * alpha2, composite_wide);
-                transmittance = select(transmittance, transmittance * keep2, composite_wide);
-            }
+            if (k - 2 >= k_lo) VH_COMPOSITE_STEP(k - 2, bin2, alpha2, keep2, false) /* no gate here */
             alpha2 = alpha1;
             keep2 = keep1;
             bin2 = bin1;
