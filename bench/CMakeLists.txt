@@ -4,7 +4,7 @@ find_package(OpenCV QUIET COMPONENTS core imgproc)
 file(GLOB VISHIST_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 # The fixtures the programs share (runtime, engine volume, bench TF).
 add_library(vishist_bench_support STATIC support/bench_support.cpp)
-target_link_libraries(vishist_bench_support PUBLIC vishist_core)
+target_link_libraries(vishist_bench_support PUBLIC vishist_core benchmark::benchmark)
 target_include_directories(vishist_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(vishist_bench_support PRIVATE VISHIST_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
 foreach(source ${VISHIST_BENCH_SOURCES})

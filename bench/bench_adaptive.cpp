@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,7 @@ using Clock = std::chrono::steady_clock;
 // The CT datasets, their bone/soft-tissue TF and medians (bench_support.hpp), shared with bench_slab_adaptive.
 using bench::ct_tf;
 using bench::Dataset;
-using bench::datasets;
+using bench::dataset_argument;
 using bench::median;
 using bench::volume_of;
 
@@ -48,12 +49,9 @@ const char* const kContenderNames[kContenders] = {"scalar_full", "packet_full", 
 // cached (the CPU default for a second TF), and the packet full march without the gate (packet_gate_min_clear above
 // 1: the CPU default for a first TF before the gate; packet_full is today's default, with it).
 void BM_AdaptiveVsFull(benchmark::State& state) {
-    const std::vector<Dataset> all = datasets();
-    if (state.range(0) >= static_cast<long>(all.size())) {
-        state.SkipWithError("dataset not available (set VISHIST_CT512)");
-        return;
-    }
-    const Dataset& d = all[state.range(0)];
+    const std::optional<Dataset> chosen = dataset_argument(state);
+    if (!chosen) return;
+    const Dataset& d = *chosen;
     const Volume& volume = volume_of(d);
     HistogramSettings settings;
     settings.interpolation = state.range(1) ? Interpolation::Nearest : Interpolation::Trilinear;
@@ -163,12 +161,9 @@ double process_cpu_ms() {
            1e-3 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 void BM_FirstTfNearest(benchmark::State& state) {
-    const std::vector<Dataset> all = datasets();
-    if (state.range(0) >= static_cast<long>(all.size())) {
-        state.SkipWithError("dataset not available (set VISHIST_CT512)");
-        return;
-    }
-    const Dataset& d = all[state.range(0)];
+    const std::optional<Dataset> chosen = dataset_argument(state);
+    if (!chosen) return;
+    const Dataset& d = *chosen;
     HistogramSettings settings;
     settings.interpolation = Interpolation::Nearest;
     const std::vector<View> views = state.range(1) ? std::vector<View>{{0, 0}} : std::vector<View>{{37, 23}};
@@ -231,12 +226,9 @@ BENCHMARK(BM_FirstTfNearest)
 // configuration (the packet full march with the gate; it counts: a first TF), the same sweep again (the counts
 // cached: the sums-only march, a second TF). One round each (a sweep of ct512 takes minutes).
 void BM_SweepCountCache(benchmark::State& state) {
-    const std::vector<Dataset> all = datasets();
-    if (state.range(0) >= static_cast<long>(all.size())) {
-        state.SkipWithError("dataset not available (set VISHIST_CT512)");
-        return;
-    }
-    const Dataset& d = all[state.range(0)];
+    const std::optional<Dataset> chosen = dataset_argument(state);
+    if (!chosen) return;
+    const Dataset& d = *chosen;
     HistogramSettings settings;
     const std::vector<View> views = view_sweep(static_cast<int>(state.range(1)), 20.0);
     KernelConfig config = default_kernel_config(runtime().info().type);
@@ -290,12 +282,9 @@ BENCHMARK(BM_SweepCountCache)
 // sums-only march against the packet full march as the share of clear bricks falls (the TF clear below `air`
 // x 4 / 8 ... of the dataset's air level), one oblique view, interleaved rounds, medians.
 void BM_SumsOnlyRule(benchmark::State& state) {
-    const std::vector<Dataset> all = datasets();
-    if (state.range(0) >= static_cast<long>(all.size())) {
-        state.SkipWithError("dataset not available (set VISHIST_CT512)");
-        return;
-    }
-    const Dataset& d = all[state.range(0)];
+    const std::optional<Dataset> chosen = dataset_argument(state);
+    if (!chosen) return;
+    const Dataset& d = *chosen;
     HistogramSettings settings;
     settings.interpolation = state.range(2) ? Interpolation::Nearest : Interpolation::Trilinear;
     const std::vector<View> views = {{37, 23}};
@@ -335,12 +324,9 @@ BENCHMARK(BM_SumsOnlyRule)
 // Packet shape of the packet sums-only march (counts cached): 16 x 1, 8 x 2, 4 x 4 and 2 x 8 lanes, 8 x 8 tiles
 // (16 x 4 for 16 x 1), one oblique view, interleaved rounds, medians; the ratio to the CPU default (4 x 4).
 void BM_PacketSumsShape(benchmark::State& state) {
-    const std::vector<Dataset> all = datasets();
-    if (state.range(0) >= static_cast<long>(all.size())) {
-        state.SkipWithError("dataset not available (set VISHIST_CT512)");
-        return;
-    }
-    const Dataset& d = all[state.range(0)];
+    const std::optional<Dataset> chosen = dataset_argument(state);
+    if (!chosen) return;
+    const Dataset& d = *chosen;
     HistogramSettings settings;
     settings.interpolation = state.range(1) ? Interpolation::Nearest : Interpolation::Trilinear;
     const std::vector<View> views = {{37, 23}};
@@ -385,8 +371,9 @@ BENCHMARK(BM_PacketSumsShape)
 
 // Brick size: the adaptive march with 4^3, 8^3 and 16^3 bricks against the full march, one view, interleaved.
 void BM_BrickSize(benchmark::State& state) {
-    const std::vector<Dataset> all = datasets();
-    const Dataset& d = all[state.range(0)];
+    const std::optional<Dataset> chosen = dataset_argument(state);
+    if (!chosen) return;
+    const Dataset& d = *chosen;
     const Volume& volume = volume_of(d);
     HistogramSettings settings;
     const std::vector<View> views = {{37, 23}};

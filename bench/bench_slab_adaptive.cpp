@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,12 +31,9 @@ bool same(const std::vector<ViewHistogram>& a, const std::vector<ViewHistogram>&
 // args: dataset (bench::datasets), interpolation (0 trilinear, 1 nearest), axis (0: the oblique view (37, 23), 1: the
 // view (0, 0) along z, across the slabs), two passes (0: carried, 1: SlabMode::TwoPass), slabs.
 void BM_SlabAdaptiveVsFull(benchmark::State& state) {
-    const std::vector<bench::Dataset> all = bench::datasets();
-    if (state.range(0) >= static_cast<long>(all.size())) {
-        state.SkipWithError("dataset not available (set VISHIST_CT512)");
-        return;
-    }
-    const bench::Dataset& d = all[state.range(0)];
+    const std::optional<bench::Dataset> chosen = bench::dataset_argument(state);
+    if (!chosen) return;
+    const bench::Dataset& d = *chosen;
     const Volume& volume = bench::volume_of(d);
     HistogramSettings settings;
     settings.interpolation = state.range(1) ? Interpolation::Nearest : Interpolation::Trilinear;

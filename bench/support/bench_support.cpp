@@ -55,6 +55,14 @@ std::vector<Dataset> datasets() {
     return out;
 }
 
+std::optional<Dataset> dataset_argument(benchmark::State& state) {
+    std::vector<Dataset> all = datasets();
+    if (state.range(0) >= 0 && state.range(0) < static_cast<long>(all.size()))
+        return all[static_cast<std::size_t>(state.range(0))];
+    state.SkipWithError("dataset not available (set VISHIST_CT512)");
+    return std::nullopt;
+}
+
 const Volume& volume_of(const Dataset& d) {
     static std::map<std::string, Volume> cache;
     auto it = cache.find(d.path);

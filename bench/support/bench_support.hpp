@@ -1,7 +1,10 @@
 // Fixtures shared by the bench programs: one OpenCL runtime per program, the engine volume, the bench TF.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
+
+#include <benchmark/benchmark.h>
 
 #include "cl/cl_runtime.hpp"
 #include "core/tf_table.hpp"
@@ -25,6 +28,9 @@ struct Dataset {
     double air_below;  // normalised value below which the TF is transparent (air, lung)
 };
 std::vector<Dataset> datasets();
+// The dataset that a benchmark's argument 0 names, or none: then the benchmark is marked failed with the reason
+// (ct512 needs $VISHIST_CT512), and the caller returns.
+std::optional<Dataset> dataset_argument(benchmark::State& state);
 // The dataset's volume, read once per program.
 const Volume& volume_of(const Dataset& d);
 // Bone/soft tissue: 0 below `air` (air, lung, fat), a soft-tissue bump and an opaque-ish bone ramp above.

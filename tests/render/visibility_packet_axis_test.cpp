@@ -117,39 +117,27 @@ void expect_axis_views_like_scalar(const Volume& volume, const std::string& name
     }
 }
 
-std::string type_name(VoxelType type) {
-    switch (type) {
-        case VoxelType::UInt8: return "uint8";
-        case VoxelType::UInt16: return "uint16";
-        case VoxelType::Int16: return "int16";
-        case VoxelType::Float32: return "float32";
-    }
-    return "?";
-}
-
-const VoxelType kTypes[] = {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32};
-
 TEST(PacketAxisViews, EqualTheScalarKernelForEveryVoxelTypeAndDirection) {
-    for (VoxelType type : kTypes)
-        expect_axis_views_like_scalar(noisy_volume({29, 22, 17}, type), type_name(type), March{});
+    for (VoxelType type : test::kVoxelTypes)
+        expect_axis_views_like_scalar(noisy_volume({29, 22, 17}, type), to_string(type), March{});
 }
 
 TEST(PacketAxisViews, EqualTheScalarKernelWithStepsInsideAndAcrossCells) {
     // step < 1: several samples per cell (the cached planes/rows/words are reused, nearest reuses the value class);
     // step > 1: cells are skipped (the caches are refilled); ray spacing > 1 and bins that do not divide the entries.
-    for (VoxelType type : kTypes)
+    for (VoxelType type : test::kVoxelTypes)
         for (March m : {March{0.37, 1.0, 32, 256}, March{2.6, 1.7, 48, 100}, March{0.5, 2.3, 256, 256}})
-            expect_axis_views_like_scalar(noisy_volume({23, 18, 21}, type), type_name(type), m);
+            expect_axis_views_like_scalar(noisy_volume({23, 18, 21}, type), to_string(type), m);
 }
 
 TEST(PacketAxisViews, EqualTheScalarKernelWithAnisotropicSpacingAndAClippedRange) {
     // Spacing makes the along-axis step a fraction of a voxel on one axis and more than one on another; the range
     // clamps values below and above it into the first and last entries.
-    for (VoxelType type : kTypes) {
+    for (VoxelType type : test::kVoxelTypes) {
         March m;
         m.clip_range = true;
         m.ray_spacing = 1.3;
-        expect_axis_views_like_scalar(noisy_volume({19, 26, 15}, type, {1.0, 0.6, 1.7}), type_name(type), m);
+        expect_axis_views_like_scalar(noisy_volume({19, 26, 15}, type, {1.0, 0.6, 1.7}), to_string(type), m);
     }
 }
 
@@ -158,12 +146,12 @@ TEST(PacketAxisViews, EqualTheScalarKernelForOtherPacketShapesAndThinVolumes) {
     // stride along the march or across it) and rows that end at the volume's last voxel (the word cache's fallback).
     for (VoxelType type : {VoxelType::UInt8, VoxelType::UInt16})
         for (KernelConfig shape : {packet_config(16, 16, 4), packet_config(8, 16, 4)})
-            expect_axis_views_like_scalar(noisy_volume({21, 13, 11}, type), type_name(type) + " packet " +
+            expect_axis_views_like_scalar(noisy_volume({21, 13, 11}, type), to_string(type) + " packet " +
                                                                               std::to_string(shape.packet_width),
                                           March{0.8, 1.0, 32, 256}, shape);
     for (std::array<std::int64_t, 3> dims : {std::array<std::int64_t, 3>{1, 9, 7}, {9, 1, 5}, {6, 5, 1}, {3, 2, 2}})
-        for (VoxelType type : kTypes)
-            expect_axis_views_like_scalar(noisy_volume(dims, type), type_name(type) + " " + std::to_string(dims[0]) +
+        for (VoxelType type : test::kVoxelTypes)
+            expect_axis_views_like_scalar(noisy_volume(dims, type), to_string(type) + " " + std::to_string(dims[0]) +
                                                                         "x" + std::to_string(dims[1]) + "x" +
                                                                         std::to_string(dims[2]),
                                           March{0.7, 0.4, 32, 256});

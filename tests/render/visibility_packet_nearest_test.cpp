@@ -20,18 +20,6 @@
 namespace vh {
 namespace {
 
-const VoxelType kTypes[] = {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32};
-
-std::string type_name(VoxelType type) {
-    switch (type) {
-        case VoxelType::UInt8: return "uint8";
-        case VoxelType::UInt16: return "uint16";
-        case VoxelType::Int16: return "int16";
-        case VoxelType::Float32: return "float32";
-    }
-    return "?";
-}
-
 // Bytes from a seeded hash of the voxel index over a slow ramp (the bin changes at almost every step, as in cref.c's
 // volume), widened to `type` (test::widened); a band of air (0) along z so that a TF with a clear first entry gives
 // the gate clear bricks.
@@ -143,19 +131,19 @@ TEST(PacketNearest, RowLoadsEqualTheScalarKernelAtAxisViews) {
     // dims.x 37: the last packets of each row of rays reach past the volume's x edge (clamped lanes: not four
     // consecutive voxels, so the gather); ray spacing 1 (rows of four consecutive voxels), 0.5 (two lanes per
     // voxel) and 1.5 (gaps): the two last read by gathers.
-    for (VoxelType type : kTypes)
+    for (VoxelType type : test::kVoxelTypes)
         for (Case c :
              {Case{1.0, 1.0}, Case{0.7, 1.0, 0.0, 48, 100}, Case{1.0, 0.5}, Case{2.2, 1.5}, Case{1.0, 1.0, 0.4}})
-            expect_nearest_like_scalar(hashed_volume({37, 26, 30}, type), kAxisViews, c, type_name(type) + " axis");
+            expect_nearest_like_scalar(hashed_volume({37, 26, 30}, type), kAxisViews, c, to_string(type) + " axis");
 }
 
 TEST(PacketNearest, RowLoadsEqualTheScalarKernelWhereRowsEndAtTheVolumesLastVoxel) {
     // dims.x a multiple of 4 (every packet row inside, the last one ending at the row's last voxel; the very last
     // load ends at the volume's last voxel) and a volume four voxels wide (one packet across).
-    for (VoxelType type : kTypes)
+    for (VoxelType type : test::kVoxelTypes)
         for (std::array<std::int64_t, 3> dims : {std::array<std::int64_t, 3>{32, 16, 12}, {4, 9, 7}, {8, 4, 4}})
             expect_nearest_like_scalar(hashed_volume(dims, type), kAxisViews, Case{},
-                                       type_name(type) + " " + std::to_string(dims[0]) + "x" +
+                                       to_string(type) + " " + std::to_string(dims[0]) + "x" +
                                            std::to_string(dims[1]) + "x" + std::to_string(dims[2]));
 }
 
@@ -163,20 +151,20 @@ TEST(PacketNearest, ReadsAheadEqualTheScalarKernelAtObliqueViews) {
     // Oblique views (the reads ahead); steps below one voxel (a voxel read for several steps), above it (voxels
     // skipped) and early termination.
     const std::vector<View> views = {{37, 23}, {120, -50}, {200, 10}, {300, 70}};
-    for (VoxelType type : kTypes)
+    for (VoxelType type : test::kVoxelTypes)
         for (Case c : {Case{1.0, 1.0}, Case{0.37, 1.3, 0.0, 48, 100}, Case{2.6, 0.8}, Case{0.8, 1.0, 0.3}})
-            expect_nearest_like_scalar(hashed_volume({31, 27, 24}, type), views, c, type_name(type) + " oblique");
+            expect_nearest_like_scalar(hashed_volume({31, 27, 24}, type), views, c, to_string(type) + " oblique");
 }
 
 TEST(PacketNearest, ReadsAheadEqualTheScalarKernelWherePacketsHaveOneOrTwoSteps) {
     // Thin volumes and long steps: packets whose range is one or two steps (the reads ahead run past the last step:
     // clamped positions, values unused) and one-voxel axes.
     const std::vector<View> views = {{37, 23}, {120, -50}, {250, 35}};
-    for (VoxelType type : kTypes)
+    for (VoxelType type : test::kVoxelTypes)
         for (std::array<std::int64_t, 3> dims : {std::array<std::int64_t, 3>{20, 18, 2}, {1, 15, 13}, {12, 1, 9}})
             for (double step : {1.0, 4.0})
                 expect_nearest_like_scalar(hashed_volume(dims, type), views, Case{step, 1.0},
-                                           type_name(type) + " thin " + std::to_string(dims[0]) + "x" +
+                                           to_string(type) + " thin " + std::to_string(dims[0]) + "x" +
                                                std::to_string(dims[1]) + "x" + std::to_string(dims[2]));
 }
 

@@ -34,18 +34,6 @@ Volume noisy_bytes(std::array<std::int64_t, 3> dims) {
     return v;
 }
 
-const VoxelType kTypes[] = {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32};
-
-std::string type_name(VoxelType type) {
-    switch (type) {
-        case VoxelType::UInt8: return "uint8";
-        case VoxelType::UInt16: return "uint16";
-        case VoxelType::Int16: return "int16";
-        case VoxelType::Float32: return "float32";
-    }
-    return "?";
-}
-
 TfTable ramp_tf(int entries) {
     TfTable tf;
     tf.entries = entries;
@@ -99,9 +87,9 @@ TEST(PacketTrilinear, RowLoadsAlongZAndYEqualTheScalarKernel) {
     // dims (lane 0 at even and odd voxels: the byte shift).
     const std::vector<March> marches = {{1.0, 1.0}, {0.6, 0.45}, {2.3, 2.9}, {1.0, 9.5}, {0.8, 23.0}};
     for (std::array<std::int64_t, 3> dims : {std::array<std::int64_t, 3>{70, 41, 37}, {71, 40, 36}})
-        for (VoxelType type : kTypes)
+        for (VoxelType type : test::kVoxelTypes)
             expect_like_scalar(test::widened(noisy_bytes(dims), type), kAxisViews, marches,
-                               type_name(type) + " " + std::to_string(dims[0]));
+                               to_string(type) + " " + std::to_string(dims[0]));
 }
 
 TEST(PacketTrilinear, RowLoadsEqualTheScalarKernelForOtherPacketShapes) {
@@ -109,16 +97,16 @@ TEST(PacketTrilinear, RowLoadsEqualTheScalarKernelForOtherPacketShapes) {
     for (int width : {16, 8})
         for (VoxelType type : {VoxelType::UInt8, VoxelType::UInt16})
             expect_like_scalar(test::widened(noisy_bytes({70, 41, 37}), type), kAxisViews, {{1.0, 1.0}, {0.6, 2.9}},
-                               type_name(type) + " packet " + std::to_string(width), ramp_tf(256), 0.0, width);
+                               to_string(type) + " packet " + std::to_string(width), ramp_tf(256), 0.0, width);
 }
 
 TEST(PacketTrilinear, RowLoadsNearTheVolumesEndEqualTheScalarKernel) {
     // Small volumes: most windows would pass the volume's last voxel there, so packets fall back to the gathers; a
     // one-voxel x axis (the +x neighbour stride is 0).
     for (std::array<std::int64_t, 3> dims : {std::array<std::int64_t, 3>{33, 9, 8}, {21, 13, 11}, {1, 12, 10}})
-        for (VoxelType type : kTypes)
+        for (VoxelType type : test::kVoxelTypes)
             expect_like_scalar(test::widened(noisy_bytes(dims), type), kAxisViews, {{1.0, 1.0}, {0.7, 0.5}},
-                               type_name(type) + " " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]));
+                               to_string(type) + " " + std::to_string(dims[0]) + "x" + std::to_string(dims[1]));
 }
 
 // Oblique views in every octant's direction, and one a little off an axis (long runs in one cell row).
@@ -126,11 +114,11 @@ const std::vector<View> kObliqueViews = {{37, 23}, {-61, 12}, {145, -40}, {200, 
 
 TEST(PacketTrilinear, FetchAheadEqualsTheScalarKernelObliquely) {
     const std::vector<March> marches = {{1.0, 1.0}, {0.5, 0.7}, {1.9, 2.2}};
-    for (VoxelType type : kTypes) {
-        expect_like_scalar(test::widened(noisy_bytes({45, 38, 31}), type), kObliqueViews, marches, type_name(type));
+    for (VoxelType type : test::kVoxelTypes) {
+        expect_like_scalar(test::widened(noisy_bytes({45, 38, 31}), type), kObliqueViews, marches, to_string(type));
         // cells at the volume's last voxels (the words there are clamped and shifted) are a large share here
         expect_like_scalar(test::widened(noisy_bytes({9, 7, 6}), type), kObliqueViews, {{0.6, 0.4}},
-                           type_name(type) + " small");
+                           to_string(type) + " small");
     }
 }
 

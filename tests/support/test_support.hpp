@@ -47,6 +47,9 @@ Volume constant_volume(std::array<std::int64_t, 3> dims, double value, std::arra
 // the same scene in every voxel type, for the tests that run a march on each.
 Volume widened(const Volume& bytes, VoxelType type);
 
+// Every voxel type, for the tests that run a march on each (with widened).
+inline constexpr VoxelType kVoxelTypes[] = {VoxelType::UInt8, VoxelType::UInt16, VoxelType::Int16, VoxelType::Float32};
+
 }  // namespace vh::test
 
 #define VISHIST_REQUIRE_DATASETS()                                                                          \
