@@ -98,6 +98,7 @@ Volume constant_volume(std::array<std::int64_t, 3> dims, double value, std::arra
 }
 
 Volume widened(const Volume& bytes, VoxelType type) {
+    if (type == VoxelType::UInt8) return bytes;  // the scene as it is (a float written into a byte slot overflowed)
     Volume out = bytes;
     out.type = type;
     out.data.assign(static_cast<std::size_t>(bytes.voxel_count()) * voxel_size(type), std::byte{0});
