@@ -81,7 +81,6 @@ inline void slab_add_to_run(RayState* s, int bin, uint n, __global ulong* sum, _
 /* What one slab launch's rays share. */
 typedef struct SlabRays {
     __global const VOXEL_T* volume;
-    __global const real2* tf;
     __global const ushort2* class_lut;
     const VhLaunch* launch;
     __global const real2* tf_row_ptr; /* the view's row (row 0 for per-slice tables, chosen per sample) */
@@ -106,18 +105,7 @@ inline void slab_sample(const SlabRays* r, int k, bool transparent, RayState* s)
     const int2 classes = sample_classes(r->volume, r->class_lut, r->launch, r->inverse_span, r->local_dims,
                                         slab_position(r, k));
     slab_add_to_run(s, classes.y, 1, r->sum, r->count, r->fixed_scale);
-    if (!s->live) return;
-    if (s->transmittance < r->launch->ert) {
-        s->live = false;
-        s->terminated = true;
-        return;
-    }
-    if (transparent || s->transmittance == (real)0) return;
-    __global const real2* row = r->tf_row_ptr;
-    if (r->launch->tf_row_kind == VH_TF_PER_SLICE)
-        row = r->tf + (size_t)min(k, r->launch->tf_rows - 1) * r->launch->entries;
-    const real2 alpha = row[classes.x];
-    if (alpha.x != (real)0) composite(s, alpha);
+    composite_sample(s, r->launch, r->tf_row_ptr, k, classes.x, transparent);
 }
 
 #if VH_ADAPTIVE
@@ -206,11 +194,7 @@ inline void slab_march_depth(const SlabRays* r, int k0, int k1, __global const i
             ++s->sampled;
             const int2 classes = sample_classes(r->volume, r->class_lut, r->launch, r->inverse_span, r->local_dims,
                                                 slab_position(r, k));
-            __global const real2* row = r->tf_row_ptr;
-            if (r->launch->tf_row_kind == VH_TF_PER_SLICE)
-                row = r->tf + (size_t)min(k, r->launch->tf_rows - 1) * r->launch->entries;
-            const real2 alpha = row[classes.x];
-            if (alpha.x != (real)0) composite(s, alpha);
+            composite_sample(s, r->launch, r->tf_row_ptr, k, classes.x, false);
         }
     } while (brick_walk_next(r, &w));
 }
@@ -243,7 +227,6 @@ __kernel void slab_histogram(__global const VOXEL_T* volume, __global const real
     const real z_lo = slab.first ? -INFINITY : (real)slab.z_lo, z_hi = slab.last ? INFINITY : (real)slab.z_hi;
     SlabRays r;
     r.volume = volume;
-    r.tf = tf;
     r.class_lut = class_lut;
     r.launch = launch;
     r.tf_row_ptr = tf + (size_t)tf_row * launch->entries;

@@ -55,6 +55,24 @@ inline void composite(RayState* s, real2 alpha) {
 #endif
 }
 
+/* A counted sample of TF entry `entry` at index k joins the compositing: early termination is tested before it
+   (T < ert: the ray stops compositing and goes on counting), then it is composited unless its opacity is 0, the ray
+   is opaque (T == 0) or its brick is `transparent` (such samples never touch the sums, docs/semantics.md,
+   "Accumulation"). `row`: the view's TF row, row 0 for per-slice tables (chosen here by k). */
+inline void composite_sample(RayState* s, const VhLaunch* launch, __global const real2* row, int k, int entry,
+                             bool transparent) {
+    if (!s->live) return;
+    if (s->transmittance < launch->ert) {
+        s->live = false;
+        s->terminated = true;
+        return;
+    }
+    if (transparent || s->transmittance == (real)0) return;
+    if (launch->tf_row_kind == VH_TF_PER_SLICE) row += (size_t)min(k, launch->tf_rows - 1) * launch->entries;
+    const real2 alpha = row[entry];
+    if (alpha.x != (real)0) composite(s, alpha);
+}
+
 /* 1 - T of the ray at its end, from the opacity the float path tracks while below 1/2. */
 inline real ray_opacity_of(const RayState* s) {
 #if VH_DOUBLE

@@ -48,19 +48,8 @@ inline void march_sample(__global const VOXEL_T* volume, __global const real2* t
                          int k, real3 position, bool transparent, RayState* s, __local ulong* local_sum,
                          __local uint* local_count, real fixed_scale) {
     const int2 classes = sample_classes(volume, class_lut, launch, inverse_span, dims, position);
-    const int entry = classes.x, bin = classes.y;
-    add_to_run(s, bin, 1, local_sum, local_count, fixed_scale);
-    if (!s->live) return;
-    if (s->transmittance < launch->ert) {
-        s->live = false;
-        s->terminated = true;
-        return;
-    }
-    if (transparent || s->transmittance == (real)0) return;
-    if (launch->tf_row_kind == VH_TF_PER_SLICE)
-        tf_row_ptr += (size_t)min(k, launch->tf_rows - 1) * launch->entries; /* the caller passes row 0 */
-    const real2 alpha = tf_row_ptr[entry];
-    if (alpha.x != (real)0) composite(s, alpha);
+    add_to_run(s, classes.y, 1, local_sum, local_count, fixed_scale);
+    composite_sample(s, launch, tf_row_ptr, k, classes.x, transparent);
 }
 
 

@@ -578,22 +578,23 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         }
 #endif
     } else {
+/* The voxel coordinates and index of every lane at step K (the reads ahead; the gate also reads the coordinates). */
+#define VH_NEAREST_POSITION(K)                                                                                     \
+    {                                                                                                              \
+        const double kn = (double)(K) + 0.5;                                                                       \
+        const lane_real cx = sx0 + kn * step.x, cy = sy0 + kn * step.y, cz = sz0 + kn * step.z;                   \
+        ahead_ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);                                       \
+        ahead_iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);                                       \
+        ahead_iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);                                       \
+        ahead_index = ahead_ix + dims.x * (ahead_iy + dims.y * ahead_iz);                                          \
+    }
 #if VH_NEAREST_AHEAD >= 2 && !VH_GATE && VH_CLASS_LUT
         /* Two steps ahead: iteration k gathers the voxels of step k + 2 and the value classes of step k + 1 (its
            voxels gathered one iteration before), and takes the TF pair of step k from the value classes gathered one
            iteration before, so no gather of an iteration waits on another of the same iteration. Positions past the
            last step are clamped into the volume like every other, so reading them is safe; their values are not
            used. */
-        lane_int ahead_index;
-#define VH_NEAREST_POSITION(K)                                                                                     \
-    {                                                                                                              \
-        const double kn = (double)(K) + 0.5;                                                                       \
-        const lane_real cx = sx0 + kn * step.x, cy = sy0 + kn * step.y, cz = sz0 + kn * step.z;                   \
-        const lane_int ax = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);                              \
-        const lane_int ay = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);                              \
-        const lane_int az = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);                              \
-        ahead_index = ax + dims.x * (ay + dims.y * az);                                                            \
-    }
+        lane_int ahead_ix, ahead_iy, ahead_iz, ahead_index;
         VH_NEAREST_POSITION(k_lo)
         lane_int voxel0 = voxel_int(volume, ahead_index, count); /* step k */
         lane_int class0 = gather_words(class_lut, (voxel0 + VH_LUT_OFFSET) << 2);
@@ -618,7 +619,6 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             class0 = class1;
             VH_STEP_END
         }
-#undef VH_NEAREST_POSITION
 #elif VH_NEAREST_AHEAD
         /* The voxel of step k + 1 is gathered in iteration k, before the value class and TF pair of step k, so two
            steps' chains of dependent gathers are in flight (same positions and voxels, so the same values). */
@@ -629,15 +629,6 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
         lane_float ahead_voxel = (lane_float)(0.0f);
 #endif
         bool ahead_read = false; /* ahead_voxel holds the voxel of the step ahead_index is of */
-#define VH_NEAREST_POSITION(K)                                                                                     \
-    {                                                                                                              \
-        const double kn = (double)(K) + 0.5;                                                                       \
-        const lane_real cx = sx0 + kn * step.x, cy = sy0 + kn * step.y, cz = sz0 + kn * step.z;                   \
-        ahead_ix = clamp(convert_int16(fmax(cx + 0.5, 0.0)), 0, dims.x - 1);                                       \
-        ahead_iy = clamp(convert_int16(fmax(cy + 0.5, 0.0)), 0, dims.y - 1);                                       \
-        ahead_iz = clamp(convert_int16(fmax(cz + 0.5, 0.0)), 0, dims.z - 1);                                       \
-        ahead_index = ahead_ix + dims.x * (ahead_iy + dims.y * ahead_iz);                                          \
-    }
         VH_NEAREST_POSITION(k_lo)
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
@@ -688,7 +679,6 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             }
             VH_STEP_END
         }
-#undef VH_NEAREST_POSITION
 #else
         for (int k = k_lo; k <= k_hi + VH_PIPELINE; ++k) {
             VH_STEP_BEGIN
@@ -725,6 +715,7 @@ inline void march_packet(__global const VOXEL_T* volume, __global const real2* t
             VH_STEP_END
         }
 #endif
+#undef VH_NEAREST_POSITION
     }
 #else /* trilinear: sample_field */
     const int3 top_cell = max(dims - 2, (int3)(0));

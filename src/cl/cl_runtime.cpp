@@ -74,6 +74,28 @@ std::vector<std::pair<cl::Platform, cl::Device>> all_devices() {
     return out;
 }
 
+// The build log on one line (the CLI prints one line per error): runs of white space, newlines included, become one
+// space.
+std::string one_line(const std::string& text) {
+    std::string out;
+    for (const char c : text) {
+        const bool space = std::isspace(static_cast<unsigned char>(c)) != 0;
+        if (space && (out.empty() || out.back() == ' ')) continue;
+        out += space ? ' ' : c;
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    return out.empty() ? "(empty)" : out;
+}
+
+// Why a build fails under `ulimit -f`: PoCL writes every program it compiles (the kernel library it links) to files,
+// so a file-size limit below those files fails the build itself, with a log that does not say so.
+std::string file_size_limit_note() {
+    rlimit limit{};
+    if (::getrlimit(RLIMIT_FSIZE, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return "";
+    return " under a file-size limit of " + std::to_string(limit.rlim_cur / 1024) +
+           " KiB (ulimit -f; the OpenCL compiler writes the programs it builds to files: raise the limit)";
+}
+
 }  // namespace
 
 std::vector<DeviceInfo> list_devices() {
@@ -137,32 +159,6 @@ std::string inline_kernel_includes(const std::string& source,
     }
     return out;
 }
-
-namespace {
-
-// The build log on one line (the CLI prints one line per error): runs of white space, newlines included, become one
-// space.
-std::string one_line(const std::string& text) {
-    std::string out;
-    for (const char c : text) {
-        const bool space = std::isspace(static_cast<unsigned char>(c)) != 0;
-        if (space && (out.empty() || out.back() == ' ')) continue;
-        out += space ? ' ' : c;
-    }
-    while (!out.empty() && out.back() == ' ') out.pop_back();
-    return out.empty() ? "(empty)" : out;
-}
-
-// Why a build fails under `ulimit -f`: PoCL writes every program it compiles (the kernel library it links) to files,
-// so a file-size limit below those files fails the build itself, with a log that does not say so.
-std::string file_size_limit_note() {
-    rlimit limit{};
-    if (::getrlimit(RLIMIT_FSIZE, &limit) != 0 || limit.rlim_cur == RLIM_INFINITY) return "";
-    return " under a file-size limit of " + std::to_string(limit.rlim_cur / 1024) +
-           " KiB (ulimit -f; the OpenCL compiler writes the programs it builds to files: raise the limit)";
-}
-
-}  // namespace
 
 cl::Program build_program_source(const ClRuntime& runtime, const std::string& source, const std::string& options,
                                  const std::string& what) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <map>
 
 #include "cl/device_memory.hpp"
 #include "cl/kernel_launch.hpp"
@@ -136,6 +137,7 @@ struct SlabJob {
     std::vector<std::int64_t> bounds;
     std::vector<std::int32_t> alpha_prefix;
     cl::Buffer view_buffer, tf, class_table;
+    std::map<int, cl::Buffer> codes_by_slab;  // class_codes
     double kernel_ms = 0.0;
 
     // One launch over `slab` with the state and output buffers given. With the adaptive march (KernelConfig::
@@ -157,16 +159,26 @@ struct SlabJob {
         slab.carry_runs = carry_runs ? 1 : 0;
         const auto t0 = Clock::now();
         const cl::Program slab_program = program(part);
-        const cl::Buffer codes =
-            config.adaptive_march
-                ? brick_class_codes(runtime, slab_program, *uploaded.device().brick_grid(config.brick_size),
-                                    class_table, launch, alpha_prefix)
-                : input_buffer(runtime, nullptr, 0, "brick class codes");
+        const cl::Buffer codes = config.adaptive_march ? class_codes(uploaded, slab_program)
+                                                       : input_buffer(runtime, nullptr, 0, "brick class codes");
         KernelLaunch(runtime, slab_program, "slab_histogram")
             .args(uploaded.device().buffer(), tf, class_table, view_buffer, slab, state_real, state_int, out.sums,
                   out.counts, out.extras, codes, static_cast<cl_int>(depth_only && config.adaptive_march ? 1 : 0))
             .run(visibility_range(config, launch.width, launch.height, views.size()));
         kernel_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    }
+
+    // The class codes of slab s's brick grid for this job's TF, made at its first launch and kept for the next (the
+    // second of the two passes): 4 bytes per brick and TF row.
+    const cl::Buffer& class_codes(const UploadedSlab& uploaded, const cl::Program& slab_program) {
+        auto it = codes_by_slab.find(uploaded.index());
+        if (it == codes_by_slab.end())
+            it = codes_by_slab
+                     .emplace(uploaded.index(),
+                              brick_class_codes(runtime, slab_program, *uploaded.device().brick_grid(config.brick_size),
+                                                class_table, launch, alpha_prefix))
+                     .first;
+        return it->second;
     }
 
     cl::Program program(const Volume& part) const {
