@@ -61,8 +61,7 @@ list(FILTER VISHIST_CORE_SOURCES EXCLUDE REGEX "/src/(cli|api|dist)/")
 add_library(vishist_core STATIC ${VISHIST_CORE_SOURCES} ${VISHIST_EMBEDDED})
 target_include_directories(vishist_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/kernels)
 target_compile_definitions(vishist_core PUBLIC
-  CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS
-  VISHIST_SOURCE_KERNEL_DIR="${CMAKE_SOURCE_DIR}/kernels")
+  CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
 target_link_libraries(vishist_core PUBLIC OpenCL::OpenCL glm::glm ZLIB::ZLIB OpenImageIO::OpenImageIO
   nlohmann_json::nlohmann_json Threads::Threads gdcmMSFF pugixml::pugixml BZip2::BZip2 NLopt::nlopt)
 target_compile_options(vishist_core PRIVATE -Wall -Wextra)
