@@ -60,6 +60,8 @@ file(GLOB_RECURSE VISHIST_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src
 list(FILTER VISHIST_CORE_SOURCES EXCLUDE REGEX "/src/(cli|api|dist)/")
 add_library(vishist_core STATIC ${VISHIST_CORE_SOURCES} ${VISHIST_EMBEDDED})
 target_include_directories(vishist_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/kernels)
+# The settings table include/vishist/histogram_settings.def (src/core/histogram_settings.cpp builds its rows from it).
+target_include_directories(vishist_core PRIVATE ${CMAKE_SOURCE_DIR}/include)
 target_compile_definitions(vishist_core PUBLIC
   CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120 CL_HPP_ENABLE_EXCEPTIONS)
 target_link_libraries(vishist_core PUBLIC OpenCL::OpenCL glm::glm ZLIB::ZLIB OpenImageIO::OpenImageIO

@@ -2,6 +2,7 @@
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <type_traits>
 
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
@@ -89,6 +90,71 @@ struct PyProgress {
 py::array_t<double> to_array(const std::vector<double>& v) { return py::array_t<double>(v.size(), v.data()); }
 
 py::object optional_number(const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::none(); }
+
+// A keyword's value as a setting's type (vishist/histogram_settings.def): precision by name or as a Precision, a
+// range as LO, HI or None; a value of the wrong kind is an Error naming the setting.
+template <class T>
+T setting_from_python(const py::handle& value, const char* name) {
+    try {
+        if constexpr (std::is_same_v<T, Precision>) {
+            if (py::isinstance<py::str>(value)) return parse_precision(value.cast<std::string>());
+        } else if constexpr (std::is_same_v<T, ValueRange>) {
+            if (value.is_none()) return std::nullopt;
+            const py::sequence pair = value.cast<py::sequence>();
+            if (pair.size() != 2) throw Error(std::string(name) + " takes (lo, hi), got " + py::repr(value).cast<std::string>());
+            return std::pair{pair[0].cast<double>(), pair[1].cast<double>()};
+        }
+        return value.cast<T>();
+    } catch (const py::cast_error&) {
+        throw Error("setting " + std::string(name) + " cannot take " + py::repr(value).cast<std::string>());
+    }
+}
+
+template <class T>
+py::object setting_to_python(const T& value) {
+    if constexpr (std::is_same_v<T, Precision>) return py::str(to_string(value));
+    else return py::cast(value);
+}
+
+// Every setting's name, in table order.
+py::tuple histogram_setting_names() {
+    py::list names;
+#define VISHIST_SETTING(NAME, ...) names.append(#NAME);
+#include <vishist/histogram_settings.def>
+#undef VISHIST_SETTING
+    return py::tuple(names);
+}
+
+// The settings a dict of keywords gives; an unknown key is an Error listing the known ones.
+HistogramSettings histogram_settings_from(const py::dict& values) {
+    HistogramSettings out;
+    for (const auto& [key, value] : values) {
+        const std::string name = py::str(key).cast<std::string>();
+        bool known = false;
+#define VISHIST_SETTING(NAME, TYPE, ...)                               \
+        if (name == #NAME) {                                           \
+            out.NAME = setting_from_python<TYPE>(value, #NAME);        \
+            known = true;                                              \
+        }
+#include <vishist/histogram_settings.def>
+#undef VISHIST_SETTING
+        if (!known) {
+            std::string list;
+            for (const py::handle n : histogram_setting_names()) list += (list.empty() ? "" : ", ") + n.cast<std::string>();
+            throw Error("unknown setting '" + name + "' (known: " + list + ")");
+        }
+    }
+    return out;
+}
+
+// Every setting by name (precision by name), as the result's settings dict shows them.
+py::dict histogram_settings_dict(const HistogramSettings& s) {
+    py::dict out;
+#define VISHIST_SETTING(NAME, ...) out[#NAME] = setting_to_python(s.NAME);
+#include <vishist/histogram_settings.def>
+#undef VISHIST_SETTING
+    return out;
+}
 
 }  // namespace
 
@@ -200,17 +266,14 @@ PYBIND11_MODULE(_vishist, m) {
         .def("save", &TransferFunction::save, py::arg("path"))
         .def("validate", &TransferFunction::validate);
 
-    py::class_<HistogramSettings>(m, "HistogramSettings")
-        .def(py::init<>())
-        .def_readwrite("bins", &HistogramSettings::bins)
-        .def_readwrite("tf_entries", &HistogramSettings::tf_entries)
-        .def_readwrite("step", &HistogramSettings::step)
-        .def_readwrite("ray_spacing", &HistogramSettings::ray_spacing)
-        .def_readwrite("ert", &HistogramSettings::ert)
-        .def_readwrite("interpolation", &HistogramSettings::interpolation)
-        .def_readwrite("range", &HistogramSettings::range)
-        .def_readwrite("precision", &HistogramSettings::precision)
-        .def_readwrite("run_cache", &HistogramSettings::run_cache);
+    py::class_<HistogramSettings> settings(m, "HistogramSettings");
+    settings.def(py::init<>())
+        .def(py::init(&histogram_settings_from), py::arg("values"), "From a dict of settings (HISTOGRAM_SETTINGS)")
+        .def("to_dict", &histogram_settings_dict);
+#define VISHIST_SETTING(NAME, ...) settings.def_readwrite(#NAME, &HistogramSettings::NAME);
+#include <vishist/histogram_settings.def>
+#undef VISHIST_SETTING
+    m.attr("HISTOGRAM_SETTINGS") = histogram_setting_names();
 
     py::class_<RenderSettings>(m, "RenderSettings")
         .def(py::init<>())

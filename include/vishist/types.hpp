@@ -110,21 +110,17 @@ struct View {
 std::vector<View> view_sweep(int views, double pitch = 0.0);
 
 enum class Precision { Double, Float };
+std::string to_string(Precision precision);               // "double", "float"
+Precision parse_precision(const std::string& name);       // throws Error
 
-// The CLI's histogram options with the same defaults (docs/cli.md).
+using ValueRange = std::optional<std::pair<double, double>>;  // a value range [lo, hi]; none: the volume's min/max
+
+// The CLI's histogram options, with the same names, defaults and checks: one field per row of
+// vishist/histogram_settings.def, whose HELP column says what each means (docs/cli.md).
 struct HistogramSettings {
-    int bins = 32;
-    int tf_entries = 256;
-    double step = 1.0;
-    double ray_spacing = 1.0;
-    double ert = 0.0;
-    std::string interpolation = "trilinear";  // or "nearest"
-    std::optional<std::pair<double, double>> range;
-    Precision precision = Precision::Double;
-    // Re-evaluate TFs through the session's per-view run caches (docs/semantics.md "run cache"): much faster once a
-    // view's cache is built, equal to the full kernel to 1e-12 relative (counts exactly). Needs fp64 and ert = 0;
-    // otherwise the full kernel runs. Off: bit for bit what `vishist histogram` writes.
-    bool run_cache = false;
+#define VISHIST_SETTING(NAME, TYPE, DEFAULT, ...) TYPE NAME = DEFAULT;
+#include "histogram_settings.def"
+#undef VISHIST_SETTING
 };
 
 struct Histogram {

@@ -11,16 +11,14 @@ import json as _json
 
 import numpy as _np
 
-from ._vishist import (Cancelled, Device, Error, Histogram, HistogramSettings, OptimizeRequest, Precision,
-                       RenderSettings, TransferFunction, View, Volume, devices, distance, goal, save_png,
+from ._vishist import (HISTOGRAM_SETTINGS, Cancelled, Device, Error, Histogram, HistogramSettings, OptimizeRequest,
+                       Precision, RenderSettings, TransferFunction, View, Volume, devices, distance, goal, save_png,
                        view_sweep)
 from . import _vishist
 
 __all__ = ["Error", "Cancelled", "Volume", "TransferFunction", "View", "Device", "Session", "HistogramResult",
-           "devices", "volume", "transfer_function", "distance", "goal", "save_png", "view_sweep"]
+           "devices", "volume", "transfer_function", "distance", "goal", "save_png", "view_sweep", "HISTOGRAM_SETTINGS"]
 
-_HISTOGRAM_KEYS = ("bins", "tf_entries", "step", "ray_spacing", "ert", "interpolation", "range", "precision",
-                   "run_cache")
 _RENDER_KEYS = ("step", "ray_spacing", "tf_entries", "interpolation", "range", "background", "shading", "precision")
 
 
@@ -107,6 +105,13 @@ def _settings(cls, keys, settings, overrides):
     return out
 
 
+def _histogram_settings(settings, overrides):
+    """HistogramSettings from a dict and keywords: the names of HISTOGRAM_SETTINGS (the CLI's options)."""
+    merged = dict(settings or {})
+    merged.update(overrides)
+    return HistogramSettings(merged)
+
+
 def _views(views, yaw, pitch):
     if views is None:
         return [View(yaw, pitch)]
@@ -133,8 +138,8 @@ class HistogramResult:
         self.terminated_rays = _np.array([h.terminated_rays for h in per_view], dtype=_np.uint64)
         self.compute_ms = result.compute_ms
         doc = _json.loads(result.to_json())
-        self.settings = dict(doc["settings"], volume=doc["volume"], device=doc["device"],
-                             precision=result.settings.precision.name, run_cache=result.settings.run_cache)
+        self.settings = dict(result.settings.to_dict(), **doc["settings"])
+        self.settings.update(volume=doc["volume"], device=doc["device"])
 
     def to_json(self):
         """The histogram file `vishist histogram --json` writes (without timing)."""
@@ -165,15 +170,16 @@ class Session:
 
     def histogram(self, tf=None, views=None, settings=None, yaw=0.0, pitch=0.0, progress=None, **overrides):
         """Visibility histograms of `views` (None: the view (yaw, pitch); an int V: the sweep of V yaws at pitch;
-        or a list of (yaw, pitch)). Settings as a dict and/or keywords: bins, tf_entries, step, ray_spacing, ert,
-        interpolation, range, precision ("double"/"float"), run_cache. progress(done, total) may return False to
-        cancel (raises vishist.Cancelled)."""
-        s = _settings(HistogramSettings, _HISTOGRAM_KEYS, settings, overrides)
+        or a list of (yaw, pitch)). Settings as a dict and/or keywords, the names of vishist.HISTOGRAM_SETTINGS with
+        the CLI's defaults and checks (docs/cli.md): bins, tf_entries, step, ray_spacing, ert, interpolation, range,
+        precision ("double"/"float"), run_cache, ... progress(done, total) may return False to cancel (raises
+        vishist.Cancelled)."""
+        s = _histogram_settings(settings, overrides)
         return HistogramResult(self._session.histogram(transfer_function(tf), _views(views, yaw, pitch), s, progress))
 
     def histograms(self, tfs, view=(0.0, 0.0), settings=None, **overrides):
         """Histograms (visibility, views x bins array) of many TFs at one view, in one batch."""
-        s = _settings(HistogramSettings, _HISTOGRAM_KEYS, settings, overrides)
+        s = _histogram_settings(settings, overrides)
         v = view if isinstance(view, View) else View(*view)
         hs = self._session.histograms([transfer_function(tf) for tf in tfs], v, s)
         return _np.array([h.visibility for h in hs]).reshape(len(hs), s.bins)
@@ -206,5 +212,5 @@ class Session:
                 setattr(r, key, value)
             else:
                 histogram_overrides[key] = value
-        r.settings = _settings(HistogramSettings, _HISTOGRAM_KEYS, settings, histogram_overrides)
+        r.settings = _histogram_settings(settings, histogram_overrides)
         return self._session.optimize(r, progress)

@@ -1,6 +1,7 @@
 // Field-by-field mappings between the public value types and the engine's.
 #include "api/conversions.hpp"
 
+
 namespace vishist::detail {
 
 vh::VoxelType to_internal(VoxelType type) {
@@ -23,30 +24,30 @@ VoxelType from_internal(vh::VoxelType type) {
     throw vishist::Error("unknown voxel type");
 }
 
+// Field by field through the table (vishist/histogram_settings.def), each checked by its row before it narrows.
 vh::HistogramSettings to_internal(const HistogramSettings& s) {
     vh::HistogramSettings out;
-    out.bins = s.bins;
-    out.tf_entries = s.tf_entries;
-    out.step = s.step;
-    out.ray_spacing = s.ray_spacing;
-    out.ert = s.ert;
-    out.interpolation = vh::parse_interpolation(s.interpolation);
-    out.range = s.range;
-    vh::validate(out);
+#define VISHIST_SETTING(NAME, ...)                                       \
+    {                                                                    \
+        const vh::HistogramSetting& row = vh::histogram_setting(#NAME);  \
+        const vh::SettingValue value = vh::setting_value(row, s.NAME);            \
+        row.check(value);                                                \
+        row.set(out, value);                                             \
+    }
+#include <vishist/histogram_settings.def>
+#undef VISHIST_SETTING
     return out;
 }
 
-HistogramSettings from_internal(const vh::HistogramSettings& s, Precision precision, bool run_cache) {
+HistogramSettings from_internal(const vh::HistogramSettings& s) {
     HistogramSettings out;
-    out.bins = s.bins;
-    out.tf_entries = s.tf_entries;
-    out.step = s.step;
-    out.ray_spacing = s.ray_spacing;
-    out.ert = s.ert;
-    out.interpolation = vh::to_string(s.interpolation);
-    out.range = s.range;
-    out.precision = precision;
-    out.run_cache = run_cache;
+#define VISHIST_SETTING(NAME, ...)                                       \
+    {                                                                    \
+        const vh::HistogramSetting& row = vh::histogram_setting(#NAME);  \
+        out.NAME = vh::field_value<decltype(out.NAME)>(row, row.get(s));  \
+    }
+#include <vishist/histogram_settings.def>
+#undef VISHIST_SETTING
     return out;
 }
 

@@ -16,7 +16,7 @@ struct Volume::Impl {
 namespace vishist::detail {
 
 vh::HistogramSettings to_internal(const HistogramSettings& settings);
-HistogramSettings from_internal(const vh::HistogramSettings& settings, Precision precision, bool run_cache);
+HistogramSettings from_internal(const vh::HistogramSettings& settings);
 vh::RenderSettings to_internal(const RenderSettings& settings, std::optional<std::pair<int, int>> size);
 vh::TransferFunction to_internal(const TransferFunction& tf);
 TransferFunction from_internal(const vh::TransferFunction& tf);

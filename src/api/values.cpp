@@ -16,6 +16,13 @@ VoxelType parse_voxel_type(const std::string& name) {
 }
 std::size_t voxel_size(VoxelType type) { return vh::voxel_size(to_internal(type)); }
 
+std::string to_string(Precision precision) {
+    return vh::histogram_setting("precision").rule.choices.at(static_cast<std::size_t>(precision));
+}
+Precision parse_precision(const std::string& name) {
+    return guarded([&] { return static_cast<Precision>(vh::histogram_setting("precision").choice_index(name)); });
+}
+
 namespace {
 
 std::shared_ptr<const Volume::Impl> make_impl(vh::Volume volume) {

@@ -52,26 +52,63 @@ Volume load_volume(const VolumeOptions& o) {
     return volume;
 }
 
-void add_settings_options(CLI::App& cmd, SettingsOptions& o) {
-    HistogramSettings& s = o.settings;
-    cmd.add_option("--bins", s.bins, "Histogram bins B")->check(CLI::Range(1, 65536))->capture_default_str();
-    cmd.add_option("--tf-entries", s.tf_entries, "TF table entries N")->check(CLI::Range(1, 65536))->capture_default_str();
-    cmd.add_option("--step", s.step, "Sample step, in units of the smallest voxel spacing")
-        ->check(CLI::Range(1e-4, 1e4))->capture_default_str();
-    cmd.add_option("--ray-spacing", s.ray_spacing, "Ray spacing, in units of the smallest voxel spacing")
-        ->check(CLI::Range(1e-4, 1e4))->capture_default_str();
-    cmd.add_option("--ert", s.ert, "Early ray termination: stop a ray once T < ERT (0 = off)")
-        ->check(CLI::Range(0.0, 1.0))->capture_default_str();
-    cmd.add_option("--interpolation", o.interpolation, "Sampling: " + interpolation_choices())
-        ->check(CLI::IsMember(interpolation_names()))->capture_default_str();
-    cmd.add_option("--range", o.range, "Value range LO HI (default: the volume's min and max)")->expected(2);
+void add_settings_options(CLI::App& cmd, SettingsOptions& o, const std::map<std::string, std::string>& help) {
+    const std::vector<HistogramSetting>& rows = histogram_settings();
+    o.values.assign(rows.size(), {});
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const HistogramSetting& row = rows[i];
+        if (!row.on_cli()) continue;
+        SettingsOptions::Value& v = o.values[i];
+        const auto given = help.find(row.name);
+        const std::string& text = given == help.end() ? row.help : given->second;
+        const SettingRule& rule = row.rule;
+        switch (rule.kind) {
+            case SettingKind::Integer:
+                v.integer = std::get<std::int64_t>(row.default_value);
+                cmd.add_option(row.option, v.integer, text)
+                    ->check(CLI::Range(static_cast<std::int64_t>(rule.lo), static_cast<std::int64_t>(rule.hi)))
+                    ->capture_default_str();
+                break;
+            case SettingKind::Real:
+                v.real = std::get<double>(row.default_value);
+                cmd.add_option(row.option, v.real, text)->check(CLI::Range(rule.lo, rule.hi))->capture_default_str();
+                break;
+            case SettingKind::Choice:
+                v.name = std::get<std::string>(row.default_value);
+                cmd.add_option(row.option, v.name, text)->check(CLI::IsMember(rule.choices))->capture_default_str();
+                break;
+            case SettingKind::ValueRange: cmd.add_option(row.option, v.pair, text)->expected(2); break;
+            case SettingKind::Flag: cmd.add_flag(row.option, v.flag, text); break;
+        }
+    }
+}
+
+SettingsOptions::Value& SettingsOptions::at(const std::string& setting) {
+    const std::vector<HistogramSetting>& rows = histogram_settings();
+    values.resize(rows.size());
+    return values[static_cast<std::size_t>(&histogram_setting(setting) - rows.data())];
 }
 
 HistogramSettings resolve(const SettingsOptions& o) {
-    HistogramSettings s = o.settings;
-    s.interpolation = parse_interpolation(o.interpolation);
-    if (!o.range.empty()) s.range = std::make_pair(o.range[0], o.range[1]);
-    validate(s);
+    HistogramSettings s;
+    const std::vector<HistogramSetting>& rows = histogram_settings();
+    for (std::size_t i = 0; i < rows.size() && i < o.values.size(); ++i) {
+        const HistogramSetting& row = rows[i];
+        if (!row.on_cli()) continue;
+        const SettingsOptions::Value& v = o.values[i];
+        SettingValue value;
+        switch (row.rule.kind) {
+            case SettingKind::Integer: value = v.integer; break;
+            case SettingKind::Real: value = v.real; break;
+            case SettingKind::Choice: value = v.name; break;
+            case SettingKind::ValueRange:
+                value = v.pair.empty() ? ValueRange{} : ValueRange{std::pair{v.pair[0], v.pair[1]}};
+                break;
+            case SettingKind::Flag: value = v.flag; break;
+        }
+        row.check(value);  // before the field narrows it
+        row.set(s, value);
+    }
     return s;
 }
 
@@ -79,9 +116,9 @@ void add_precision_option(CLI::App& cmd, std::string& precision, const std::stri
     cmd.add_option("--precision", precision, help)->check(CLI::IsMember({"double", "float"}))->capture_default_str();
 }
 
-KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision, const std::string& march) {
+KernelConfig kernel_config_for(const ClRuntime& runtime, const HistogramSettings& settings, const std::string& march) {
     KernelConfig config = device_kernel_config(runtime.info().type);
-    config.double_accumulation = precision == "double";
+    config.double_accumulation = settings.precision == Precision::Double;
     config.adaptive_march = march == "adaptive";
     return config;
 }

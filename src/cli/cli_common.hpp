@@ -1,5 +1,6 @@
 // Options shared by several subcommands: volume (with raw layout), TF, histogram settings, device.
 #pragma once
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,12 +30,22 @@ void add_volume_options(CLI::App& cmd, VolumeOptions& options);
 // Reads the volume and prints its warnings to stderr, one line each ("vishist: warning: PATH: ...").
 Volume load_volume(const VolumeOptions& options);
 
+// What the options of the histogram settings (core/histogram_settings.hpp, the kCli rows) hold until resolve().
 struct SettingsOptions {
-    HistogramSettings settings;
-    std::string interpolation = "trilinear";
-    std::vector<double> range;
+    struct Value {
+        std::int64_t integer = 0;
+        double real = 0.0;
+        std::string name;          // a choice
+        std::vector<double> pair;  // a value range: LO HI, or empty
+        bool flag = false;
+    };
+    std::vector<Value> values;  // one per row of histogram_settings()
+    Value& at(const std::string& setting);  // the value of the row named `setting`
 };
-void add_settings_options(CLI::App& cmd, SettingsOptions& options);
+// One option per kCli row, in table order, with the row's check, default and help (`help` replaces a row's help
+// text for this command, by setting name).
+void add_settings_options(CLI::App& cmd, SettingsOptions& options,
+                          const std::map<std::string, std::string>& help = {});
 HistogramSettings resolve(const SettingsOptions& options);
 
 // Refuses NaN and infinities (CLI11's Range lets NaN through): for angles and other plain numbers.
@@ -47,11 +58,12 @@ void add_device_option(CLI::App& cmd, std::string& device);
 // `volume`: the volume the command computes on; its size picks how programs are built (cl/program_build_policy.hpp).
 ClRuntime open_runtime(const std::string& device, std::size_t local_slot, const Volume& volume);
 
-// --precision double|float (default double), described by `help`.
+// --precision double|float (default double), described by `help`: the render command's (the histogram commands'
+// --precision is a histogram setting).
 void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help);
-// The kernel configuration suited to the runtime's device, with the accumulation precision `precision` asks for.
+// The kernel configuration suited to the runtime's device, with the accumulation precision `settings` asks for.
 // `march` "adaptive" turns the adaptive march on (--march, add_march_option).
-KernelConfig kernel_config_for(const ClRuntime& runtime, const std::string& precision,
+KernelConfig kernel_config_for(const ClRuntime& runtime, const HistogramSettings& settings,
                                const std::string& march = "full");
 // --march full|adaptive (default full): brick-by-brick marching or every sample (docs/semantics.md, "Adaptive
 // marching"); both give the same histograms bit for bit.

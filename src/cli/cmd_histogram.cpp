@@ -29,7 +29,6 @@ struct HistogramOptions {
     double yaw = 0.0, pitch = 0.0;
     int views = 1;
     std::string json, csv, device;
-    std::string precision = "double";
     ProgressOptions progress;
     int slabs = 1;  // 0: 1 when the volume fits the device, else the fewest that fit
     std::string march = "full";
@@ -77,7 +76,7 @@ void run_histogram_slab_split(const HistogramOptions& o, const dist::World& worl
     Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
-    const KernelConfig config = kernel_config_for(runtime, o.precision, o.march);
+    const KernelConfig config = kernel_config_for(runtime, settings, o.march);
     const int slabs = o.slabs > 0 ? o.slabs : std::max(slabs_for_device(runtime, volume), world.size());
     const auto range = settings.range ? *settings.range : volume.min_max();
     const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
@@ -118,7 +117,7 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
-    const KernelConfig config = kernel_config_for(runtime, o.precision, o.march);
+    const KernelConfig config = kernel_config_for(runtime, settings, o.march);
     if (const int slabs = o.slabs > 0 ? o.slabs : slabs_for_device(runtime, volume); slabs > 1) {
         const auto range = settings.range ? *settings.range : volume.min_max();
         const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
@@ -207,7 +206,6 @@ void add_histogram_command(CLI::App& app, const dist::World& world) {
     cmd->add_option("--json", options->json, "Write the histograms as JSON here (default: JSON to stdout)");
     cmd->add_option("--csv", options->csv, "Write the histograms as CSV here");
     add_device_option(*cmd, options->device);
-    add_precision_option(*cmd, options->precision, "Accumulation precision of T and visibility on the device");
     add_march_option(*cmd, options->march);
     add_progress_options(*cmd, options->progress);
     cmd->add_option("--slabs", options->slabs,

@@ -33,7 +33,6 @@ struct OptimizeOptions {
     double factor = 0.0;
     std::vector<double> outside;
     std::string output, report, histograms, device;
-    std::string precision = "double";
     GradientOptions gradient;
     std::string aggregate = "mean";
     ProgressOptions progress;
@@ -71,10 +70,10 @@ void run_optimize(OptimizeOptions o, const Given& given, const dist::World& worl
         if (given.interval || given.scale || given.add)
             throw UsageError("--goal takes its interval and amount from the goal file; leave out --interval/--scale/--add");
         const GoalFile goal = read_goal_file(o.goal);
-        if (given.bins && o.settings.settings.bins != static_cast<int>(goal.goal.size()))
-            throw UsageError("--bins " + std::to_string(o.settings.settings.bins) + " differs from the goal's " +
+        if (given.bins && o.settings.at("bins").integer != static_cast<std::int64_t>(goal.goal.size()))
+            throw UsageError("--bins " + std::to_string(o.settings.at("bins").integer) + " differs from the goal's " +
                              std::to_string(goal.goal.size()) + " bins");
-        o.settings.settings.bins = static_cast<int>(goal.goal.size());
+        o.settings.at("bins").integer = static_cast<std::int64_t>(goal.goal.size());
         q.goal = goal.goal;
         q.interval = goal.interval;
         q.amount = goal.amount;
@@ -115,7 +114,7 @@ void run_optimize(OptimizeOptions o, const Given& given, const dist::World& worl
     }
     const Volume volume = load_volume(o.volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
-    const KernelConfig config = kernel_config_for(runtime, o.precision);
+    const KernelConfig config = kernel_config_for(runtime, q.settings);
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(q.settings);
     TransferFunction start_tf;
@@ -272,7 +271,6 @@ void add_optimize_command(CLI::App& app, const dist::World& world) {
     cmd->add_option("--aggregate", o->aggregate,
                     "With a multi-view --goal: minimise the mean or the max of the views' distances")
         ->check(CLI::IsMember({"mean", "max"}))->capture_default_str();
-    add_precision_option(*cmd, o->precision, "Accumulation precision of T and visibility on the device");
     add_progress_options(*cmd, o->progress);
     cmd->callback([o, goal, interval, scale, add, yaw, pitch, bins, factor, &world] {
         const Given given{scale->count() > 0, add->count() > 0, interval->count() > 0, goal->count() > 0,

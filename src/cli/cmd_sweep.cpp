@@ -26,7 +26,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 struct SweepOptions {
     VolumeOptions volume;
     SettingsOptions settings;
-    std::string tf, output, json, device, precision = "double", march = "full";
+    std::string tf, output, json, device, march = "full";
     int views = 72;
     double pitch = 0.0, yaw = 0.0;
     int figure_size = 1000;
@@ -48,7 +48,7 @@ void run_sweep(const SweepOptions& o, const dist::World& world) {
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
     // One upload of the volume serves the histograms and the centre rendering.
     const std::shared_ptr<const DeviceVolume> device_volume = upload_volume(runtime, volume);
-    HistogramEngine engine(device_volume, kernel_config_for(runtime, o.precision, o.march));
+    HistogramEngine engine(device_volume, kernel_config_for(runtime, settings, o.march));
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
 
@@ -85,7 +85,7 @@ void run_sweep(const SweepOptions& o, const dist::World& world) {
     if (o.background.size() != 3) throw UsageError("--background needs R,G,B");
     for (int c = 0; c < 3; ++c) render.background[c] = o.background[c];
     const auto t_render = Clock::now();
-    VolumeRenderer renderer(device_volume, o.precision == "double");
+    VolumeRenderer renderer(device_volume, settings.precision == Precision::Double);
     progress = make_progress(o.progress, "centre image", "rows");
     renderer.set_progress(progress.get());
     const RgbImage center = renderer.render(tf, render, {o.yaw, o.pitch});
@@ -126,7 +126,9 @@ void add_sweep_command(CLI::App& app, const dist::World& world) {
     CLI::App* cmd = app.add_subcommand("sweep", "Visibility histograms of a V-view sweep drawn on a ring around a rendering");
     add_volume_options(*cmd, options->volume);
     cmd->add_option("--tf", options->tf, "Transfer function JSON (with colour for the rendering); default ramp");
-    add_settings_options(*cmd, options->settings);
+    add_settings_options(*cmd, options->settings,
+                         {{"precision", "Accumulation precision of T and visibility on the device, and of the centre "
+                                        "rendering"}});
     cmd->add_option("--views", options->views, "Views V: yaws i*360/V")->check(CLI::Range(1, 100000))->capture_default_str();
     cmd->add_option("--pitch", options->pitch, "Pitch of every view, degrees")->check(finite_number())->capture_default_str();
     cmd->add_option("--yaw", options->yaw, "Yaw of the centre rendering, degrees")->check(finite_number())->capture_default_str();
@@ -139,8 +141,6 @@ void add_sweep_command(CLI::App& app, const dist::World& world) {
     cmd->add_option("-o,--output", options->output, "PNG file to write")->required();
     cmd->add_option("--json", options->json, "Also write the histograms (the `histogram --json` format) here");
     add_device_option(*cmd, options->device);
-    add_precision_option(*cmd, options->precision,
-                         "Accumulation precision of T and visibility on the device, and of the centre rendering");
     add_march_option(*cmd, options->march);
     add_progress_options(*cmd, options->progress);
     cmd->callback([options, &world] { run_sweep(*options, world); });

@@ -49,7 +49,7 @@ void add_tf_command(CLI::App& app) {
     }
     CLI::App* convert = tf->add_subcommand("convert", "Convert a TF (any format --tf reads, FILE#NAME for a preset) "
                                                       "to another tool's format (docs/formats.md)");
-    convert->add_option("input", o->input, "TF file to read (FILE or FILE#NAME)")->required();
+    convert->add_option("input", o->input, "TF file to read (FILE or FILE#NAME): " + supported_tf_formats())->required();
     convert->add_option("output", o->output, "File to write ('-' for stdout)")->required();
     convert->add_option("--to", o->to, help)->required()->check(CLI::IsMember(names));
     convert->add_option("--range", o->range,

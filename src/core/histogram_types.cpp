@@ -1,62 +1,9 @@
-// Validation and small helpers for histogram settings and results.
+// The view sweep and small helpers for histogram results.
 #include "core/histogram_types.hpp"
-
-#include <cmath>
 
 #include "core/error.hpp"
 
 namespace vh {
-
-namespace {
-
-struct InterpolationName {
-    Interpolation mode;
-    const char* name;
-};
-constexpr InterpolationName kInterpolations[] = {{Interpolation::Trilinear, "trilinear"},
-                                                 {Interpolation::Nearest, "nearest"}};
-
-}  // namespace
-
-std::string to_string(Interpolation interpolation) {
-    for (const InterpolationName& m : kInterpolations)
-        if (m.mode == interpolation) return m.name;
-    return kInterpolations[0].name;
-}
-
-Interpolation parse_interpolation(const std::string& name) {
-    for (const InterpolationName& m : kInterpolations)
-        if (name == m.name) return m.mode;
-    throw UsageError("--interpolation must be " + interpolation_choices() + ", not '" + name + "'");
-}
-
-std::vector<std::string> interpolation_names() {
-    std::vector<std::string> out;
-    for (const InterpolationName& m : kInterpolations) out.push_back(m.name);
-    return out;
-}
-
-std::string interpolation_choices() {
-    const std::vector<std::string> names = interpolation_names();
-    std::string out;
-    for (std::size_t i = 0; i < names.size(); ++i)
-        out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
-    return out;
-}
-
-void validate(const HistogramSettings& s) {
-    if (s.bins < 1 || s.bins > 65536) throw UsageError("--bins must be in 1..65536, got " + std::to_string(s.bins));
-    if (s.tf_entries < 1 || s.tf_entries > 65536)
-        throw UsageError("--tf-entries must be in 1..65536, got " + std::to_string(s.tf_entries));
-    if (!std::isfinite(s.step) || s.step <= 0.0) throw UsageError("--step must be a positive number");
-    if (!std::isfinite(s.ray_spacing) || s.ray_spacing <= 0.0) throw UsageError("--ray-spacing must be a positive number");
-    if (!std::isfinite(s.ert) || s.ert < 0.0 || s.ert > 1.0) throw UsageError("--ert must be in [0, 1]");
-    if (s.range) {
-        const auto [lo, hi] = *s.range;
-        if (!std::isfinite(lo) || !std::isfinite(hi) || hi < lo)
-            throw UsageError("--range LO HI needs finite LO <= HI");
-    }
-}
 
 std::vector<View> view_sweep(int views, double pitch) {
     if (views < 1 || views > 100000) throw UsageError("--views must be in 1..100000, got " + std::to_string(views));

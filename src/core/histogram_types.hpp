@@ -1,36 +1,11 @@
-// Settings of a visibility-histogram computation and the per-view result (docs/semantics.md).
+// Views and the per-view result of a visibility-histogram computation (docs/semantics.md); its settings.
 #pragma once
 #include <cstdint>
-#include <optional>
-#include <string>
-#include <utility>
 #include <vector>
 
+#include "core/histogram_settings.hpp"
+
 namespace vh {
-
-// Sampling modes (docs/semantics.md, Sampling). The names live in one table (histogram_types.cpp) that parsing,
-// names, --help and its checks read; a new mode is one value here, one row there, and its sampling in
-// kernels/vh_sampling.h, cl/kernel_config.cpp (its -D define) and render/cpu_reference.cpp.
-enum class Interpolation { Trilinear, Nearest };
-std::string to_string(Interpolation interpolation);
-Interpolation parse_interpolation(const std::string& name);
-// Every mode's name, in table order ("trilinear", "nearest").
-std::vector<std::string> interpolation_names();
-// The names for help text: "trilinear or nearest".
-std::string interpolation_choices();
-
-struct HistogramSettings {
-    int bins = 32;
-    int tf_entries = 256;
-    double step = 1.0;         // in units of min spacing
-    double ray_spacing = 1.0;  // in units of min spacing
-    double ert = 0.0;          // early-ray-termination threshold on T; 0 = off
-    Interpolation interpolation = Interpolation::Trilinear;
-    std::optional<std::pair<double, double>> range;  // value range [lo, hi]; default min/max of the volume
-};
-
-// Checks ranges of every field; throws UsageError naming the option.
-void validate(const HistogramSettings& settings);
 
 struct View {
     double yaw = 0.0;    // degrees

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <type_traits>
+#include <variant>
 #include <unistd.h>
 
 #include "core/error.hpp"
@@ -17,20 +19,52 @@ namespace vh {
 
 using nlohmann::json;
 
+namespace {
+
+// A setting as the histogram file writes it (histogram_settings.def's kFile rows).
+json setting_json(const SettingValue& value) {
+    return std::visit([](const auto& v) -> json {
+        if constexpr (std::is_same_v<std::decay_t<decltype(v)>, ValueRange>)
+            return v ? json{v->first, v->second} : json(nullptr);
+        else
+            return v;
+    }, value);
+}
+
+// A setting read back, checked by its row's rule: a length any positive number, other numbers the rule's range.
+SettingValue read_setting(const HistogramSetting& row, const json& value, const std::string& what) {
+    const std::string key = "settings." + row.name;
+    switch (row.rule.kind) {
+        case SettingKind::Integer:
+            return checked_integer<std::int64_t>(value, what, key, static_cast<std::int64_t>(row.rule.lo),
+                                                 static_cast<std::int64_t>(row.rule.hi));
+        case SettingKind::Real:
+            return row.rule.any_positive_in_files
+                       ? checked_double(value, what, key, std::numeric_limits<double>::min(),
+                                        std::numeric_limits<double>::max())
+                       : checked_double(value, what, key, row.rule.lo, row.rule.hi);
+        case SettingKind::Choice: return value.get<std::string>();  // set() checks the name
+        case SettingKind::Flag: return value.get<bool>();
+        case SettingKind::ValueRange:
+            if (value.is_null()) return ValueRange{};
+            return ValueRange{std::pair{checked_finite(value.at(0), what, key + "[0]"),
+                                        checked_finite(value.at(1), what, key + "[1]")}};
+    }
+    throw InputError(what, "\"" + key + "\" has a kind of setting the reader does not know");
+}
+
+}  // namespace
+
 json to_json(const HistogramRun& run) {
     json doc;
     doc["volume"] = {{"path", run.volume_path}, {"dims", run.dims}, {"spacing", run.spacing},
                      {"type", run.voxel_type}, {"range", {run.range.first, run.range.second}}};
-    const HistogramSettings& s = run.settings;
-    doc["settings"] = {{"bins", s.bins},
-                       {"tf_entries", s.tf_entries},
-                       {"step", s.step},
-                       {"ray_spacing", s.ray_spacing},
-                       {"ert", s.ert},
-                       {"interpolation", to_string(s.interpolation)},
-                       {"image", {run.image_width, run.image_height}},
-                       {"samples_per_ray", run.samples_per_ray},
-                       {"tf", run.tf_source}};
+    json settings = {{"image", {run.image_width, run.image_height}},
+                     {"samples_per_ray", run.samples_per_ray},
+                     {"tf", run.tf_source}};
+    for (const HistogramSetting& row : histogram_settings())
+        if (row.in_file()) settings[row.name] = setting_json(row.get(run.settings));
+    doc["settings"] = std::move(settings);
     doc["device"] = run.device;
     doc["views"] = json::array();
     for (const ViewHistogram& h : run.views) {
@@ -101,14 +135,9 @@ HistogramRun histogram_run_from_json(const json& doc, const std::string& what) {
         }
         if (doc.contains("settings")) {
             const json& s = doc.at("settings");
-            if (s.contains("bins")) run.settings.bins = checked_integer<int>(s.at("bins"), what, "settings.bins", 1, 65536);
-            if (s.contains("tf_entries"))
-                run.settings.tf_entries = checked_integer<int>(s.at("tf_entries"), what, "settings.tf_entries", 1, 65536);
-            if (s.contains("step")) run.settings.step = checked_double(s.at("step"), what, "settings.step", kTiny, kHuge);
-            if (s.contains("ray_spacing"))
-                run.settings.ray_spacing = checked_double(s.at("ray_spacing"), what, "settings.ray_spacing", kTiny, kHuge);
-            if (s.contains("ert")) run.settings.ert = checked_double(s.at("ert"), what, "settings.ert", 0.0, 1.0);
-            run.settings.interpolation = parse_interpolation(s.value("interpolation", std::string("trilinear")));
+            for (const HistogramSetting& row : histogram_settings())
+                if (row.in_file() && s.contains(row.name))
+                    row.set(run.settings, read_setting(row, s.at(row.name), what));
             if (s.contains("image")) {
                 const json& im = s.at("image");
                 if (!im.is_array() || im.size() != 2) throw InputError(what, "\"settings.image\" is not [width, height]");

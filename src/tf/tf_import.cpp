@@ -1,10 +1,11 @@
-// TF import dispatch: splits FILE#NAME, reads the file and picks the importer by content (see tf_import.hpp).
+// The table of TF import formats and the dispatch: splits FILE#NAME, reads the file and picks the importer.
 #include "tf/tf_import.hpp"
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -67,7 +68,55 @@ std::size_t first_non_space(const std::string& text) {
     return i;
 }
 
+std::size_t line_count(std::string_view text) {
+    std::size_t lines = 0, start = 0;
+    while (start < text.size()) {
+        const std::size_t end = text.find('\n', start);
+        ++lines;
+        if (end == std::string_view::npos) break;
+        start = end + 1;
+    }
+    return lines;
+}
+
+ImportedTf read_json_family(const TfSource& src) {
+    try {
+        return tf_detail::import_json_tf(src);
+    } catch (const nlohmann::json::exception&) {  // a value of an unexpected JSON type deep in a preset
+        src.fail("JSON", "a value has an unexpected type (a string or object where a number or list belongs)");
+    }
+}
+
+ImportedTf refuse_2d(const TfSource& src) {
+    src.fail("ImageVis3D 2D transfer function (.2dt)",
+             "2D transfer functions (value x gradient magnitude) are not supported; vishist's TFs are 1D "
+             "(export a 1D TF, .1dt, instead)");
+}
+
 }  // namespace
+
+const std::vector<TfImportFormat>& tf_import_formats() {
+    static const std::vector<TfImportFormat> formats = {
+        {"vishist JSON, ParaView/VolView presets, Slicer .vp.json", {}, read_json_family,
+         [](std::string_view text) { return text.front() == '{' || text.front() == '['; }, nullptr},
+        {"Slicer presets.xml, Inviwo .itf, Voreen .tfi", {}, tf_detail::import_xml_tf,
+         [](std::string_view text) { return text.front() == '<'; }, nullptr},
+        // Text without a telling suffix: a .vp has 9 lines; a .1dt holds one count and 4 numbers per entry.
+        {"Slicer .vp", {".vp"}, tf_detail::import_slicer_vp, nullptr,
+         [](std::string_view text) { return line_count(text) >= 9; }},
+        {"ImageVis3D .1dt", {".1dt"}, tf_detail::import_imagevis_1dt, nullptr,
+         [](std::string_view text) { return line_count(text) >= 2; }},
+        {"ImageVis3D .2dt", {".2dt"}, refuse_2d, nullptr, nullptr, true},
+    };
+    return formats;
+}
+
+std::string supported_tf_formats() {
+    std::string out;
+    for (const TfImportFormat& f : tf_import_formats())
+        if (!f.refused) out += (out.empty() ? "" : ", ") + std::string(f.name);
+    return out;
+}
 
 ImportedTf import_transfer_function(const std::string& spec) {
     TfSource src;
@@ -86,36 +135,24 @@ ImportedTf import_transfer_function(const std::string& spec) {
     src.text = buffer.str();
     if (src.text.size() > (std::size_t{64} << 20)) src.fail("", "transfer function file is larger than 64 MiB");
 
-    ImportedTf out;
+    // A suffix that names a refused format wins; then what the content says, then the suffix, then a guess.
+    const TfImportFormat* chosen = nullptr;
+    for (const TfImportFormat& f : tf_import_formats())
+        for (const std::string& suffix : f.suffixes)
+            if (f.refused && ends_with(src.path, suffix)) chosen = &f;
     const std::size_t start = first_non_space(src.text);
-    if (ends_with(src.path, ".2dt"))
-        src.fail("ImageVis3D 2D transfer function (.2dt)",
-                 "2D transfer functions (value x gradient magnitude) are not supported; vishist's TFs are 1D "
-                 "(export a 1D TF, .1dt, instead)");
-    if (start >= src.text.size()) src.fail("", "is empty (not a transfer function)");
-    const char first = src.text[start];
-    if (first == '{' || first == '[') {
-        try {
-            out = tf_detail::import_json_tf(src);
-        } catch (const nlohmann::json::exception&) {  // a value of an unexpected JSON type deep in a preset
-            src.fail("JSON", "a value has an unexpected type (a string or object where a number or list belongs)");
-        }
-    }
-    else if (first == '<') out = tf_detail::import_xml_tf(src);
-    else if (ends_with(src.path, ".vp")) out = tf_detail::import_slicer_vp(src);
-    else if (ends_with(src.path, ".1dt")) out = tf_detail::import_imagevis_1dt(src);
-    else {
-        // Text without a telling extension: a .1dt holds one count and 4 numbers per entry; a .vp has 9 lines.
-        std::istringstream lines(src.text);
-        std::string line;
-        int count = 0;
-        while (std::getline(lines, line)) ++count;
-        if (count >= 9) out = tf_detail::import_slicer_vp(src);
-        else if (count >= 2) out = tf_detail::import_imagevis_1dt(src);
-        else
-            src.fail("", "unknown transfer function format (supported: vishist JSON, ParaView/VolView presets, "
-                         "Slicer presets.xml/.vp/.vp.json, Inviwo .itf, Voreen .tfi, ImageVis3D .1dt)");
-    }
+    if (!chosen && start >= src.text.size()) src.fail("", "is empty (not a transfer function)");
+    const std::string_view content = std::string_view(src.text).substr(std::min(start, src.text.size()));
+    for (const TfImportFormat& f : tf_import_formats())
+        if (!chosen && f.told_by_content && f.told_by_content(content)) chosen = &f;
+    for (const TfImportFormat& f : tf_import_formats())
+        for (const std::string& suffix : f.suffixes)
+            if (!chosen && ends_with(src.path, suffix)) chosen = &f;
+    for (const TfImportFormat& f : tf_import_formats())
+        if (!chosen && f.guessed_from && f.guessed_from(src.text)) chosen = &f;
+    if (!chosen) src.fail("", "unknown transfer function format (supported: " + supported_tf_formats() + ")");
+    ImportedTf out = chosen->read(src);
+
     if (!src.preset.empty() && out.format.find(src.preset) == std::string::npos)
         src.fail(out.format, "holds a single transfer function; '#" + src.preset + "' names no preset in it");
     out.tf.source = spec;

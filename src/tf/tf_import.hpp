@@ -4,6 +4,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "tf/transfer_function.hpp"
@@ -15,6 +16,25 @@ struct ImportedTf {
     std::string format;                 // e.g. "ParaView preset 'Cool to Warm'"
     std::vector<std::string> warnings;  // one line each (the CLI prints them to stderr)
 };
+
+namespace tf_detail {
+struct TfSource;
+}
+
+// The formats import_transfer_function reads: one table that the dispatch and the "supported" list read. A file
+// goes to the first refused row its suffix names, else the first row its content tells, else the first its suffix
+// names, else the first that guesses it; a new format is one row (and its importer).
+struct TfImportFormat {
+    const char* name;                   // the tools and files it covers ("Slicer .vp")
+    std::vector<std::string> suffixes;  // lower-case name endings that tell it when the content does not
+    ImportedTf (*read)(const tf_detail::TfSource& src);
+    bool (*told_by_content)(std::string_view text);  // text from its first non-space character (never empty)
+    bool (*guessed_from)(std::string_view text);     // the whole text of a file whose name and content tell nothing
+    bool refused = false;                            // recognised to be refused with a clear message (read fails)
+};
+const std::vector<TfImportFormat>& tf_import_formats();
+// "vishist JSON, ParaView/VolView presets, ...": every format read, for messages and help.
+std::string supported_tf_formats();
 
 // `spec` is FILE or FILE#NAME (NAME selects a preset in a file of several; a file whose name contains '#' is read
 // whole when it exists). Throws InputError naming the file, the format recognised and the problem.

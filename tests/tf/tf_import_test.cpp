@@ -171,6 +171,30 @@ TEST(TfImport, RefusedFilesGiveClearErrors) {
     expect_refused(put("q.vp", "1\n1\n0.1\n0.9\n0.2\n10\n1e300 0 0\n2 0 1\n4 0 1 1 1\n"), "line 7 (scalar opacity)");
 }
 
+// The format table decides in order: a refused suffix, the content, the suffix, a guess from the text.
+TEST(TfImportTable, SuffixContentAndGuessPickTheRow) {
+    const auto dir = test::temp_dir("tf-table");
+    const auto copy_as = [&](const std::string& from, const std::string& name) {
+        std::filesystem::copy_file(data(from), dir / name, std::filesystem::copy_options::overwrite_existing);
+        return (dir / name).string();
+    };
+    const auto put = [&](const std::string& name, const std::string& text) {
+        test::write_file(dir / name, text);
+        return (dir / name).string();
+    };
+    EXPECT_EQ(import_transfer_function(copy_as("ct_bone.vp", "bone.txt")).format, "Slicer volume property (.vp)");
+    EXPECT_EQ(import_transfer_function(copy_as("ramp5.1dt", "ramp.txt")).format, "ImageVis3D 1D transfer function (.1dt)");
+    EXPECT_EQ(import_transfer_function(put("json.1dt", R"({"opacity": [[0, 0], [1, 1]]})")).format, "vishist TF");
+    expect_refused(put("json.2dt", R"({"opacity": [[0, 0], [1, 1]]})"), "2D transfer functions");
+    expect_refused(put("one_line.txt", "0 0 0 0"), "unknown transfer function format (supported: " +
+                                                       supported_tf_formats() + ")");
+    for (const TfImportFormat& f : tf_import_formats()) {
+        EXPECT_TRUE(f.read) << f.name;
+        EXPECT_EQ(supported_tf_formats().find(f.name) == std::string::npos, f.refused) << f.name;
+        EXPECT_TRUE(f.told_by_content || f.guessed_from || !f.suffixes.empty()) << f.name << " is never chosen";
+    }
+}
+
 // ours -> theirs -> ours: the sampled table is unchanged (Voreen stores 0..255 integers: within half a step).
 TEST(TfExport, RoundTripsThroughEveryFormat) {
     TransferFunction tf;
