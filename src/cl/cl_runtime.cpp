@@ -44,8 +44,8 @@ DeviceInfo describe(const cl::Platform& platform, const cl::Device& device) {
     info.compute_units = static_cast<int>(device.getInfo<CL_DEVICE_MAX_COMPUTE_UNITS>());
     info.global_memory = device.getInfo<CL_DEVICE_GLOBAL_MEM_SIZE>();
     info.max_allocation = device.getInfo<CL_DEVICE_MAX_MEM_ALLOC_SIZE>();
-    apply_memory_limit(info);
     info.local_memory = device.getInfo<CL_DEVICE_LOCAL_MEM_SIZE>();
+    apply_memory_limit(info);
     const std::string ext = device.getInfo<CL_DEVICE_EXTENSIONS>();
     info.fp64 = ext.find("cl_khr_fp64") != std::string::npos;
     info.int64_atomics = ext.find("cl_khr_int64_base_atomics") != std::string::npos;

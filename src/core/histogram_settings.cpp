@@ -123,7 +123,17 @@ std::string histogram_setting_names() {
 }
 
 void validate(const HistogramSettings& settings) {
-    for (const HistogramSetting& row : histogram_settings()) row.check(row.get(settings));
+    for (const HistogramSetting& row : histogram_settings()) {
+        const SettingValue value = row.get(settings);
+        // The engine computes any positive length, as a histogram file may hold it (a one-ray test image, a step
+        // far beyond the volume); the CLI and the API take the row's [lo, hi] (HistogramSetting::check).
+        if (row.rule.any_positive_in_files) {
+            const double v = std::get<double>(value);
+            if (!std::isfinite(v) || v <= 0.0) throw UsageError(row.option + " must be a positive number");
+            continue;
+        }
+        row.check(value);
+    }
 }
 
 std::string to_string(Interpolation interpolation) {

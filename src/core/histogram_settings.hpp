@@ -93,7 +93,8 @@ const HistogramSetting& histogram_setting(const std::string& name);
 // "bins, tf_entries, ...": every name, for messages.
 std::string histogram_setting_names();
 
-// Checks every field against its row; throws UsageError naming the option.
+// Checks every field against its row, throwing UsageError naming the option; a length (step, ray spacing) only needs
+// to be positive and finite here, as in a histogram file (the CLI and the API check its row's range).
 void validate(const HistogramSettings& settings);
 
 std::string to_string(Interpolation interpolation);

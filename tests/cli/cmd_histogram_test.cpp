@@ -141,6 +141,12 @@ TEST(HistogramCli, AnOptimizedTfReproducesTheResultHistogram) {
 // 65536 bins need more local memory per work-group than a CPU device has (PoCL: 512 KiB): PoCL aborts the process
 // inside clEnqueueNDRangeKernel, so the launch must refuse first, with one line naming the kernel and the bins.
 TEST(HistogramCli, BinsBeyondTheDevicesLocalMemoryFailCleanly) {
+    // PoCL's local memory is the CPU's L2 cache (512 KiB to 2 MiB here): a cap of 256 KiB makes 65536 bins too many on
+    // every machine, through the same check as a device's own limit.
+    ASSERT_EQ(setenv("VISHIST_DEVICE_LOCAL_MEMORY_LIMIT", "256K", 1), 0);
+    const struct Unset {
+        ~Unset() { unsetenv("VISHIST_DEVICE_LOCAL_MEMORY_LIMIT"); }
+    } unset;
     expect_clean_failure("histogram data/neghip.nhdr --bins 65536", "local memory", "fewer bins");
     const Result r = run("histogram data/neghip.nhdr --bins 65536", test::temp_dir("hist-bins"));
     EXPECT_FALSE(WIFSIGNALED(r.status)) << r.err;  // killed by an abort before the check

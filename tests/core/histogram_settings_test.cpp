@@ -69,8 +69,13 @@ TEST(HistogramSettingsTable, ValidateNamesTheOptionAndTheRule) {
     EXPECT_EQ(error_with([](HistogramSettings&) {}), "");
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.bins = 0; }), "--bins must be in 1..65536, got 0");
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.tf_entries = 65537; }), "--tf-entries must be in 1..65536, got 65537");
-    EXPECT_EQ(error_with([](HistogramSettings& s) { s.step = 0.0; }),
+    // A length needs only be positive for the engine (as in a histogram file); the row's range is the CLI's and API's.
+    EXPECT_EQ(error_with([](HistogramSettings& s) { s.step = 0.0; }), "--step must be a positive number");
+    EXPECT_EQ(error_with([](HistogramSettings& s) { s.ray_spacing = 11764.7; }), "");
+    EXPECT_EQ(usage_error_of([] { histogram_setting("step").check(SettingValue(0.0)); }),
               "--step must be a number in [0.0001, 10000], got 0");
+    EXPECT_EQ(usage_error_of([] { histogram_setting("ray_spacing").check(SettingValue(11764.7)); }),
+              "--ray-spacing must be a number in [0.0001, 10000], got 11764.7");
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.ray_spacing = std::nan(""); }).rfind("--ray-spacing must be", 0), 0u);
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.ert = 1.5; }), "--ert must be a number in [0, 1], got 1.5");
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.range = std::pair{5.0, 1.0}; }), "--range LO HI needs finite LO <= HI");
