@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "cl/cl_runtime.hpp"
 #include "io/volume_reader.hpp"
 #include "render/gradient.hpp"
@@ -21,7 +22,7 @@ namespace {
 using namespace vh;
 
 struct Scene {
-    ClRuntime runtime;
+    ClRuntime runtime{bench::device_filter()};
     Volume volume;
     std::unique_ptr<HistogramEngine> engine;
     HistogramSettings settings;
@@ -37,7 +38,7 @@ Scene& scene(int spacing) {
     auto& s = cached[spacing];
     if (s) return *s;
     s = std::make_unique<Scene>();
-    s->volume = read_volume(std::string(VISHIST_SHARED_DATA) + "/engine/engine.nhdr");
+    s->volume = read_volume(bench::engine_path());
     s->engine = std::make_unique<HistogramEngine>(s->runtime, s->volume);
     s->settings.ray_spacing = spacing;
     s->tf.entries = s->settings.tf_entries;

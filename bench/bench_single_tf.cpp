@@ -16,6 +16,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "cl/cl_runtime.hpp"
 #include "cl/kernel_launch.hpp"
 #include "io/volume_reader.hpp"
@@ -77,8 +78,8 @@ Stat measure(int runs, F&& f) {
 
 int main(int argc, char** argv) {
     const int runs = argc > 1 ? std::stoi(argv[1]) : 60;
-    ClRuntime runtime;
-    const Volume volume = read_volume(std::string(VISHIST_SHARED_DATA) + "/engine/engine.nhdr");
+    ClRuntime runtime(bench::device_filter());
+    const Volume volume = read_volume(bench::engine_path());
     HistogramSettings settings;
     const View view{0, 0};
     std::mt19937_64 rng(1);

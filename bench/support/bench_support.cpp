@@ -12,16 +12,26 @@
 
 namespace vh::bench {
 
+std::optional<std::string> device_filter() {
+    const char* device = std::getenv("VISHIST_DEVICE");
+    return device && *device ? std::optional<std::string>(device) : std::nullopt;
+}
+
 ClRuntime& runtime() {
-    static ClRuntime instance;
+    static ClRuntime instance(device_filter());
     return instance;
+}
+
+std::string engine_path() {
+    const char* path = std::getenv("VISHIST_BENCH_VOLUME");
+    return path && *path ? path : std::string(VISHIST_SHARED_DATA) + "/engine/engine.nhdr";
 }
 
 const Volume& engine_volume(VoxelType type) {
     static std::map<VoxelType, Volume> cache;
     auto it = cache.find(type);
     if (it != cache.end()) return it->second;
-    Volume v = read_volume(std::string(VISHIST_SHARED_DATA) + "/engine/engine.nhdr");
+    Volume v = read_volume(engine_path());
     if (type == VoxelType::UInt16) {
         Volume wide = v;
         wide.type = VoxelType::UInt16;

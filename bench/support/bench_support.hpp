@@ -12,10 +12,15 @@
 
 namespace vh::bench {
 
+// The device the benchmarks run on: $VISHIST_DEVICE, a substring of "platform: name" as the CLI's --device (see
+// `vishist devices`); unset or empty: the default choice (the first GPU, else the first device).
+std::optional<std::string> device_filter();
 // The runtime every benchmark of one program shares (Google Benchmark calls free functions, so the program owns one
-// runtime, made on first use, for its whole run).
+// runtime on device_filter(), made on first use, for its whole run).
 ClRuntime& runtime();
-// engine (uint8) from the shared data as loaded, or its voxels widened to uint16 (v * 257) for the 16-bit case.
+// The engine volume's file: $VISHIST_BENCH_VOLUME, else engine from the shared data.
+std::string engine_path();
+// engine (uint8) as loaded, or its voxels widened to uint16 (v * 257) for the 16-bit case.
 const Volume& engine_volume(VoxelType type = VoxelType::UInt8);
 // The bench TF of `entries` entries: air (x < 0.1) clear, then a faint ramp with a Gaussian bump at x = 0.7.
 TfTable bench_tf(int entries);
