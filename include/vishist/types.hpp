@@ -142,6 +142,7 @@ struct HistogramResult {
     std::array<std::int64_t, 3> volume_dims{0, 0, 0};
     std::array<double, 3> volume_spacing{1.0, 1.0, 1.0};
     std::string voxel_type;
+    std::string plan;  // how it was computed (path, kernel, march, slabs, ... with reasons), JSON: settings.plan
     double compute_ms = 0.0;
     // The histogram file `vishist histogram --json` writes for the same inputs (docs/formats.md), without timing.
     std::string to_json() const;

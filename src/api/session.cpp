@@ -20,10 +20,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-// Views per launch when a progress callback wants to hear between them (each view's numbers do not depend on the
-// others in its launch, so blocks give the same histograms as one launch).
-constexpr std::size_t kViewsPerBlock = 8;
-
 // The most device memory the per-view run caches take (and at most a quarter of the device's).
 constexpr std::uint64_t kRunCacheBudget = std::uint64_t{4} << 30;
 
@@ -37,8 +33,10 @@ struct Session::Impl {
     const vh::Volume& host;
     vh::ClRuntime runtime;
     std::shared_ptr<const vh::DeviceVolume> device_volume;  // the one device copy every engine and renderer uses
-    vh::HistogramEngine engine;                         // double accumulation (the CLI's default precision)
-    std::unique_ptr<vh::HistogramEngine> float_engine;  // --precision float, made on first use
+    vh::HistogramEngine engine;  // double accumulation, full march (the CLI's defaults)
+    // The other accumulations and marches a plan asks for, by (double accumulation, adaptive march), made on first
+    // use; [1][0] is `engine`.
+    std::unique_ptr<vh::HistogramEngine> engines[2][2];
     std::unique_ptr<vh::VolumeRenderer> renderer[2];    // [double, float]
     detail::RunCachePool pool;
     std::mutex mutex;  // one call at a time: the runtime's queue and program cache are not thread-safe
@@ -56,13 +54,28 @@ struct Session::Impl {
                std::min<std::uint64_t>(runtime.info().global_memory / 4, kRunCacheBudget)) {}
 
     vh::HistogramEngine& engine_for(Precision precision) {
-        if (precision == Precision::Double) return engine;
-        if (!float_engine) float_engine = std::make_unique<vh::HistogramEngine>(device_volume, config_for(runtime, false));
-        return *float_engine;
+        return engine_for(vh::plan_kernel_config(runtime.info(), to_internal(HistogramSettings{.precision = precision})));
+    }
+    // The engine of a plan's configuration (its accumulation and march).
+    vh::HistogramEngine& engine_for(const vh::KernelConfig& config) {
+        const int d = config.double_accumulation ? 1 : 0, a = config.adaptive_march ? 1 : 0;
+        if (d == 1 && a == 0) return engine;
+        if (!engines[d][a]) engines[d][a] = std::make_unique<vh::HistogramEngine>(device_volume, config);
+        return *engines[d][a];
     }
 
-    bool use_run_cache(const HistogramSettings& s, const vh::HistogramSettings& internal, const vh::TfTable& table) {
-        return s.run_cache && s.precision == Precision::Double && engine.run_cache_applies({table}, internal);
+    // The plan of a request of `views` views and `tfs` TFs (render/plan.hpp), as the CLI makes it.
+    vh::HistogramPlan plan(const vh::HistogramSettings& settings, const vh::TfTable& table, std::size_t views,
+                           std::size_t tfs, bool progress) {
+        vh::HistogramRequest request;
+        request.volume = &host;
+        request.runtime = &runtime;
+        request.settings = settings;
+        request.views = views;
+        request.tfs = tfs;
+        request.tf_per_view_or_slice = table.rows != 1;
+        request.progress = progress;
+        return vh::plan_histogram(request);
     }
 
     vh::TfTable table_for(const TransferFunction& tf, const vh::HistogramSettings& settings) {
@@ -102,15 +115,30 @@ HistogramResult Session::histogram(const TransferFunction& tf, const std::vector
             if (progress && !progress(done, vs.size())) throw Cancelled("cancelled after " + std::to_string(done) +
                                                                         " of " + std::to_string(vs.size()) + " views");
         };
-        if (s.use_run_cache(settings, internal, table)) {
+        const vh::HistogramPlan plan = s.plan(internal, table, vs.size(), 1, static_cast<bool>(progress));
+        if (plan.route == vh::HistogramPlan::Route::RunCache) {
             for (const vh::View& v : vs) {
                 out.push_back(s.pool.engine_for(v).compute_many({table}, internal, v).front());
                 s.pool.trim();
                 report(out.size());
             }
+        } else if (plan.route == vh::HistogramPlan::Route::Slabs) {
+            // Depth slabs, as `vishist histogram --slabs K` runs them (the session's device copy stays).
+            vh::HistogramSettings ranged = internal;
+            ranged.range = s.engine.value_range(internal);
+            vh::CallbackProgress sink([&](std::uint64_t done, std::uint64_t total) {
+                if (progress && !progress(done, total)) throw CancelRequest{};
+            });
+            try {
+                out = vh::compute_in_slabs(s.runtime, s.host, plan.config, table, ranged, vs, plan.slabs,
+                                           vh::SlabMode::Carry, progress ? &sink : nullptr)
+                          .views;
+            } catch (const CancelRequest&) {
+                throw Cancelled("histogram cancelled");
+            }
         } else {
-            vh::HistogramEngine& engine = s.engine_for(settings.precision);
-            const std::size_t block = progress ? kViewsPerBlock : vs.size();
+            vh::HistogramEngine& engine = s.engine_for(plan.config);
+            const std::size_t block = plan.views_per_block ? plan.views_per_block : vs.size();
             for (std::size_t first = 0; first < vs.size(); first += block) {
                 const std::vector<vh::View> part(vs.begin() + first, vs.begin() + std::min(vs.size(), first + block));
                 for (vh::ViewHistogram& h : engine.compute(table, internal, part)) out.push_back(std::move(h));
@@ -119,8 +147,9 @@ HistogramResult Session::histogram(const TransferFunction& tf, const std::vector
         }
         HistogramResult r;
         r.compute_ms = ms_since(t0);
-        const vh::HistogramRun run = vh::make_histogram_run(s.host, internal, s.engine.value_range(internal),
-                                                            s.runtime.description(), tf.source, std::move(out));
+        vh::HistogramRun run = vh::make_histogram_run(s.host, internal, s.engine.value_range(internal),
+                                                      s.runtime.description(), tf.source, std::move(out));
+        r.plan = plan.to_json().dump();
         for (const vh::ViewHistogram& h : run.views) r.views.push_back(from_internal(h));
         r.settings = settings;
         r.range = run.range;
@@ -148,12 +177,15 @@ std::vector<Histogram> Session::histograms(const std::vector<TransferFunction>& 
         std::vector<Histogram> out;
         if (tables.empty()) return out;
         const vh::View v = to_internal(view);
-        if (s.use_run_cache(settings, internal, tables.front())) {
+        const vh::HistogramPlan plan = s.plan(internal, tables.front(), 1, tables.size(), false);
+        if (plan.route == vh::HistogramPlan::Route::Slabs)
+            throw vh::UsageError("histograms: many TFs run on the whole volume (give slabs = 1)");
+        if (plan.route == vh::HistogramPlan::Route::RunCache) {
             for (const vh::ViewHistogram& h : s.pool.engine_for(v).compute_many(tables, internal, v))
                 out.push_back(from_internal(h));
             s.pool.trim();
         } else {
-            vh::HistogramEngine& engine = s.engine_for(settings.precision);
+            vh::HistogramEngine& engine = s.engine_for(plan.config);
             for (const vh::TfTable& t : tables) out.push_back(from_internal(engine.compute(t, internal, {v}).front()));
         }
         return out;
@@ -226,6 +258,7 @@ OptimizeResult Session::optimize(const OptimizeRequest& r, const ProgressFn& pro
         vh::validate(q.interval);
         q.view = to_internal(r.view);
         q.settings = to_internal(r.settings);
+        if (q.settings.slabs != 1) throw vh::UsageError("optimize runs on the whole volume (slabs = 1)");
         if (q.method == vh::SearchMethod::Genetic) vh::validate(q.ga, q.settings.tf_entries);
         q.start = s.table_for(r.start, q.settings);
         q.progress = [&](std::uint64_t done, std::uint64_t total) {

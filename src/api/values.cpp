@@ -206,6 +206,7 @@ vh::HistogramRun to_run(const HistogramResult& r, const std::array<std::int64_t,
     run.samples_per_ray = r.samples_per_ray;
     run.device = r.device;
     run.tf_source = r.tf_source;
+    if (!r.plan.empty()) run.plan = nlohmann::json::parse(r.plan);
     for (const Histogram& h : r.views) run.views.push_back(to_internal(h));
     return run;
 }

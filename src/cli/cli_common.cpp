@@ -1,6 +1,7 @@
 // Shared option parsing and loading for the CLI subcommands.
 #include "cli/cli_common.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <unistd.h>
@@ -52,12 +53,14 @@ Volume load_volume(const VolumeOptions& o) {
     return volume;
 }
 
-void add_settings_options(CLI::App& cmd, SettingsOptions& o, const std::map<std::string, std::string>& help) {
+void add_settings_options(CLI::App& cmd, SettingsOptions& o, const std::map<std::string, std::string>& help,
+                          const std::vector<std::string>& without) {
     const std::vector<HistogramSetting>& rows = histogram_settings();
     o.values.assign(rows.size(), {});
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const HistogramSetting& row = rows[i];
-        if (!row.on_cli()) continue;
+        o.values[i].given = row.on_cli() && std::find(without.begin(), without.end(), row.name) == without.end();
+        if (!o.values[i].given) continue;
         SettingsOptions::Value& v = o.values[i];
         const auto given = help.find(row.name);
         const std::string& text = given == help.end() ? row.help : given->second;
@@ -94,8 +97,8 @@ HistogramSettings resolve(const SettingsOptions& o) {
     const std::vector<HistogramSetting>& rows = histogram_settings();
     for (std::size_t i = 0; i < rows.size() && i < o.values.size(); ++i) {
         const HistogramSetting& row = rows[i];
-        if (!row.on_cli()) continue;
         const SettingsOptions::Value& v = o.values[i];
+        if (!v.given) continue;
         SettingValue value;
         switch (row.rule.kind) {
             case SettingKind::Integer: value = v.integer; break;
@@ -114,20 +117,6 @@ HistogramSettings resolve(const SettingsOptions& o) {
 
 void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help) {
     cmd.add_option("--precision", precision, help)->check(CLI::IsMember({"double", "float"}))->capture_default_str();
-}
-
-KernelConfig kernel_config_for(const ClRuntime& runtime, const HistogramSettings& settings, const std::string& march) {
-    KernelConfig config = device_kernel_config(runtime.info().type);
-    config.double_accumulation = settings.precision == Precision::Double;
-    config.adaptive_march = march == "adaptive";
-    return config;
-}
-
-void add_march_option(CLI::App& cmd, std::string& march) {
-    cmd.add_option("--march", march,
-                   "full: march every sample; adaptive: skip the sampling and compositing that cannot change the "
-                   "histograms, by a min/max brick grid (same result bit for bit, docs/semantics.md)")
-        ->check(CLI::IsMember({"full", "adaptive"}))->capture_default_str();
 }
 
 CLI::Validator finite_number() {

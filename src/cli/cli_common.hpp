@@ -38,14 +38,16 @@ struct SettingsOptions {
         std::string name;          // a choice
         std::vector<double> pair;  // a value range: LO HI, or empty
         bool flag = false;
+        bool given = false;  // an option of this command (else resolve() keeps the default)
     };
     std::vector<Value> values;  // one per row of histogram_settings()
     Value& at(const std::string& setting);  // the value of the row named `setting`
 };
 // One option per kCli row, in table order, with the row's check, default and help (`help` replaces a row's help
-// text for this command, by setting name).
+// text for this command, by setting name; the settings in `without` are not this command's).
 void add_settings_options(CLI::App& cmd, SettingsOptions& options,
-                          const std::map<std::string, std::string>& help = {});
+                          const std::map<std::string, std::string>& help = {},
+                          const std::vector<std::string>& without = {});
 HistogramSettings resolve(const SettingsOptions& options);
 
 // Refuses NaN and infinities (CLI11's Range lets NaN through): for angles and other plain numbers.
@@ -61,13 +63,6 @@ ClRuntime open_runtime(const std::string& device, std::size_t local_slot, const 
 // --precision double|float (default double), described by `help`: the render command's (the histogram commands'
 // --precision is a histogram setting).
 void add_precision_option(CLI::App& cmd, std::string& precision, const std::string& help);
-// The kernel configuration suited to the runtime's device, with the accumulation precision `settings` asks for.
-// `march` "adaptive" turns the adaptive march on (--march, add_march_option).
-KernelConfig kernel_config_for(const ClRuntime& runtime, const HistogramSettings& settings,
-                               const std::string& march = "full");
-// --march full|adaptive (default full): brick-by-brick marching or every sample (docs/semantics.md, "Adaptive
-// marching"); both give the same histograms bit for bit.
-void add_march_option(CLI::App& cmd, std::string& march);
 
 // The TF file (or the ramp alpha = x when empty) sampled into a table over the volume's value range.
 TransferFunction load_tf(const std::string& path);

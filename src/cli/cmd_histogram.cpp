@@ -14,6 +14,7 @@
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/histogram_run.hpp"
+#include "render/plan.hpp"
 #include "render/view_geometry.hpp"
 #include "render/slab_visibility.hpp"
 #include "tf/tf_table_file.hpp"
@@ -30,10 +31,21 @@ struct HistogramOptions {
     int views = 1;
     std::string json, csv, device;
     ProgressOptions progress;
-    int slabs = 1;  // 0: 1 when the volume fits the device, else the fewest that fit
-    std::string march = "full";
     std::string split = "views";  // what the MPI ranks split: views, or the depth slabs (dist/slab_split.hpp)
 };
+
+// The plan of this command's request (render/plan.hpp): the path, kernel, march and slabs, the same on every rank.
+HistogramPlan plan_for(const HistogramOptions& o, const HistogramSettings& settings, const Volume& volume,
+                       const ClRuntime& runtime, const dist::World& world, std::size_t views) {
+    HistogramRequest request;
+    request.volume = &volume;
+    request.runtime = &runtime;
+    request.settings = settings;
+    request.views = views;
+    request.split_slabs = o.split == "slabs";
+    request.ranks = world.size();
+    return plan_histogram(request);
+}
 
 // The views' histograms over depth slabs uploaded in turn (render/slab_visibility.hpp); with MPI each rank takes a
 // block of the views. The same histograms as the single-volume engine, bit for bit. `stats` gets this rank's
@@ -76,10 +88,11 @@ void run_histogram_slab_split(const HistogramOptions& o, const dist::World& worl
     Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
-    const KernelConfig config = kernel_config_for(runtime, settings, o.march);
-    const int slabs = o.slabs > 0 ? o.slabs : std::max(slabs_for_device(runtime, volume), world.size());
-    const auto range = settings.range ? *settings.range : volume.min_max();
     const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
+    const HistogramPlan plan = plan_for(o, settings, volume, runtime, world, views.size());
+    const KernelConfig& config = plan.config;
+    const int slabs = plan.slabs;
+    const auto range = settings.range ? *settings.range : volume.min_max();
     Volume header;  // the volume without its voxels, which the split drops after cutting this rank's slabs
     header.path = volume.path;
     header.dims = volume.dims;
@@ -93,6 +106,7 @@ void run_histogram_slab_split(const HistogramOptions& o, const dist::World& worl
     const double compute_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_compute).count();
     if (!world.is_root()) return;  // rank 0 alone writes
     HistogramRun run = make_histogram_run(header, settings, range, runtime.description(), tf.source, std::move(histograms));
+    run.plan = plan.to_json();
     run.timing_ms = {{"compute", compute_ms}, {"pass1", stats.pass1_ms}, {"exchange", stats.exchange_ms},
                      {"pass2", stats.pass2_ms}, {"reduce", stats.reduce_ms}, {"kernel", stats.kernel_ms},
                      {"total", std::chrono::duration<double, std::milli>(Clock::now() - t0).count()}};
@@ -117,10 +131,12 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     const Volume volume = load_volume(o.volume);
     const TransferFunction tf = load_tf(o.tf, volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
-    const KernelConfig config = kernel_config_for(runtime, settings, o.march);
-    if (const int slabs = o.slabs > 0 ? o.slabs : slabs_for_device(runtime, volume); slabs > 1) {
+    const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
+    const HistogramPlan plan = plan_for(o, settings, volume, runtime, world, views.size());
+    const KernelConfig& config = plan.config;
+    if (plan.route == HistogramPlan::Route::Slabs) {
+        const int slabs = plan.slabs;
         const auto range = settings.range ? *settings.range : volume.min_max();
-        const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
         // Progress in slab launches (a slab per group of views: each is one launch), rank 0 alone.
         const std::unique_ptr<ProgressReporter> progress =
             !world.is_root() ? nullptr : make_progress(o.progress, "histogram", "slab launches");
@@ -133,6 +149,7 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
             slab_histograms(world, runtime, volume, config,
                             tf_table_for_run(o.tf, tf, settings.tf_entries, range.first, range.second), ranged, views,
                             slabs, progress.get(), stats));
+        run.plan = plan.to_json();
         const double compute_ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compute).count();
         if (progress) progress->finish();
@@ -157,7 +174,6 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = tf_table_for_run(o.tf, tf, settings.tf_entries, lo, hi);
-    const std::vector<View> views = o.views > 1 ? view_sweep(o.views, o.pitch) : std::vector<View>{{o.yaw, o.pitch}};
     const ViewGeometry g = make_view_geometry(volume, views.front(), settings.step, settings.ray_spacing);
     // Under mpirun rank 0 alone shows progress (of its own block of views).
     const std::unique_ptr<ProgressReporter> progress = !world.is_root() ? nullptr : make_progress(
@@ -167,6 +183,7 @@ void run_histogram(const HistogramOptions& o, const dist::World& world) {
     dist::SplitTiming split;  // the views split across MPI ranks (one rank: engine.compute)
     HistogramRun run = make_histogram_run(volume, settings, {lo, hi}, runtime.description(), tf.source,
                                           dist::compute_views(world, engine, table, settings, views, &split));
+    run.plan = plan.to_json();
     const double compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compute).count();
     engine.set_progress(nullptr);
     if (progress) progress->finish();
@@ -206,12 +223,7 @@ void add_histogram_command(CLI::App& app, const dist::World& world) {
     cmd->add_option("--json", options->json, "Write the histograms as JSON here (default: JSON to stdout)");
     cmd->add_option("--csv", options->csv, "Write the histograms as CSV here");
     add_device_option(*cmd, options->device);
-    add_march_option(*cmd, options->march);
     add_progress_options(*cmd, options->progress);
-    cmd->add_option("--slabs", options->slabs,
-                    "Depth slabs along z uploaded in turn, for volumes larger than the device (0: chosen from the "
-                    "device's memory, 1 when the volume fits; docs/scale-out.md)")
-        ->check(CLI::Range(0, 1 << 20))->capture_default_str();
     cmd->add_option("--split", options->split,
                     "What MPI ranks split: views (each rank a block of the views, each streaming the --slabs), or "
                     "slabs (each rank a block of the --slabs depth slabs for every view, two passes with an "

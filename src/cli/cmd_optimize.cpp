@@ -14,6 +14,7 @@
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/histogram_run.hpp"
+#include "render/plan.hpp"
 #include "render/view_geometry.hpp"
 #include "search/search.hpp"
 
@@ -114,7 +115,7 @@ void run_optimize(OptimizeOptions o, const Given& given, const dist::World& worl
     }
     const Volume volume = load_volume(o.volume);
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
-    const KernelConfig config = kernel_config_for(runtime, q.settings);
+    const KernelConfig config = plan_kernel_config(runtime.info(), q.settings);
     HistogramEngine engine(runtime, volume, config);
     const auto [lo, hi] = engine.value_range(q.settings);
     TransferFunction start_tf;
@@ -262,7 +263,7 @@ void add_optimize_command(CLI::App& app, const dist::World& world) {
                     "Gradient: budget in histogram evaluations (a value-and-gradient call counts 3)")->capture_default_str();
     cmd->add_option("--algorithm", o->gradient.algorithm, "Gradient: NLopt algorithm lbfgs, mma or slsqp")
         ->capture_default_str();
-    add_settings_options(*cmd, o->settings);
+    add_settings_options(*cmd, o->settings, {}, {"march", "slabs"});
     CLI::Option* bins = cmd->get_option("--bins");
     cmd->add_option("-o,--output", o->output, "Result TF JSON (with the exact table under \"table\")")->required();
     cmd->add_option("--report", o->report, "Report JSON: histograms, distances, increase, evaluations, time");

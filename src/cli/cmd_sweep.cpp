@@ -13,6 +13,7 @@
 #include "io/histogram_json.hpp"
 #include "render/histogram_engine.hpp"
 #include "render/histogram_run.hpp"
+#include "render/plan.hpp"
 #include "render/view_geometry.hpp"
 #include "render/volume_renderer.hpp"
 
@@ -26,7 +27,7 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 struct SweepOptions {
     VolumeOptions volume;
     SettingsOptions settings;
-    std::string tf, output, json, device, march = "full";
+    std::string tf, output, json, device;
     int views = 72;
     double pitch = 0.0, yaw = 0.0;
     int figure_size = 1000;
@@ -48,7 +49,13 @@ void run_sweep(const SweepOptions& o, const dist::World& world) {
     ClRuntime runtime = open_runtime(o.device, static_cast<std::size_t>(world.local_rank()), volume);
     // One upload of the volume serves the histograms and the centre rendering.
     const std::shared_ptr<const DeviceVolume> device_volume = upload_volume(runtime, volume);
-    HistogramEngine engine(device_volume, kernel_config_for(runtime, settings, o.march));
+    HistogramRequest request;
+    request.volume = &volume;
+    request.runtime = &runtime;
+    request.settings = settings;
+    request.views = views.size();
+    const HistogramPlan plan = plan_histogram(request);
+    HistogramEngine engine(device_volume, plan.config);
     const auto [lo, hi] = engine.value_range(settings);
     const TfTable table = sample_table(tf, settings.tf_entries, lo, hi);
 
@@ -62,6 +69,7 @@ void run_sweep(const SweepOptions& o, const dist::World& world) {
     dist::SplitTiming split;  // the views split across MPI ranks (one rank: engine.compute)
     HistogramRun run = make_histogram_run(volume, settings, {lo, hi}, runtime.description(), tf.source,
                                           dist::compute_views(world, engine, table, settings, views, &split));
+    run.plan = plan.to_json();
     const double compute_ms = ms_since(t_compute);
     engine.set_progress(nullptr);
     progress.reset();
@@ -128,7 +136,8 @@ void add_sweep_command(CLI::App& app, const dist::World& world) {
     cmd->add_option("--tf", options->tf, "Transfer function JSON (with colour for the rendering); default ramp");
     add_settings_options(*cmd, options->settings,
                          {{"precision", "Accumulation precision of T and visibility on the device, and of the centre "
-                                        "rendering"}});
+                                        "rendering"}},
+                         {"slabs"});
     cmd->add_option("--views", options->views, "Views V: yaws i*360/V")->check(CLI::Range(1, 100000))->capture_default_str();
     cmd->add_option("--pitch", options->pitch, "Pitch of every view, degrees")->check(finite_number())->capture_default_str();
     cmd->add_option("--yaw", options->yaw, "Yaw of the centre rendering, degrees")->check(finite_number())->capture_default_str();
@@ -141,7 +150,6 @@ void add_sweep_command(CLI::App& app, const dist::World& world) {
     cmd->add_option("-o,--output", options->output, "PNG file to write")->required();
     cmd->add_option("--json", options->json, "Also write the histograms (the `histogram --json` format) here");
     add_device_option(*cmd, options->device);
-    add_march_option(*cmd, options->march);
     add_progress_options(*cmd, options->progress);
     cmd->callback([options, &world] { run_sweep(*options, world); });
 }

@@ -24,6 +24,7 @@ struct HistogramRun {
     std::string device;
     std::string tf_source;
     std::vector<ViewHistogram> views;
+    nlohmann::json plan;  // the plan that ran (render/plan.hpp), written as settings.plan; null: none recorded
     nlohmann::json timing_ms = nlohmann::json::object();
 };
 

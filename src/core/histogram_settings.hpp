@@ -18,6 +18,8 @@ namespace vh {
 enum class Interpolation { Trilinear, Nearest };
 // Accumulation precision of T and visibility on the device ("precision" row): KernelConfig::double_accumulation.
 enum class Precision { Double, Float };
+// Every sample, or brick by brick over the min/max brick grid ("march" row; docs/semantics.md, "Adaptive marching").
+enum class March { Full, Adaptive };
 
 using ValueRange = std::optional<std::pair<double, double>>;  // [lo, hi]; none: the volume's min and max
 
@@ -30,8 +32,11 @@ struct HistogramSettings {
     double ert = 0.0;          // early-ray-termination threshold on T; 0 = off
     Interpolation interpolation = Interpolation::Trilinear;
     ValueRange range;                          // value range [lo, hi]; default min/max of the volume
-    Precision precision = Precision::Double;   // read where the engine is configured (the front ends)
-    bool run_cache = false;                    // the API's re-evaluation through run caches (api/session.cpp)
+    // How the request runs: read by the plan (render/plan.hpp), which configures the engine.
+    Precision precision = Precision::Double;
+    March march = March::Full;
+    int slabs = 1;           // depth slabs; 0: as many as the device's memory needs
+    bool run_cache = false;  // the API's re-evaluation through run caches
 };
 
 // A setting's value, whatever its type: integers as int64, choices by name.

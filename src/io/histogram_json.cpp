@@ -64,6 +64,7 @@ json to_json(const HistogramRun& run) {
                      {"tf", run.tf_source}};
     for (const HistogramSetting& row : histogram_settings())
         if (row.in_file()) settings[row.name] = setting_json(row.get(run.settings));
+    if (!run.plan.is_null()) settings["plan"] = run.plan;
     doc["settings"] = std::move(settings);
     doc["device"] = run.device;
     doc["views"] = json::array();
@@ -148,6 +149,7 @@ HistogramRun histogram_run_from_json(const json& doc, const std::string& what) {
                 run.samples_per_ray = checked_integer<int>(s.at("samples_per_ray"), what, "settings.samples_per_ray", 0,
                                                            std::numeric_limits<int>::max());
             run.tf_source = s.value("tf", "");
+            if (s.contains("plan")) run.plan = s.at("plan");
         }
         run.device = doc.value("device", "");
         for (std::size_t i = 0; i < doc.at("views").size(); ++i) {

@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "render/kernel_view.hpp"
+#include "render/plan.hpp"
 #include "render/population.hpp"
 #include "render/visibility.hpp"
 
@@ -80,7 +81,7 @@ std::vector<ViewHistogram> HistogramEngine::compute(const TfTable& tf, const His
     // It pays where most bricks are clear for the TF (KernelConfig::sums_only_min_clear); elsewhere the counting
     // march (the packet kernel on CPUs) is faster, and gives the same histograms.
     timing_.clear_brick_share = cached ? clear_brick_share(*device_volume_, config_, settings.interpolation, in) : 0.0;
-    in.sums_only = cached != nullptr && timing_.clear_brick_share >= config_.sums_only_min_clear;
+    in.sums_only = cached != nullptr && sums_only_choice(config_, timing_.clear_brick_share).choice == "sums-only";
     VisibilitySums sums = run_visibility_histogram(*device_volume_, config_, settings.interpolation, in, progress_);
     if (in.sums_only) sums.counts = *cached;
     else if (config_.count_cache && !cached) count_cache_.store(std::move(key), sums.counts);
@@ -140,13 +141,9 @@ std::uint64_t HistogramEngine::cached_device_bytes() const {
 }
 
 bool HistogramEngine::run_cache_applies(const std::vector<TfTable>& tfs, const HistogramSettings& settings) const {
-    const DeviceInfo& info = runtime().info();
-    if (!info.fp64 || settings.ert > 0.0) return false;             // runs cannot stop part-way at T < ert
-    if (settings.tf_entries + settings.bins >= 65536) return false;  // class ids are 16 bits
     for (const TfTable& tf : tfs)
         if (tf.rows != 1 || tf.entries != settings.tf_entries) return false;
-    return static_cast<std::uint64_t>(settings.bins) * config_.population_lanes * sizeof(std::uint64_t) <=
-           info.local_memory / 2;
+    return run_cache_fits(runtime().info(), config_, settings);
 }
 
 const RunCache& HistogramEngine::run_cache(const HistogramSettings& settings, const View& view) {

@@ -31,10 +31,13 @@ TEST(ApiSettings, EveryFieldCrossesToTheEngineAndBack) {
     api.interpolation = "nearest";
     api.range = std::pair{-3.0, 9.5};
     api.precision = vishist::Precision::Float;
+    api.march = "adaptive";
+    api.slabs = 3;
     api.run_cache = true;
     const vh::HistogramSettings engine = to_internal(api);
     EXPECT_EQ(engine.interpolation, vh::Interpolation::Nearest);
     EXPECT_EQ(engine.precision, vh::Precision::Float);
+    EXPECT_EQ(engine.march, vh::March::Adaptive);
     const vishist::HistogramSettings back = from_internal(engine);
 #define VISHIST_SETTING(NAME, ...)                                                        \
     EXPECT_EQ(back.NAME, api.NAME) << #NAME;                                             \

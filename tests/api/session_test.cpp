@@ -3,6 +3,7 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "io/volume_reader.hpp"
 #include "render/histogram_engine.hpp"
@@ -107,6 +108,36 @@ TEST(Api, StridedVolumeEqualsTheCopy) {
     const auto b = vishist::Volume::from_strided(swapped, {3, 2, 2}, {2 * 2 * 2, 2 * 2, 2}, vishist::VoxelType::UInt16);
     EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof dense), 0);
     EXPECT_EQ(a.min_max(), std::make_pair(0.0, 211.0));
+}
+
+}  // namespace
+
+namespace {
+
+// Depth slabs and the adaptive march through the API (the plan's routes): the whole-volume numbers bit for bit, and
+// the plan that ran recorded in the result and its JSON.
+TEST(Api, SlabsAndTheAdaptiveMarchGiveTheSameHistogramsAndRecordThePlan) {
+    vishist::Session session(vishist::Volume::load(kNeghip));
+    const auto tf = vishist::TransferFunction::load(kNeghipTf);
+    const auto views = vishist::view_sweep(3, 25.0);
+    const vishist::HistogramResult whole = session.histogram(tf, views);
+    vishist::HistogramSettings settings;
+    settings.slabs = 3;
+    settings.march = "adaptive";
+    const vishist::HistogramResult slabs = session.histogram(tf, views, settings);
+    settings.slabs = 1;
+    const vishist::HistogramResult adaptive = session.histogram(tf, views, settings);
+    for (std::size_t v = 0; v < views.size(); ++v)
+        for (const vishist::HistogramResult* r : {&slabs, &adaptive}) {
+            EXPECT_EQ(r->views[v].visibility_sum, whole.views[v].visibility_sum);
+            EXPECT_EQ(r->views[v].count, whole.views[v].count);
+        }
+    const auto plan_of = [](const vishist::HistogramResult& r) { return nlohmann::json::parse(r.plan); };
+    EXPECT_EQ(plan_of(whole)["path"]["choice"], "engine");
+    EXPECT_EQ(plan_of(slabs)["path"]["choice"], "slabs");
+    EXPECT_EQ(plan_of(slabs)["slabs"]["choice"], "3");
+    EXPECT_EQ(plan_of(adaptive)["march"]["choice"], "adaptive");
+    EXPECT_EQ(nlohmann::json::parse(slabs.to_json())["settings"]["plan"], plan_of(slabs));
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
 # The Python keywords are the settings table's (vishist/histogram_settings.def): the CLI's options, checked alike.
+import json
+
 import pytest
 
 import vishist
@@ -41,3 +43,31 @@ def test_result_settings_hold_every_setting(neghip_session, tmp_path):
     doc = cli_histogram([NEGHIP], tmp_path, "--tf", NEGHIP_TF, "--yaw", 10, "--pitch", 5, "--bins", 24,
                         "--precision", "float")
     assert result.visibility[0].tolist() == doc["views"][0]["visibility"]
+
+
+@pytest.mark.parametrize("options", [
+    dict(slabs=3, march="adaptive"),
+    dict(slabs=2, precision="float"),
+    dict(march="adaptive", interpolation="nearest"),
+])
+def test_slabs_and_march_equal_the_cli_bit_for_bit(neghip_session, tmp_path, options):
+    args = []
+    for key, value in options.items():
+        args += ["--" + key.replace("_", "-"), value]
+    doc = cli_histogram([NEGHIP], tmp_path, "--tf", NEGHIP_TF, "--views", 3, "--pitch", 25, *args)
+    result = neghip_session.histogram(NEGHIP_TF, views=3, pitch=25, **options)
+    mine = json.loads(result.to_json())
+    doc.pop("timing_ms")
+    mine.pop("timing_ms")
+    assert mine == doc  # the histograms and the plan that ran
+    assert mine["settings"]["plan"]["slabs"]["choice"] == str(options.get("slabs", 1))
+    assert mine["settings"]["plan"]["march"]["choice"] == options.get("march", "full")
+    assert result.settings["plan"]["path"]["choice"] == ("slabs" if options.get("slabs", 1) > 1 else "engine")
+
+
+def test_the_run_cache_plan_names_its_kernel(neghip_session):
+    result = neghip_session.histogram(NEGHIP_TF, views=[(40, 10)], run_cache=True)
+    plan = result.settings["plan"]
+    assert plan["path"]["choice"] == "run cache" and plan["kernel"]["choice"] == "single TF"
+    ert = neghip_session.histogram(NEGHIP_TF, views=[(40, 10)], run_cache=True, ert=0.05).settings["plan"]
+    assert ert["path"]["choice"] == "engine" and "early ray termination" in ert["path"]["reason"]
