@@ -70,6 +70,10 @@ void HistogramSetting::check(const SettingValue& value) const {
         }
         case SettingKind::Real: {
             const double v = std::get<double>(value);
+            if (rule.any_positive_in_files) {  // a length: the CLI option alone is bounded by [lo, hi]
+                if (!std::isfinite(v) || v <= 0.0) throw UsageError(option + " must be a positive number");
+                return;
+            }
             if (!std::isfinite(v) || v < rule.lo || v > rule.hi)
                 throw UsageError(option + " must be a number in [" + number_text(rule.lo) + ", " + number_text(rule.hi) +
                                  "], got " + number_text(v));

@@ -69,9 +69,12 @@ TEST(HistogramSettingsTable, ValidateNamesTheOptionAndTheRule) {
     EXPECT_EQ(error_with([](HistogramSettings&) {}), "");
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.bins = 0; }), "--bins must be in 1..65536, got 0");
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.tf_entries = 65537; }), "--tf-entries must be in 1..65536, got 65537");
-    EXPECT_EQ(error_with([](HistogramSettings& s) { s.step = 0.0; }),
-              "--step must be a number in [0.0001, 10000], got 0");
-    EXPECT_EQ(error_with([](HistogramSettings& s) { s.ray_spacing = std::nan(""); }).rfind("--ray-spacing must be", 0), 0u);
+    EXPECT_EQ(error_with([](HistogramSettings& s) { s.step = 0.0; }), "--step must be a positive number");
+    EXPECT_EQ(error_with([](HistogramSettings& s) { s.ray_spacing = std::nan(""); }),
+              "--ray-spacing must be a positive number");
+    // A length beyond the CLI's range is the engine's and the API's to take (one ray over a slab, a sliver step).
+    EXPECT_EQ(error_with([](HistogramSettings& s) { s.ray_spacing = 2e4; }), "");
+    EXPECT_EQ(error_with([](HistogramSettings& s) { s.step = 1e-6; }), "");
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.ert = 1.5; }), "--ert must be a number in [0, 1], got 1.5");
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.range = std::pair{5.0, 1.0}; }), "--range LO HI needs finite LO <= HI");
     EXPECT_EQ(error_with([](HistogramSettings& s) { s.range = std::pair{1.0, 1.0}; }), "");
