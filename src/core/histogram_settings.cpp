@@ -70,6 +70,10 @@ void HistogramSetting::check(const SettingValue& value) const {
         }
         case SettingKind::Real: {
             const double v = std::get<double>(value);
+            if (rule.any_positive_in_files) {  // a length: the CLI option alone is bounded by [lo, hi]
+                if (!std::isfinite(v) || v <= 0.0) throw UsageError(option + " must be a positive number");
+                return;
+            }
             if (!std::isfinite(v) || v < rule.lo || v > rule.hi)
                 throw UsageError(option + " must be a number in [" + number_text(rule.lo) + ", " + number_text(rule.hi) +
                                  "], got " + number_text(v));
@@ -123,17 +127,7 @@ std::string histogram_setting_names() {
 }
 
 void validate(const HistogramSettings& settings) {
-    for (const HistogramSetting& row : histogram_settings()) {
-        const SettingValue value = row.get(settings);
-        // The engine computes any positive length, as a histogram file may hold it (a one-ray test image, a step
-        // far beyond the volume); the CLI and the API take the row's [lo, hi] (HistogramSetting::check).
-        if (row.rule.any_positive_in_files) {
-            const double v = std::get<double>(value);
-            if (!std::isfinite(v) || v <= 0.0) throw UsageError(row.option + " must be a positive number");
-            continue;
-        }
-        row.check(value);
-    }
+    for (const HistogramSetting& row : histogram_settings()) row.check(row.get(settings));
 }
 
 std::string to_string(Interpolation interpolation) {
