@@ -57,7 +57,7 @@ add_custom_command(
   COMMENT "Embedding OpenCL kernels")
 
 file(GLOB_RECURSE VISHIST_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-list(FILTER VISHIST_CORE_SOURCES EXCLUDE REGEX "/src/(cli|api|dist)/")
+list(FILTER VISHIST_CORE_SOURCES EXCLUDE REGEX "/src/(cli|api|dist|serve)/")
 add_library(vishist_core STATIC ${VISHIST_CORE_SOURCES} ${VISHIST_EMBEDDED})
 target_include_directories(vishist_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/kernels)
 target_compile_definitions(vishist_core PUBLIC
@@ -85,9 +85,28 @@ if(VISHIST_MPI)
   message(STATUS "vishist: MPI ${MPI_CXX_VERSION} (${MPIEXEC_EXECUTABLE}): histogram, sweep and optimize run across ranks")
 endif()
 
+include(cmake/vishist_api.cmake)
+
+# src/serve: `vishist serve`, the studio (docs/studio.md): cpp-httplib on 127.0.0.1, the page of web/ embedded.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+file(GLOB_RECURSE VISHIST_WEB_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/*)
+set(VISHIST_EMBEDDED_WEB ${CMAKE_BINARY_DIR}/generated/embedded_web.cpp)
+add_custom_command(
+  OUTPUT ${VISHIST_EMBEDDED_WEB}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${VISHIST_EMBEDDED_WEB} -DDIR=${CMAKE_SOURCE_DIR}/web
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_web.cmake
+  DEPENDS ${VISHIST_WEB_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_web.cmake
+  COMMENT "Embedding the studio page")
+file(GLOB VISHIST_SERVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/serve/*.cpp)
+add_library(vishist_serve STATIC ${VISHIST_SERVE_SOURCES} ${VISHIST_EMBEDDED_WEB} $<TARGET_OBJECTS:vishist_api_objects>)
+target_include_directories(vishist_serve PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(vishist_serve PUBLIC vishist_core PkgConfig::HTTPLIB)
+target_compile_options(vishist_serve PRIVATE -Wall -Wextra)
+
 file(GLOB VISHIST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)
 add_executable(vishist ${VISHIST_CLI_SOURCES})
-target_link_libraries(vishist PRIVATE vishist_dist CLI11::CLI11)
+target_link_libraries(vishist PRIVATE vishist_dist vishist_serve CLI11::CLI11)
 target_compile_options(vishist PRIVATE -Wall -Wextra)
 install(TARGETS vishist)
 
@@ -106,7 +125,6 @@ target_compile_definitions(vishist PRIVATE VISHIST_OIIO_MODULE_NAME="libvishist_
   VISHIST_OIIO_MODULE_RELDIR="${VISHIST_OIIO_RELDIR}" VISHIST_OIIO_MODULE_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/vishist")
 target_link_options(vishist PRIVATE -Wl,--as-needed)
 add_dependencies(vishist vishist_oiio)
-include(cmake/vishist_api.cmake)
 
 if(VISHIST_BUILD_TESTS)
   enable_testing()

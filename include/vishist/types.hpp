@@ -187,7 +187,7 @@ std::vector<double> goal(const std::vector<double>& current, Interval interval, 
 using ProgressFn = std::function<bool(std::uint64_t done, std::uint64_t total)>;
 
 struct OptimizeRequest {
-    std::string method = "ga";  // or "heuristic"
+    std::string method = "ga";  // or "heuristic", "gradient" (its knots start from `start`'s control points)
     TransferFunction start = TransferFunction::ramp();
     std::optional<std::vector<double>> goal;  // a given goal; else from interval with scale/add
     Interval interval;
@@ -211,6 +211,9 @@ struct OptimizeResult {
     std::uint64_t evaluations = 0;
     double wall_seconds = 0.0;
     std::string report_json;  // the report `vishist optimize --report` writes
+    // The gradient method's result as control points (normalised x, the start's colour), what `vishist optimize
+    // --method gradient -o` writes; nullopt for the table methods (ga, heuristic).
+    std::optional<TransferFunction> tf;
     // Writes the result TF JSON `vishist optimize -o` writes (colour from `colors`).
     void save_tf(const std::string& path, const TransferFunction& colors = {}) const;
 };

@@ -1,6 +1,7 @@
 // The session: one volume on one device; histograms, renders and searches reuse its engines and run caches.
 #include <vishist/session.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -228,6 +229,16 @@ OptimizeResult Session::optimize(const OptimizeRequest& r, const ProgressFn& pro
         q.settings = to_internal(r.settings);
         if (q.method == vh::SearchMethod::Genetic) vh::validate(q.ga, q.settings.tf_entries);
         q.start = s.table_for(r.start, q.settings);
+        if (q.method == vh::SearchMethod::Gradient) {
+            // The knots start from the start's control points in normalised space, as `vishist optimize` starts them.
+            vh::TransferFunction points = to_internal(r.start);
+            const auto [lo, hi] = s.engine.value_range(q.settings);
+            if (points.data_space)
+                for (vh::OpacityPoint& p : points.opacity) p.x = hi > lo ? std::clamp((p.x - lo) / (hi - lo), 0.0, 1.0) : 0.0;
+            points.data_space = false;
+            points.color.clear();
+            q.start_points = std::move(points);
+        }
         q.progress = [&](std::uint64_t done, std::uint64_t total) {
             if (progress && !progress(done, total)) throw CancelRequest{};
         };
@@ -255,6 +266,15 @@ OptimizeResult Session::optimize(const OptimizeRequest& r, const ProgressFn& pro
         res.increase_reached = out.increase_reached;
         res.evaluations = out.evaluations;
         res.wall_seconds = out.wall_seconds;
+        if (out.gradient) {
+            TransferFunction result = from_internal(out.gradient->tf);
+            result.color = r.start.color;
+            const auto [lo, hi] = s.engine.value_range(q.settings);
+            if (r.start.data_space)
+                for (ColorPoint& c : result.color) c.x = hi > lo ? std::clamp((c.x - lo) / (hi - lo), 0.0, 1.0) : 0.0;
+            result.data_space = false;
+            res.tf = std::move(result);
+        }
         vh::SearchReport report = vh::make_report(q, out, engine);
         report.extra["device"] = s.runtime.description();
         res.report_json = vh::to_json(report).dump(1) + "\n";

@@ -10,6 +10,7 @@
 #include "cli/cli_common.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "io/volume_info.hpp"
 
 namespace vh::cli {
 
@@ -21,18 +22,6 @@ struct InfoOptions {
     bool json = false;
 };
 
-// Voxel counts in `bins` equal bins over [lo, hi] (the last bin holds hi).
-std::vector<std::int64_t> data_histogram(const Volume& v, double lo, double hi, int bins) {
-    std::vector<std::int64_t> counts(static_cast<std::size_t>(bins), 0);
-    const double width = hi > lo ? (hi - lo) / bins : 1.0;
-    const std::int64_t n = v.voxel_count();
-    for (std::int64_t i = 0; i < n; ++i) {
-        const auto b = static_cast<std::int64_t>(std::floor((v.value_at(i) - lo) / width));
-        ++counts[static_cast<std::size_t>(std::clamp<std::int64_t>(b, 0, bins - 1))];
-    }
-    return counts;
-}
-
 std::string num(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -41,23 +30,13 @@ std::string num(double v) {
 
 void run_info(const InfoOptions& o) {
     const Volume v = load_volume(o.volume);
-    const auto [lo, hi] = v.min_max();
-    const auto counts = data_histogram(v, lo, hi, o.bins);
-    const std::string format = v.format.empty() ? (o.volume.dims.empty() ? "unknown" : "raw") : v.format;
     if (o.json) {
-        nlohmann::json doc;
-        doc["file"] = o.volume.path;
-        doc["format"] = format;
-        doc["dims"] = v.dims;
-        doc["spacing"] = v.spacing;
-        doc["type"] = to_string(v.type);
-        doc["range"] = {lo, hi};
-        doc["details"] = v.details;
-        doc["warnings"] = v.warnings;
-        doc["histogram"] = {{"bins", o.bins}, {"lo", lo}, {"hi", hi}, {"counts", counts}};
-        std::cout << doc.dump(1) << "\n";
+        std::cout << volume_info_json(v, o.volume.path, !o.volume.dims.empty(), o.bins).dump(1) << "\n";
         return;
     }
+    const auto [lo, hi] = v.min_max();
+    const auto counts = data_histogram(v, lo, hi, o.bins);
+    const std::string format = volume_format_name(v, !o.volume.dims.empty());
     std::printf("file:    %s\n", o.volume.path.c_str());
     std::printf("format:  %s\n", format.c_str());
     std::printf("dims:    %lld x %lld x %lld (%lld voxels)\n", static_cast<long long>(v.dims[0]),

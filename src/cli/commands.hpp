@@ -18,5 +18,6 @@ void add_goal_command(CLI::App& app);
 void add_optimize_command(CLI::App& app, const dist::World& world);
 void add_info_command(CLI::App& app);
 void add_tf_command(CLI::App& app);
+void add_serve_command(CLI::App& app);
 
 }  // namespace vh::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     vh::cli::add_optimize_command(app, world);
     vh::cli::add_info_command(app);
     vh::cli::add_tf_command(app);
+    vh::cli::add_serve_command(app);
     // After the subcommands, which would inherit it: once, in the top-level --help.
     app.footer("Environment:\n  VISHIST_BUILD_CHILD=0|1   build OpenCL programs in this process | always in a child process (unset: "
                "in a child for volumes of " + std::to_string(vh::child_build_min_volume_bytes >> 20) +

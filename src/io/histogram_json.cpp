@@ -50,6 +50,22 @@ json to_json(const HistogramRun& run) {
     return doc;
 }
 
+HistogramSettings histogram_settings_from_json(const json& s, const std::string& what) {
+    HistogramSettings settings;
+    const double kTiny = std::numeric_limits<double>::min();
+    const double kHuge = std::numeric_limits<double>::max();
+    if (!s.is_object()) throw InputError(what, "\"settings\" is not an object");
+    if (s.contains("bins")) settings.bins = checked_integer<int>(s.at("bins"), what, "settings.bins", 1, 65536);
+    if (s.contains("tf_entries"))
+        settings.tf_entries = checked_integer<int>(s.at("tf_entries"), what, "settings.tf_entries", 1, 65536);
+    if (s.contains("step")) settings.step = checked_double(s.at("step"), what, "settings.step", kTiny, kHuge);
+    if (s.contains("ray_spacing"))
+        settings.ray_spacing = checked_double(s.at("ray_spacing"), what, "settings.ray_spacing", kTiny, kHuge);
+    if (s.contains("ert")) settings.ert = checked_double(s.at("ert"), what, "settings.ert", 0.0, 1.0);
+    settings.interpolation = parse_interpolation(s.value("interpolation", std::string("trilinear")));
+    return settings;
+}
+
 namespace {
 
 std::vector<double> number_list(const json& value, const std::string& what, const std::string& key) {
@@ -101,14 +117,7 @@ HistogramRun histogram_run_from_json(const json& doc, const std::string& what) {
         }
         if (doc.contains("settings")) {
             const json& s = doc.at("settings");
-            if (s.contains("bins")) run.settings.bins = checked_integer<int>(s.at("bins"), what, "settings.bins", 1, 65536);
-            if (s.contains("tf_entries"))
-                run.settings.tf_entries = checked_integer<int>(s.at("tf_entries"), what, "settings.tf_entries", 1, 65536);
-            if (s.contains("step")) run.settings.step = checked_double(s.at("step"), what, "settings.step", kTiny, kHuge);
-            if (s.contains("ray_spacing"))
-                run.settings.ray_spacing = checked_double(s.at("ray_spacing"), what, "settings.ray_spacing", kTiny, kHuge);
-            if (s.contains("ert")) run.settings.ert = checked_double(s.at("ert"), what, "settings.ert", 0.0, 1.0);
-            run.settings.interpolation = parse_interpolation(s.value("interpolation", std::string("trilinear")));
+            run.settings = histogram_settings_from_json(s, what);
             if (s.contains("image")) {
                 const json& im = s.at("image");
                 if (!im.is_array() || im.size() != 2) throw InputError(what, "\"settings.image\" is not [width, height]");

@@ -12,6 +12,9 @@ namespace vh {
 
 nlohmann::json to_json(const HistogramRun& run);
 HistogramRun histogram_run_from_json(const nlohmann::json& json, const std::string& what);
+// The "settings" object of a histogram file (bins, tf_entries, step, ray_spacing, ert, interpolation; other keys are
+// the run's and ignored here), checked as the file reader checks it; throws InputError naming `what` and the key.
+HistogramSettings histogram_settings_from_json(const nlohmann::json& settings, const std::string& what);
 
 // Writes atomically (temp file then rename) so a failure never leaves half a file.
 void write_histogram_json(const HistogramRun& run, const std::string& path);

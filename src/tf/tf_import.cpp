@@ -83,7 +83,16 @@ ImportedTf import_transfer_function(const std::string& spec) {
     if (!in) src.fail("", "cannot open transfer function file: no such file or not readable");
     std::ostringstream buffer;
     buffer << in.rdbuf();
-    src.text = buffer.str();
+    ImportedTf out = import_transfer_function_text(buffer.str(), src.path, src.preset);
+    out.tf.source = spec;
+    return out;
+}
+
+ImportedTf import_transfer_function_text(std::string text, const std::string& name, const std::string& preset) {
+    TfSource src;
+    src.path = name;
+    src.preset = preset;
+    src.text = std::move(text);
     if (src.text.size() > (std::size_t{64} << 20)) src.fail("", "transfer function file is larger than 64 MiB");
 
     ImportedTf out;
@@ -118,7 +127,7 @@ ImportedTf import_transfer_function(const std::string& spec) {
     }
     if (!src.preset.empty() && out.format.find(src.preset) == std::string::npos)
         src.fail(out.format, "holds a single transfer function; '#" + src.preset + "' names no preset in it");
-    out.tf.source = spec;
+    out.tf.source = src.preset.empty() ? src.path : src.path + "#" + src.preset;
     try {
         validate(out.tf, src.path);
     } catch (const InputError& e) {

@@ -19,6 +19,9 @@ struct ImportedTf {
 // `spec` is FILE or FILE#NAME (NAME selects a preset in a file of several; a file whose name contains '#' is read
 // whole when it exists). Throws InputError naming the file, the format recognised and the problem.
 ImportedTf import_transfer_function(const std::string& spec);
+// The same for a file's text already in memory (an upload): `name` stands for the path in messages and tells the
+// format where the content does not (.vp, .1dt, .2dt); `preset` is FILE#NAME's NAME ("" = none).
+ImportedTf import_transfer_function_text(std::string text, const std::string& name, const std::string& preset = "");
 
 namespace tf_detail {
 

@@ -13,7 +13,7 @@ namespace {
 // The allowed order, bottom first (also in README.md, "Layout"): a file in folder i may include folders 0..i.
 // core holds the value types every layer shares and includes nothing above it; cli is the top.
 const std::vector<std::string> kFolderOrder = {"core", "cl", "io", "analysis", "tf", "image", "render", "search",
-                                                "dist", "api", "cli"};
+                                                "dist", "api", "serve", "cli"};
 
 struct IncludeEdge {
     std::string file;    // src-relative path of the including file
