@@ -193,6 +193,14 @@ struct StudioServer::Impl {
         }
     }
 
+    // The latest-wins slot of `what` for the client that sent `req`: a page sends X-Vishist-Client (one id per
+    // tab), so one tab's edit never supersedes another's; without it each connection is a client of its own.
+    static std::string slot(const std::string& what, const httplib::Request& req) {
+        const std::string client = req.get_header_value("X-Vishist-Client");
+        if (!client.empty() && client.size() <= 64) return what + ":" + client;
+        return what + ":" + req.remote_addr + ":" + std::to_string(req.remote_port);
+    }
+
     void superseded(httplib::Response& res, const std::string& what) {
         send_json(res, 409, json{{"status", "superseded"},
                                  {"error", what + " request superseded by a newer one (the latest edit wins)"}});
@@ -326,16 +334,16 @@ struct StudioServer::Impl {
             res.set_content(info(integer_member(q, "bins", 16, 1, 1024)), "application/json");
         });
         route("/api/histogram", false, true, [this](const httplib::Request& req, httplib::Response& res) {
-            histogram(request_body(req), res);
+            histogram(request_body(req), slot("histogram", req), res);
         });
         route("/api/render", true, true, [this](const httplib::Request& req, httplib::Response& res) {
-            render(request_body(req), res);
+            render(request_body(req), slot("render", req), res);
         });
         route("/api/ring", true, true, [this](const httplib::Request& req, httplib::Response& res) {
-            ring(request_body(req), res);
+            ring(request_body(req), slot("ring", req), res);
         });
         route("/api/ray_bins", false, true, [this](const httplib::Request& req, httplib::Response& res) {
-            ray_bins_image(request_body(req), res);
+            ray_bins_image(request_body(req), slot("ray_bins", req), res);
         });
         route("/api/ray", false, true, [this](const httplib::Request& req, httplib::Response& res) {
             ray(request_body(req), res);
@@ -363,13 +371,13 @@ struct StudioServer::Impl {
         });
     }
 
-    void histogram(const json& body, httplib::Response& res) {
+    void histogram(const json& body, const std::string& slot, httplib::Response& res) {
         const vishist::TransferFunction tf = request_tf(body);
         const std::vector<vishist::View> views = request_views(body);
         const vishist::HistogramSettings settings = request_settings(body);
         std::string document, cache = "off";
         double compute_ms = 0.0;
-        const bool ran = worker.run("histogram", [&] {
+        const bool ran = worker.run(slot, [&] {
             const std::size_t before = session.cached_views();
             const vishist::HistogramResult r = session.histogram(tf, views, settings);
             if (settings.run_cache && settings.precision == vishist::Precision::Double && settings.ert == 0.0)
@@ -383,14 +391,14 @@ struct StudioServer::Impl {
         res.set_content(document, "application/json");
     }
 
-    void render(const json& body, httplib::Response& res) {
+    void render(const json& body, const std::string& slot, httplib::Response& res) {
         const vishist::TransferFunction tf = request_tf(body);
         const vishist::View view = request_view(body);
         const auto size = request_size(body);
         const vishist::RenderSettings settings = request_render_settings(body);
         std::string png;
         const auto t0 = std::chrono::steady_clock::now();
-        const bool ran = worker.run("render", [&] {
+        const bool ran = worker.run(slot, [&] {
             png = png_bytes(rgb_of(session.render(tf, view, size, settings)));
         });
         if (!ran) return superseded(res, "render");
@@ -399,7 +407,7 @@ struct StudioServer::Impl {
         res.set_content(png, "image/png");
     }
 
-    void ring(const json& body, httplib::Response& res) {
+    void ring(const json& body, const std::string& slot, httplib::Response& res) {
         const vishist::TransferFunction tf = request_tf(body);
         vishist::HistogramSettings settings = request_settings(body);
         const int views = integer_member(body, "views", 36, 1, 720);
@@ -411,7 +419,7 @@ struct StudioServer::Impl {
         figure.dataset = std::filesystem::path(options.volume_path).filename().string();
         figure.tf_name = std::filesystem::path(tf.source).filename().string();
         std::string png;
-        const bool ran = worker.run("ring", [&] {
+        const bool ran = worker.run(slot, [&] {
             const vishist::HistogramResult r = session.histogram(tf, vishist::view_sweep(views, pitch), settings);
             const HistogramRun run = histogram_run_from_json(json::parse(r.to_json()), "ring");
             const RingLayout layout = make_ring_layout(figure, run);
@@ -430,7 +438,7 @@ struct StudioServer::Impl {
         res.set_content(png, "image/png");
     }
 
-    void ray_bins_image(const json& body, httplib::Response& res) {
+    void ray_bins_image(const json& body, const std::string& slot, httplib::Response& res) {
         const vishist::TransferFunction tf = request_tf(body);
         const vishist::View view = request_view(body);
         const vishist::HistogramSettings settings = request_settings(body);
@@ -438,7 +446,7 @@ struct StudioServer::Impl {
         if (size && static_cast<long long>(size->first) * size->second * settings.bins > (1LL << 25))
             throw UsageError("ray_bins: width x height x bins must stay under 2^25 values");
         RayBins bins;
-        const bool ran = worker.run("ray_bins", [&] {
+        const bool ran = worker.run(slot, [&] {
             const auto [table, internal] = cpu_inputs(tf, settings);
             bins = serve::ray_bins(host, table, internal, {view.yaw, view.pitch}, size);
         });

@@ -1,5 +1,7 @@
 // The studio's API client: every request carries the run's token (docs/studio.md).
 const token = document.querySelector('meta[name="vishist-token"]').content;
+// This tab's id: the server's latest-wins slots are per client, so one tab's edit never supersedes another's.
+const client = crypto.randomUUID();
 
 export function tokenParam() {
   return 'token=' + encodeURIComponent(token);
@@ -10,7 +12,7 @@ export function tokenParam() {
 export async function post(path, body, options = {}) {
   const res = await fetch(path, {
     method: 'POST',
-    headers: { 'Content-Type': 'application/json', 'X-Vishist-Token': token },
+    headers: { 'Content-Type': 'application/json', 'X-Vishist-Token': token, 'X-Vishist-Client': client },
     body: JSON.stringify(body),
     signal: options.signal,
   });
