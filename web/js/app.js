@@ -53,9 +53,11 @@ function showError(e) {
 
 const refreshHistogram = latestWins(async () => {
   const t0 = performance.now();
-  const res = await post('/api/histogram', { tf: state.tf, tf_name: 'studio.tf.json', views: [state.view], settings: settings() });
+  const asked = { tf: JSON.parse(JSON.stringify(state.tf)), view: state.view.slice() };
+  const res = await post('/api/histogram', { tf: asked.tf, tf_name: 'studio.tf.json', views: [asked.view], settings: settings() });
   if (!res) return;
   state.histogram = await res.json();
+  state.histogramOf = asked;  // what the shown histogram was computed for
   state.timings.histogram = performance.now() - t0;
   const cache = res.headers.get('X-Vishist-Run-Cache');
   state.timings.cache = { off: 'full kernel', built: 'run cache built for this view', hit: 'run cache' }[cache] || cache;
@@ -165,13 +167,17 @@ async function updateGoal() {
   $('factor').value !== `×${state.factor}` && document.activeElement !== $('factor') && ($('factor').value = `×${state.factor}`);
   $('run').disabled = !state.interval || !!state.search?.job;
   if (!state.interval || !state.histogram) { state.goal = null; histView.goal = null; histView.draw(); return; }
+  const asked = ++goalRequests;
   try {
     const res = await post('/api/goal', { histogram: state.histogram, interval: state.interval, scale: state.factor });
-    state.goal = (await res.json()).goal;
+    const goal = (await res.json()).goal;
+    if (asked !== goalRequests) return;  // a later interval or factor was asked for meanwhile: its answer wins
+    state.goal = goal;
     histView.goal = state.goal;
     histView.draw();
   } catch (e) { showError(e); }
 }
+let goalRequests = 0;
 
 function setFactor(f) {
   if (!(f >= 0) || !Number.isFinite(f)) return;
@@ -440,5 +446,8 @@ async function start() {
   refresh();
   document.body.dataset.ready = 'true';
 }
+
+// For scripted checks (the browser tests): the page's state and views, read only by them.
+window.vishistStudio = { state, editor, histView, renderView, history: () => history };
 
 start().catch(showError);
