@@ -20,7 +20,11 @@ packages=(build-essential cmake pkg-config pocl-opencl-icd ocl-icd-opencl-dev op
           # MPI (Open MPI): histogram, sweep and optimize split across ranks under mpirun (docs/scale-out.md)
           libopenmpi-dev openmpi-bin
           # The library layer: the Python module (pybind11 on Debian's /usr/bin/python3), its tests and pip install.
-          pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools python3-pip python3-venv "$@")
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-setuptools python3-pip python3-venv
+          # `vishist serve` (the studio): cpp-httplib; its browser tests: Debian's Chromium and Node (playwright-core)
+          libcpp-httplib-dev chromium nodejs "$@")
+# npm comes with some Node packages (NodeSource's) and separately in Debian's.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -31,6 +35,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
   $sudo_cmd apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The browser tests' driver (tests/browser/package-lock.json): playwright-core only, no browser download (it drives
+# /usr/bin/chromium). Reinstalled when the lock file changed.
+if ! cmp -s tests/browser/package-lock.json tests/browser/node_modules/.vishist-installed-lock 2>/dev/null; then
+  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error && cp package-lock.json node_modules/.vishist-installed-lock)
 fi
 
 build_dir="${BUILD_DIR:-build}"

@@ -1,5 +1,7 @@
-// The studio's device worker (see device_worker.hpp).
+// The studio's device work, one job at a time (see device_worker.hpp).
 #include "serve/device_worker.hpp"
+
+#include <algorithm>
 
 namespace vh::serve {
 
@@ -7,44 +9,77 @@ DeviceWorker::DeviceWorker() : thread_([this] { loop(); }) {}
 
 DeviceWorker::~DeviceWorker() { stop(); }
 
-void DeviceWorker::drop(Job& job) {
-    if (job.done) job.done->set_value(false);
-    if (job.dropped) job.dropped();
+void DeviceWorker::remove(const std::shared_ptr<Job>& job) {
+    for (auto it = slots_.begin(); it != slots_.end(); ++it)
+        if (it->second == job) {
+            slots_.erase(it);
+            return;
+        }
+    queue_.erase(std::remove(queue_.begin(), queue_.end(), job), queue_.end());
+}
+
+bool DeviceWorker::acquire(std::unique_lock<std::mutex>& lock, const std::shared_ptr<Job>& job) {
+    auto oldest = [this] {
+        std::uint64_t order = UINT64_MAX;
+        for (const auto& [slot, j] : slots_) order = std::min(order, j->order);
+        if (!queue_.empty()) order = std::min(order, queue_.front()->order);
+        return order;
+    };
+    changed_.wait(lock, [&] { return job->superseded || (!busy_ && oldest() == job->order); });
+    if (job->superseded) return false;
+    remove(job);
+    busy_ = true;
+    return true;
+}
+
+void DeviceWorker::release() {
+    {
+        std::lock_guard lock(mutex_);
+        busy_ = false;
+    }
+    changed_.notify_all();
 }
 
 bool DeviceWorker::run(const std::string& slot, std::function<void()> work) {
-    auto done = std::make_shared<std::promise<bool>>();
-    std::future<bool> result = done->get_future();
+    auto job = std::make_shared<Job>();
+    job->work = std::move(work);
     {
-        std::lock_guard lock(mutex_);
+        std::unique_lock lock(mutex_);
         if (stopping_) return false;
-        Job job{next_order_++, std::move(work), {}, done};
+        job->order = next_order_++;
         if (slot.empty()) {
-            queue_.push_back(std::move(job));
+            queue_.push_back(job);
         } else {
-            auto it = slots_.find(slot);
-            if (it != slots_.end()) {
-                drop(it->second);  // superseded: the newer edit wins
-                it->second = std::move(job);
-            } else {
-                slots_.emplace(slot, std::move(job));
-            }
+            auto& waiting = slots_[slot];
+            if (waiting) waiting->superseded = true;  // the newer edit wins
+            waiting = job;
         }
+        changed_.notify_all();
+        if (!acquire(lock, job)) return false;
     }
-    wake_.notify_one();
-    return result.get();
+    struct Release {
+        DeviceWorker* worker;
+        ~Release() { worker->release(); }
+    } release{this};
+    job->work();  // its exception reaches the caller (after the device is released)
+    return true;
 }
 
 void DeviceWorker::post(std::function<void()> work, std::function<void()> dropped) {
+    auto job = std::make_shared<Job>();
+    job->work = std::move(work);
+    job->dropped = std::move(dropped);
     {
         std::lock_guard lock(mutex_);
         if (!stopping_) {
-            queue_.push_back(Job{next_order_++, std::move(work), std::move(dropped), nullptr});
-            dropped = nullptr;
+            job->order = next_order_++;
+            queue_.push_back(job);
+            posted_.push_back(job);
+            job = nullptr;
         }
     }
-    if (dropped) dropped();
-    wake_.notify_one();
+    if (job) job->dropped();
+    changed_.notify_all();
 }
 
 std::size_t DeviceWorker::waiting() const {
@@ -54,46 +89,41 @@ std::size_t DeviceWorker::waiting() const {
 
 void DeviceWorker::loop() {
     for (;;) {
-        Job job;
+        std::shared_ptr<Job> job;
         {
             std::unique_lock lock(mutex_);
-            wake_.wait(lock, [this] { return stopping_ || !slots_.empty() || !queue_.empty(); });
+            changed_.wait(lock, [this] { return stopping_ || !posted_.empty(); });
             if (stopping_) return;
-            // The oldest waiting job, whether queued or in a slot.
-            auto oldest = slots_.end();
-            for (auto it = slots_.begin(); it != slots_.end(); ++it)
-                if (oldest == slots_.end() || it->second.order < oldest->second.order) oldest = it;
-            if (!queue_.empty() && (oldest == slots_.end() || queue_.front().order < oldest->second.order)) {
-                job = std::move(queue_.front());
-                queue_.pop_front();
-            } else {
-                job = std::move(oldest->second);
-                slots_.erase(oldest);
-            }
+            job = posted_.front();
+            posted_.pop_front();
+            if (!acquire(lock, job)) continue;  // dropped by stop(), which tells it
         }
-        try {
-            job.work();
-            if (job.done) job.done->set_value(true);
-        } catch (...) {
-            if (job.done) job.done->set_exception(std::current_exception());
-        }
+        job->work();  // a posted job reports its own errors (the searches push an error event)
+        release();
     }
 }
 
 void DeviceWorker::stop() {
-    std::map<std::string, Job> slots;
-    std::deque<Job> queue;
+    std::vector<std::shared_ptr<Job>> dropped;
     {
         std::lock_guard lock(mutex_);
         if (stopping_) return;
         stopping_ = true;
-        slots.swap(slots_);
-        queue.swap(queue_);
+        for (auto& [slot, job] : slots_) dropped.push_back(job);
+        for (auto& job : queue_) dropped.push_back(job);
+        for (auto& job : dropped) job->superseded = true;
+        slots_.clear();
+        queue_.clear();
     }
-    wake_.notify_all();
-    for (auto& [slot, job] : slots) drop(job);
-    for (Job& job : queue) drop(job);
+    changed_.notify_all();
     if (thread_.joinable()) thread_.join();
+    {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [this] { return !busy_; });  // the running job (on a caller's thread) finishes
+    }
+    // The posted jobs the worker never ran are told so; run() callers see `superseded` and return false.
+    for (auto& job : dropped)
+        if (job->dropped) job->dropped();
 }
 
 }  // namespace vh::serve

@@ -1,11 +1,12 @@
-// The one thread that runs the studio's device work (the Session is one call at a time): jobs in arrival order, and
-// "latest wins" slots where a newer job replaces the one still waiting (an edit supersedes the edit before it).
+// The studio's device work, one job at a time (the Session is one call at a time): jobs in arrival order, and "latest
+// wins" slots where a newer job replaces the one still waiting (an edit supersedes the edit before it). A run()
+// job runs on its caller's thread once the device is free and it is the oldest waiting (no hand-over to another
+// thread: each wake-up costs a scheduler slice on a loaded machine); post()ed jobs (searches) on the worker's own.
 #pragma once
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <functional>
-#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -28,7 +29,7 @@ public:
     void post(std::function<void()> work, std::function<void()> dropped);
     // Jobs waiting now (tests and the status line).
     std::size_t waiting() const;
-    // Lets the running job finish, drops the waiting ones (run() returns false, post()'s `dropped` is called) and
+    // Waits for the running job to finish, drops the waiting ones (run() returns false, post()'s `dropped` is called) and
     // joins the thread. Later calls do nothing; run() after it returns false.
     void stop();
 
@@ -36,17 +37,22 @@ private:
     struct Job {
         std::uint64_t order = 0;
         std::function<void()> work, dropped;
-        std::shared_ptr<std::promise<bool>> done;  // run()'s: true when it ran, false when superseded or dropped
+        bool superseded = false;  // a run() job replaced in its slot, or dropped by stop()
     };
+    // Waits until `job` is the oldest waiting job and the device is free (true), or until it is superseded or
+    // dropped (false); on true the device is this caller's until release().
+    bool acquire(std::unique_lock<std::mutex>& lock, const std::shared_ptr<Job>& job);
+    void release();
+    void remove(const std::shared_ptr<Job>& job);
     void loop();
-    static void drop(Job& job);
 
     mutable std::mutex mutex_;
-    std::condition_variable wake_;
-    std::map<std::string, Job> slots_;
-    std::deque<Job> queue_;
+    std::condition_variable changed_;
+    std::map<std::string, std::shared_ptr<Job>> slots_;  // run() jobs waiting, by slot ("" never used)
+    std::deque<std::shared_ptr<Job>> queue_;              // run() jobs without a slot and post()ed jobs, in order
+    std::deque<std::shared_ptr<Job>> posted_;             // post()ed jobs the worker thread has yet to take
     std::uint64_t next_order_ = 0;
-    bool stopping_ = false;
+    bool busy_ = false, stopping_ = false;
     std::thread thread_;
 };
 

@@ -257,6 +257,7 @@ struct StudioServer::Impl {
         });
         server.set_payload_max_length(options.max_body_bytes);
         server.set_keep_alive_timeout(2);
+        server.set_tcp_nodelay(true);  // small answers go out at once (no Nagle wait for the client's delayed ACK)
         server.new_task_queue = [threads = options.threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
     }
 

@@ -7,7 +7,7 @@ import { History, normalise, presets } from './tf_model.js';
 
 const $ = (id) => document.getElementById(id);
 const LINKED_SIDE = 96;   // the linked-view grid (rays per side): a CPU pass per view and TF
-const RENDER_SIDE = 384;  // the rendering at rest; smaller while orbiting
+const RENDER_SIDE = 256;  // the rendering at rest; half while orbiting
 
 const state = {
   meta: null,
