@@ -335,7 +335,7 @@ function updateCommand() {
   const tf = JSON.stringify({ opacity: state.tf.opacity, color: state.tf.color });
   const py = [
     'import vishist',
-    `session = vishist.Session(vishist.volume(${JSON.stringify(vol)}))`,
+    `session = vishist.Session(${JSON.stringify(vol)})`,
     `tf = ${tf}`,
     `h = session.histogram(tf, views=[(${state.view[0]}, ${state.view[1]})], bins=${s.bins}, tf_entries=${s.tf_entries}, ` +
       `step=${s.step}, ray_spacing=${s.ray_spacing}, interpolation=${JSON.stringify(s.interpolation)}${$('run-cache').checked ? ', run_cache=True' : ''})`,
