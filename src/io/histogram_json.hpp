@@ -12,9 +12,11 @@ namespace vh {
 
 nlohmann::json to_json(const HistogramRun& run);
 HistogramRun histogram_run_from_json(const nlohmann::json& json, const std::string& what);
-// The "settings" object of a histogram file (bins, tf_entries, step, ray_spacing, ert, interpolation; other keys are
-// the run's and ignored here), checked as the file reader checks it; throws InputError naming `what` and the key.
-HistogramSettings histogram_settings_from_json(const nlohmann::json& settings, const std::string& what);
+// The "settings" object of a histogram file, read through the settings table (histogram_settings.def): the rows
+// the file holds (kFile), or with `file_rows_only` false every row (an API request's settings); other keys are the
+// caller's. Each value checked by its row's rule; throws InputError naming `what` and the key.
+HistogramSettings histogram_settings_from_json(const nlohmann::json& settings, const std::string& what,
+                                               bool file_rows_only = true);
 
 // Writes atomically (temp file then rename) so a failure never leaves half a file.
 void write_histogram_json(const HistogramRun& run, const std::string& path);

@@ -113,35 +113,19 @@ void refuse_unknown_keys(const json& s, const std::vector<std::string>& known) {
         }
 }
 
-// The keys both histogram and render settings take beside the file schema's.
-std::optional<std::pair<double, double>> settings_range(const json& s) {
-    if (!s.contains("range") || s.at("range").is_null()) return std::nullopt;
-    const json& r = s.at("range");
-    if (!r.is_array() || r.size() != 2) throw InputError(kRequest, "\"settings.range\" must be [lo, hi]");
-    const double lo = checked_finite(r[0], kRequest, "settings.range[0]");
-    const double hi = checked_finite(r[1], kRequest, "settings.range[1]");
-    if (hi < lo) throw UsageError("--range LO HI needs finite LO <= HI");
-    return std::make_pair(lo, hi);
-}
-
-vishist::Precision settings_precision(const json& s) {
-    const std::string p = string_member(s, "precision", "double");
-    if (p == "double") return vishist::Precision::Double;
-    if (p == "float") return vishist::Precision::Float;
-    throw UsageError("--precision must be double or float, not '" + p + "'");
-}
-
 }  // namespace
 
 vishist::HistogramSettings request_settings(const json& body) {
     const json& s = settings_object(body);
-    refuse_unknown_keys(s, {"bins", "tf_entries", "step", "ray_spacing", "ert", "interpolation", "range", "precision",
-                            "run_cache", "image", "samples_per_ray", "tf"});
+    std::vector<std::string> known;
+    for (const HistogramSetting& row : histogram_settings()) known.push_back(row.name);
+    for (const char* answer_key : {"image", "samples_per_ray", "tf"}) known.emplace_back(answer_key);
+    refuse_unknown_keys(s, known);
     try {
-        HistogramSettings internal = histogram_settings_from_json(s, kRequest);
-        internal.range = settings_range(s);
+        // Every row of the settings table (histogram_settings.def), read and checked as the histogram file's.
+        const HistogramSettings internal = histogram_settings_from_json(s, kRequest, false);
         validate(internal);
-        return vishist::detail::from_internal(internal, settings_precision(s), bool_member(s, "run_cache", false));
+        return vishist::detail::from_internal(internal);
     } catch (const json::exception&) {
         throw InputError(kRequest, "\"settings\" holds a value of the wrong kind (docs/studio.md)");
     }

@@ -29,9 +29,9 @@ vishist::TransferFunction request_tf(const nlohmann::json& body);
 std::vector<vishist::View> request_views(const nlohmann::json& body);
 // body[key]: one [yaw, pitch] (default [0, 0]).
 vishist::View request_view(const nlohmann::json& body, const std::string& key = "view");
-// body["settings"]: the histogram file's settings (histogram_settings_from_json: bins, tf_entries, step,
-// ray_spacing, ert, interpolation) and "range" [lo, hi], "precision" "double"|"float", "run_cache" true|false.
-// A histogram answer's own keys (image, samples_per_ray, tf) are ignored; any other key is refused.
+// body["settings"]: any row of the settings table (histogram_settings.def: bins, tf_entries, step, ray_spacing,
+// ert, interpolation, range, precision, run_cache), read by the histogram file's reader and checked by the CLI's
+// rules. A histogram answer's own keys (image, samples_per_ray, tf) are ignored; any other key is refused.
 vishist::HistogramSettings request_settings(const nlohmann::json& body);
 // The render settings of body["settings"] (step, tf_entries, interpolation, range, precision as above) and
 // body["background"] [r, g, b], body["shading"].
