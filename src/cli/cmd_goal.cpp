@@ -41,25 +41,12 @@ void run_goal(const GoalOptions& o, bool has_scale, bool has_add, bool has_view)
     const Interval interval = o.interval.empty() ? curve_interval(amount.curve, bins)
                                                  : Interval{o.interval.at(0), o.interval.at(1)};
     validate(interval);
-    GoalFile goal;
     std::vector<std::size_t> picked;
     if (o.all_views)
         for (std::size_t v = 0; v < run.views.size(); ++v) picked.push_back(v);
     else
         picked.push_back(static_cast<std::size_t>(o.view));
-    for (std::size_t v : picked) {
-        const ViewHistogram& h = run.views[v];
-        goal.views.push_back({h.view, make_goal(h.visibility, interval, amount), h.visibility});
-    }
-    goal.current = goal.views.front().current;
-    goal.goal = goal.views.front().goal;
-    goal.view = goal.views.front().view;
-    goal.interval = interval;
-    goal.amount = amount;
-    goal.source = o.histogram;
-    const HistogramSettings& s = run.settings;
-    goal.settings = {{"bins", s.bins}, {"tf_entries", s.tf_entries}, {"step", s.step}, {"ray_spacing", s.ray_spacing},
-                     {"interpolation", to_string(s.interpolation)}, {"tf", run.tf_source}, {"volume", run.volume_path}};
+    const GoalFile goal = make_goal_file(run, picked, interval, amount, o.histogram);
     if (o.output.empty()) {
         std::cout << to_json(goal).dump(1) << "\n";
         return;

@@ -145,6 +145,25 @@ std::optional<double> interval_increase(const std::vector<double>& h, const std:
     return interval_mass(h, interval) / base;
 }
 
+GoalFile make_goal_file(const HistogramRun& run, const std::vector<std::size_t>& picked, const Interval& interval,
+                        const GoalAmount& amount, const std::string& source) {
+    GoalFile goal;
+    for (std::size_t v : picked) {
+        const ViewHistogram& h = run.views.at(v);
+        goal.views.push_back({h.view, make_goal(h.visibility, interval, amount), h.visibility});
+    }
+    goal.current = goal.views.front().current;
+    goal.goal = goal.views.front().goal;
+    goal.view = goal.views.front().view;
+    goal.interval = interval;
+    goal.amount = amount;
+    goal.source = source;
+    const HistogramSettings& s = run.settings;
+    goal.settings = {{"bins", s.bins}, {"tf_entries", s.tf_entries}, {"step", s.step}, {"ray_spacing", s.ray_spacing},
+                     {"interpolation", to_string(s.interpolation)}, {"tf", run.tf_source}, {"volume", run.volume_path}};
+    return goal;
+}
+
 json to_json(const GoalFile& g) {
     json doc;
     doc["kind"] = "vishist-goal";

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/histogram_run.hpp"
 #include "core/histogram_types.hpp"
 #include "core/interval.hpp"
 
@@ -60,6 +61,10 @@ struct GoalFile {
     nlohmann::json settings = nlohmann::json::object();  // the source's settings, for reference
     std::vector<GoalView> views;  // every view (views[0] = goal/current/view); read_goal_file always fills it
 };
+// The goal file of `vishist goal` for views `picked` of `run` (each view's goal made from its M), the run's
+// settings recorded, `source` naming the histogram file.
+GoalFile make_goal_file(const HistogramRun& run, const std::vector<std::size_t>& picked, const Interval& interval,
+                        const GoalAmount& amount, const std::string& source);
 nlohmann::json to_json(const GoalFile& goal);
 void write_goal_file(const GoalFile& goal, const std::string& path);
 // Throws InputError naming the file for a file that is not a goal file or holds bad numbers.

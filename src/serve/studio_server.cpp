@@ -349,7 +349,7 @@ struct StudioServer::Impl {
         route("/api/ray", false, true, [this](const httplib::Request& req, httplib::Response& res) {
             ray(request_body(req), res);
         });
-        route("/api/goal", false, true, [this](const httplib::Request& req, httplib::Response& res) {
+        route("/api/goal", true, true, [this](const httplib::Request& req, httplib::Response& res) {
             goal(request_body(req), res);
         });
         route("/api/tf/import", false, true, [this](const httplib::Request& req, httplib::Response& res) {
@@ -503,20 +503,9 @@ struct StudioServer::Impl {
         const int views = static_cast<int>(run.views.size());
         const bool all_views = bool_member(body, "all_views", false);
         const int view = integer_member(body, "view", 0, 0, views - 1);
-        GoalFile g;
-        for (int v = all_views ? 0 : view; v < (all_views ? views : view + 1); ++v) {
-            const ViewHistogram& h = run.views[static_cast<std::size_t>(v)];
-            g.views.push_back({h.view, make_goal(h.visibility, interval, amount), h.visibility});
-        }
-        g.current = g.views.front().current;
-        g.goal = g.views.front().goal;
-        g.view = g.views.front().view;
-        g.interval = interval;
-        g.amount = amount;
-        g.source = string_member(body, "source", "studio");
-        const HistogramSettings& s = run.settings;
-        g.settings = {{"bins", s.bins}, {"tf_entries", s.tf_entries}, {"step", s.step}, {"ray_spacing", s.ray_spacing},
-                      {"interpolation", to_string(s.interpolation)}, {"tf", run.tf_source}, {"volume", run.volume_path}};
+        std::vector<std::size_t> picked;
+        for (int v = all_views ? 0 : view; v < (all_views ? views : view + 1); ++v) picked.push_back(static_cast<std::size_t>(v));
+        const GoalFile g = make_goal_file(run, picked, interval, amount, string_member(body, "source", "studio"));
         send_json(res, 200, to_json(g));
     }
 

@@ -1,5 +1,6 @@
 // The histograms under the TF editor, on the same value axis: the data histogram (linear, log or percentile scale),
 // the live visibility histogram of the current view, the previous TF's ghosted, the goal, the brushed interval.
+import { prepareCanvas } from './canvas.js';
 const PAD = { left: 40, right: 10, top: 10, bottom: 20 };
 
 export class HistogramView {
@@ -124,14 +125,9 @@ export class HistogramView {
   }
 
   draw() {
-    const c = this.canvas, dpr = window.devicePixelRatio || 1;
-    const w = c.clientWidth, h = c.clientHeight;
-    if (!w || !h) return;
-    c.width = w * dpr;
-    c.height = h * dpr;
-    const g = c.getContext('2d');
-    g.setTransform(dpr, 0, 0, dpr, 0, 0);
-    g.clearRect(0, 0, w, h);
+    const canvas = prepareCanvas(this.canvas);
+    if (!canvas) return;
+    const { g, w, h } = canvas;
     const p = this.plot(), pw = p.x1 - p.x0, ph = p.y1 - p.y0;
     g.fillStyle = '#15171c';
     g.fillRect(p.x0, p.y0, pw, ph);

@@ -1,4 +1,5 @@
 // The TF editor: opacity points on a canvas (add, drag, delete, multi-select, arrow nudges) over a colour bar.
+import { prepareCanvas } from './canvas.js';
 import { clamp01, colorAt, sortPoints } from './tf_model.js';
 
 const PAD = { left: 40, right: 10, top: 10, bottom: 26 };
@@ -192,14 +193,9 @@ export class TfEditor {
   }
 
   draw() {
-    const c = this.canvas, dpr = window.devicePixelRatio || 1;
-    const w = c.clientWidth, h = c.clientHeight;
-    if (!w || !h) return;
-    c.width = w * dpr;
-    c.height = h * dpr;
-    const g = c.getContext('2d');
-    g.setTransform(dpr, 0, 0, dpr, 0, 0);
-    g.clearRect(0, 0, w, h);
+    const canvas = prepareCanvas(this.canvas);
+    if (!canvas) return;
+    const { g } = canvas;
     const p = this.plot();
     g.fillStyle = '#15171c';
     g.fillRect(p.x0, p.y0, p.x1 - p.x0, p.y1 - p.y0);
