@@ -6,8 +6,9 @@ import { launchBrowser, openStudio, root, startServer, stopServer, until } from 
 
 const output = process.argv[2] || path.join(root, 'docs/images/studio.png');
 const server = await startServer('data/neghip.nhdr', ['--tf', 'data/neghip.tf.json']);
-const browser = await launchBrowser({ width: 1440, height: 1000 });
+let browser = null;
 try {
+  browser = await launchBrowser({ width: 1440, height: 1000 });
   const { page } = await openStudio(browser, server);
   const box = await page.locator('#hist-canvas').boundingBox();
   const xOf = (x) => page.evaluate((v) => { const p = window.vishistStudio.histView.plot(); return p.x0 + v * (p.x1 - p.x0); }, x);
@@ -27,6 +28,6 @@ try {
   await page.screenshot({ path: output });
   console.log(`wrote ${output}`);
 } finally {
-  await browser.close();
+  await browser?.close();
   await stopServer(server);
 }
