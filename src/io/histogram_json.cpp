@@ -85,6 +85,15 @@ json to_json(const HistogramRun& run) {
     return doc;
 }
 
+HistogramSettings histogram_settings_from_json(const json& s, const std::string& what, bool file_rows_only) {
+    if (!s.is_object()) throw InputError(what, "\"settings\" is not an object");
+    HistogramSettings settings;
+    for (const HistogramSetting& row : histogram_settings())
+        if ((!file_rows_only || row.in_file()) && s.contains(row.name))
+            row.set(settings, read_setting(row, s.at(row.name), what));
+    return settings;
+}
+
 namespace {
 
 std::vector<double> number_list(const json& value, const std::string& what, const std::string& key) {
@@ -136,9 +145,7 @@ HistogramRun histogram_run_from_json(const json& doc, const std::string& what) {
         }
         if (doc.contains("settings")) {
             const json& s = doc.at("settings");
-            for (const HistogramSetting& row : histogram_settings())
-                if (row.in_file() && s.contains(row.name))
-                    row.set(run.settings, read_setting(row, s.at(row.name), what));
+            run.settings = histogram_settings_from_json(s, what);
             if (s.contains("image")) {
                 const json& im = s.at("image");
                 if (!im.is_array() || im.size() != 2) throw InputError(what, "\"settings.image\" is not [width, height]");
